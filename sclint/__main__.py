@@ -1,0 +1,5 @@
+import sys
+
+from sclint.cli import main
+
+sys.exit(main())

@@ -1,0 +1,126 @@
+"""Plain, picklable facts that one translation unit yields.
+
+The extractor turns cursors into these; merge.py turns the facts of all translation
+units into the model.  Nothing here refers to libclang, so facts can cross process
+boundaries and be cached on disk.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+from sclint.model import Diagnostic, Location
+
+
+@dataclass(frozen=True)
+class TypeArg:
+    """A template argument as the extractor understood it.
+
+    ``usr`` names a class (a class template for any of its specializations);
+    ``template`` is the qualified name of the template when the argument is a
+    specialization that matters structurally (``boost::mpl::list``,
+    ``boost::statechart::shallow_history``, ``...::orthogonal``); ``value`` holds an
+    integral argument; ``unresolved`` says why nothing better could be found.
+    """
+
+    usr: str | None = None
+    name: str = ""
+    template: str | None = None
+    args: tuple = ()
+    value: int | None = None
+    unresolved: str | None = None
+
+
+@dataclass
+class ReactionFact:
+    kind: str
+    event: str | None  # USR
+    location: Location
+    target: str | None = None  # USR, transitions only
+    history: str | None = None
+    action: str | None = None
+
+
+@dataclass
+class ReactionsTypedef:
+    member: str  # the member's name: "reactions", or a misspelling of it
+    location: Location
+    reactions: list[ReactionFact] = field(default_factory=list)
+    unresolved: str | None = None
+
+
+@dataclass
+class ReactDecl:
+    event: str | None  # USR of the parameter's event type
+    location: Location
+
+
+@dataclass
+class StateFact:
+    usr: str
+    name: str
+    location: Location
+    base: str  # "simple_state" or "state"
+    most_derived: str | None  # USR of simple_state's first argument
+    context: str | None  # USR of the context (machine or outer state)
+    declared_region: int | None  # N of Outer::orthogonal<N>
+    inner_initial: list[str | None]
+    history: str
+    reactions_typedefs: list[ReactionsTypedef] = field(default_factory=list)
+    react_decls: list[ReactDecl] = field(default_factory=list)
+    unresolved: list[str] = field(default_factory=list)
+
+
+@dataclass
+class MachineFact:
+    usr: str
+    name: str
+    location: Location
+    kind: str  # "sync" or "async"
+    initial: str | None  # USR
+
+
+@dataclass
+class EventFact:
+    usr: str
+    name: str
+    location: Location
+
+
+@dataclass
+class Transit:
+    target: str | None  # USR
+    history: str | None
+    action: str | None
+    location: Location
+
+
+@dataclass
+class ReactBody:
+    """A react() definition: what it may return."""
+
+    state: str  # USR of the state class
+    event: str | None
+    location: Location
+    results: set[str] = field(default_factory=set)
+    transits: list[Transit] = field(default_factory=list)
+    unresolved: str | None = None
+
+
+@dataclass
+class PostFact:
+    event: str  # USR of a class handed to a call; merge keeps those that are events
+    location: Location
+
+
+@dataclass
+class TUFacts:
+    file: str
+    machines: list[MachineFact] = field(default_factory=list)
+    states: list[StateFact] = field(default_factory=list)
+    events: list[EventFact] = field(default_factory=list)
+    react_bodies: list[ReactBody] = field(default_factory=list)
+    posts: list[PostFact] = field(default_factory=list)
+    diagnostics: list[Diagnostic] = field(default_factory=list)
+    includes: list[str] = field(default_factory=list)  # absolute paths of every included file
+    names: dict[str, str] = field(default_factory=dict)  # USR -> qualified name

@@ -1,0 +1,38 @@
+"""Loading libclang from the libclang-ng wheel, and parsing one translation unit.
+
+The wheel ships libclang.so and clang's resource headers (stddef.h, ...), so no system
+LLVM is needed.  Its wrapper also adds its bundled libc++ headers with -isystem, which
+breaks parsing against the libstdc++ that Debian's Boost is built for: we turn that off.
+"""
+
+from __future__ import annotations
+
+from importlib import metadata
+
+from clang import cindex
+
+cindex.Config.libcxx_dir = None
+
+#: CXTranslationUnit_KeepGoing (not exposed by cindex): a missing project header does
+#: not stop the parse, so the rest of the file is still analysed.
+KEEP_GOING = 0x200
+PARSE_OPTIONS = KEEP_GOING
+
+_index = None
+
+
+def index() -> cindex.Index:
+    """One Index per process (each worker of the pool makes its own)."""
+    global _index
+    if _index is None:
+        _index = cindex.Index.create()
+    return _index
+
+
+def version() -> str:
+    """The libclang wheel's version (part of the cache key: another clang, other facts)."""
+    return metadata.version("libclang-ng")
+
+
+def parse(path: str, args: list[str]) -> cindex.TranslationUnit:
+    return index().parse(path, args, options=PARSE_OPTIONS)

@@ -1,0 +1,162 @@
+"""Merge the facts of all translation units by USR and build the model.
+
+A state declared in a header that three TUs include is one state; a react() defined
+out of line in one .cpp gives its transit<> targets to the state its header declares.
+"""
+
+from __future__ import annotations
+
+import os
+from dataclasses import replace
+
+from sclint.analyzer.facts import ReactBody, StateFact, TUFacts
+from sclint.model import (
+    Diagnostic,
+    Event,
+    Failure,
+    Location,
+    Machine,
+    MisnamedReactions,
+    Model,
+    Reaction,
+    ReactMethod,
+    State,
+)
+
+
+def display_path(path: str, root: str) -> str:
+    """Relative to the current directory when below it, as editors and SARIF want."""
+    if not path:
+        return path
+    rel = os.path.relpath(path, root)
+    return path if rel.startswith("..") else rel
+
+
+class Merger:
+    def __init__(self, root: str | None = None):
+        self.root = root or os.getcwd()
+        self.names: dict[str, str] = {}
+        self.machines = {}
+        self.states: dict[str, StateFact] = {}
+        self.events = {}
+        self.bodies: dict[tuple[str, str | None], list[ReactBody]] = {}
+        self.posts: dict[str, set[Location]] = {}
+        self.diagnostics: set[Diagnostic] = set()
+        self.files: list[str] = []
+
+    def add(self, facts: TUFacts) -> None:
+        self.files.append(facts.file)
+        self.names.update(facts.names)
+        for machine in facts.machines:
+            self.machines.setdefault(machine.usr, machine)
+        for state in facts.states:
+            self.states.setdefault(state.usr, state)
+        for event in facts.events:
+            self.events.setdefault(event.usr, event)
+        for body in facts.react_bodies:
+            same = self.bodies.setdefault((body.state, body.event), [])
+            if all(b.location != body.location for b in same):
+                same.append(body)
+        for post in facts.posts:
+            self.posts.setdefault(post.event, set()).add(post.location)
+        self.diagnostics.update(facts.diagnostics)
+
+    # -- building the model -----------------------------------------------------------
+
+    def loc(self, location: Location) -> Location:
+        return replace(location, file=display_path(location.file, self.root))
+
+    def machine_of(self, state: StateFact) -> str | None:
+        seen = set()
+        context = state.context
+        while context is not None and context not in seen:
+            if context in self.machines:
+                return context
+            seen.add(context)
+            outer = self.states.get(context)
+            context = outer.context if outer else None
+        return None
+
+    def build(self, failures: list[Failure] = ()) -> Model:
+        model = Model(names=dict(self.names))
+        for usr, fact in sorted(self.machines.items(), key=lambda item: item[1].name):
+            model.machines[usr] = Machine(
+                usr, fact.name, fact.kind, self.loc(fact.location), [fact.initial] if fact.initial else []
+            )
+        for fact in sorted(self.states.values(), key=lambda s: s.name):
+            machine = self.machine_of(fact)
+            if machine is not None:
+                model.machines[machine].states[fact.usr] = self.state(fact, machine)
+        for usr, fact in sorted(self.events.items(), key=lambda item: item[1].name):
+            posted = sorted(self.loc(loc) for loc in self.posts.get(usr, ()))
+            model.events[usr] = Event(usr, fact.name, self.loc(fact.location), posted)
+        model.diagnostics = sorted(
+            replace(d, file=display_path(d.file, self.root)) for d in self.diagnostics
+        )
+        model.failures = sorted(replace(f, file=display_path(f.file, self.root)) for f in failures)
+        model.files = sorted(display_path(f, self.root) for f in self.files)
+        return model
+
+    def state(self, fact: StateFact, machine: str) -> State:
+        unresolved = list(fact.unresolved)
+        if None in fact.inner_initial:
+            unresolved.append("an inner initial state is not a class sclint knows")
+        state = State(
+            usr=fact.usr,
+            name=fact.name,
+            machine=machine,
+            parent=fact.context,
+            location=self.loc(fact.location),
+            region=fact.declared_region or 0,
+            declared_region=fact.declared_region,
+            initial=[u for u in fact.inner_initial if u is not None],
+            history=fact.history,
+            base=fact.base,
+            crtp_argument=(
+                self.names.get(fact.most_derived, fact.most_derived)
+                if fact.most_derived != fact.usr
+                else None
+            ),
+            unresolved=unresolved,
+        )
+        declared_events = {d.event for d in fact.react_decls}
+        for decl in fact.react_decls:
+            defined = bool(self.bodies.get((fact.usr, decl.event)))
+            state.react_methods.append(ReactMethod(decl.event, self.loc(decl.location), defined))
+        for (owner, event), bodies in sorted(self.bodies.items(), key=lambda item: str(item[0])):
+            if owner == fact.usr and event not in declared_events:  # defined, never declared in class
+                state.react_methods.append(ReactMethod(event, self.loc(bodies[0].location), True))
+        for typedef in fact.reactions_typedefs:
+            if typedef.member != "reactions":
+                state.misnamed_reactions.append(MisnamedReactions(typedef.member, self.loc(typedef.location)))
+                continue
+            state.has_reactions_typedef = True
+            if typedef.unresolved:
+                unresolved.append(typedef.unresolved)
+            for index, reaction in enumerate(typedef.reactions):
+                state.reactions.append(self.reaction(fact, reaction, index, unresolved))
+        return state
+
+    def reaction(self, fact: StateFact, reaction, index: int, unresolved: list[str]) -> Reaction:
+        built = Reaction(
+            state=fact.usr,
+            kind=reaction.kind,
+            event=reaction.event or "",
+            location=self.loc(reaction.location),
+            index=index,
+            history=reaction.history,
+            action=reaction.action,
+            targets=(reaction.target,) if reaction.target else (),
+        )
+        if reaction.kind != "custom":
+            return built
+        bodies = self.bodies.get((fact.usr, reaction.event), [])
+        if not bodies:
+            if any(d.event == reaction.event for d in fact.react_decls):
+                event = self.names.get(reaction.event or "", "?")
+                unresolved.append(f"react( const {event} & ) is defined in no analysed file")
+            return built
+        built.results = frozenset().union(*(b.results for b in bodies))
+        built.targets = tuple(sorted({t.target for b in bodies for t in b.transits if t.target}))
+        unresolved += [b.unresolved for b in bodies if b.unresolved]
+        return built

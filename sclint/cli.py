@@ -1,0 +1,80 @@
+"""sclint's command line: the only place that reads argv, opens output files and sets exit codes."""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+
+from sclint import __version__
+from sclint.analyzer import AnalysisError, DatabaseError, Request, analyze
+
+EXIT_CLEAN = 0
+EXIT_FINDINGS = 1
+EXIT_FAILURE = 2
+
+
+class UsageError(Exception):
+    """Bad command-line use: reported in one line, exit 2."""
+
+
+class ArgumentParser(argparse.ArgumentParser):
+    def error(self, message):  # argparse would exit itself; we want one line and exit 2
+        raise UsageError(message)
+
+
+def add_input_arguments(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("paths", nargs="*", help="C++ files or folders (default: every TU of the compile database)")
+    parser.add_argument("-p", dest="build_dir", metavar="DIR", help="build folder holding compile_commands.json")
+
+
+def build_parser() -> ArgumentParser:
+    parser = ArgumentParser(prog="sclint", description="Static analyzer for Boost.Statechart state machines.")
+    parser.add_argument("--version", action="version", version=f"sclint {__version__}")
+    commands = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=ArgumentParser)
+    model = commands.add_parser("model", help="print the statechart model as JSON")
+    add_input_arguments(model)
+    return parser
+
+
+def split_extra_args(argv: list[str]) -> tuple[list[str], list[str]]:
+    """Flags after ``--`` go to clang, as with clang-tidy."""
+    if "--" in argv:
+        at = argv.index("--")
+        return argv[:at], argv[at + 1 :]
+    return argv, []
+
+
+def request_from(args, extra: list[str]) -> Request:
+    return Request(paths=list(args.paths), build_dir=args.build_dir, extra_args=extra)
+
+
+def run_model(args, extra) -> int:
+    model = analyze(request_from(args, extra))
+    json.dump(model.to_json(), sys.stdout, indent=2)
+    sys.stdout.write("\n")
+    return EXIT_CLEAN
+
+
+COMMANDS = {"model": run_model}
+
+
+def main(argv: list[str] | None = None) -> int:
+    argv = list(sys.argv[1:] if argv is None else argv)
+    ours, extra = split_extra_args(argv)
+    parser = build_parser()
+    try:
+        args = parser.parse_args(ours)
+        if args.command is None:
+            raise UsageError("missing command (try 'sclint --help')")
+        return COMMANDS[args.command](args, extra)
+    except (UsageError, AnalysisError, DatabaseError) as err:
+        print(f"sclint: error: {err}", file=sys.stderr)
+        return EXIT_FAILURE
+    except KeyboardInterrupt:
+        print("sclint: interrupted", file=sys.stderr)
+        return 130
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,267 @@
+"""The statechart model: machines, states, regions, events and reactions.
+
+Everything downstream of the analyzer (rules, reporters, the ``model`` command) reads
+this module's objects and nothing else.  Identity is clang's USR, so that the same
+state seen from several translation units is one state and same-named classes in
+different namespaces stay two; ``name`` is the qualified display name.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from functools import cached_property
+
+import networkx as nx
+
+SCHEMA = "sclint-model/1"
+
+#: The event every Boost.Statechart event derives from; a reaction to it is a catch-all.
+EVENT_BASE_USR = "c:@N@boost@N@statechart@S@event_base"
+EVENT_BASE_NAME = "boost::statechart::event_base"
+
+HISTORY_MODES = ("none", "shallow", "deep", "full")
+REACTION_KINDS = ("transition", "custom", "deferral", "in_state", "termination")
+#: What a custom reaction's react() body can return (Boost's result-producing calls).
+RESULT_KINDS = ("transit", "discard", "forward", "defer", "terminate")
+
+
+@dataclass(frozen=True, order=True)
+class Location:
+    file: str
+    line: int
+    column: int
+
+    def to_json(self) -> dict:
+        return {"file": self.file, "line": self.line, "column": self.column}
+
+
+@dataclass
+class Reaction:
+    """One entry of a state's ``reactions`` list, in list order (``index``)."""
+
+    state: str  # USR of the state whose list holds it
+    kind: str  # one of REACTION_KINDS
+    event: str  # USR of the event type (EVENT_BASE_USR for a catch-all)
+    location: Location
+    index: int = 0
+    targets: tuple[str, ...] = ()  # USRs; for custom reactions the transit<> targets of react()
+    history: str | None = None  # "shallow"/"deep": the target is that history of the named default
+    action: str | None = None  # qualified name of the transition or in-state action
+    #: custom reactions: what react() may return (subset of RESULT_KINDS); empty if unknown.
+    results: frozenset[str] = frozenset()
+
+    @property
+    def can_leave(self) -> bool:
+        """True when firing this reaction may exit the state that holds it."""
+        if self.kind in ("transition", "termination"):
+            return True
+        return self.kind == "custom" and bool(self.results & {"transit", "terminate"})
+
+
+@dataclass
+class ReactMethod:
+    """A ``react( const E & )`` member of a state."""
+
+    event: str  # USR of E
+    location: Location
+    defined: bool  # a body was seen in some analysed file
+
+
+@dataclass
+class MisnamedReactions:
+    """A member type whose type is a reaction (list) but whose name is not ``reactions``."""
+
+    member: str
+    location: Location
+
+
+@dataclass
+class State:
+    usr: str
+    name: str
+    machine: str  # USR of the machine
+    parent: str  # USR of the outer state, or of the machine for outermost states
+    location: Location
+    region: int = 0  # index of the region in the parent's inner initial list
+    #: ``Outer::orthogonal<N>`` as written (None when the context is Outer or the machine).
+    declared_region: int | None = None
+    initial: list[str] = field(default_factory=list)  # inner initial states, region order
+    history: str = "none"
+    has_reactions_typedef: bool = False
+    reactions: list[Reaction] = field(default_factory=list)
+    react_methods: list[ReactMethod] = field(default_factory=list)
+    misnamed_reactions: list[MisnamedReactions] = field(default_factory=list)
+    #: The MostDerived argument given to simple_state/state when it is not this class.
+    crtp_argument: str | None = None
+    base: str = "simple_state"  # "simple_state" or "state"
+    #: Why some facts about this state are missing (rules stay silent about it then).
+    unresolved: list[str] = field(default_factory=list)
+
+    @property
+    def is_composite(self) -> bool:
+        return bool(self.initial)
+
+
+@dataclass
+class Machine:
+    usr: str
+    name: str
+    kind: str  # "sync" or "async"
+    location: Location
+    initial: list[str] = field(default_factory=list)
+    states: dict[str, State] = field(default_factory=dict)  # by USR, sorted by name
+
+    def children(self, parent_usr: str) -> list[State]:
+        return [s for s in self.states.values() if s.parent == parent_usr]
+
+    def reactions(self) -> list[Reaction]:
+        return [r for s in self.states.values() for r in s.reactions]
+
+    def ancestors(self, state_usr: str) -> list[str]:
+        """Outer states of a state, innermost first (the machine itself excluded)."""
+        chain = []
+        current = self.states[state_usr].parent
+        while current in self.states and current not in chain:
+            chain.append(current)
+            current = self.states[current].parent
+        return chain
+
+    @cached_property
+    def graph(self) -> nx.MultiDiGraph:
+        """Containment, initial-inner and transition edges over the machine and its states.
+
+        Edge attribute ``kind`` is "contains", "initial" or the reaction kind that may
+        enter the target ("transition" or "custom"); reaction edges carry the Reaction.
+        Targets outside the machine are left out (they are a finding, not an edge).
+        """
+        graph = nx.MultiDiGraph()
+        graph.add_node(self.usr)
+        graph.add_nodes_from(self.states)
+        for state in self.states.values():
+            if state.parent in graph:
+                graph.add_edge(state.parent, state.usr, kind="contains")
+        graph.add_edges_from((self.usr, usr, {"kind": "initial"}) for usr in self.initial if usr in self.states)
+        for state in self.states.values():
+            graph.add_edges_from(
+                (state.usr, usr, {"kind": "initial"}) for usr in state.initial if usr in self.states
+            )
+            for reaction in state.reactions:
+                for target in reaction.targets:
+                    if target in self.states:
+                        graph.add_edge(state.usr, target, kind=reaction.kind, reaction=reaction)
+        return graph
+
+
+@dataclass
+class Event:
+    usr: str
+    name: str
+    location: Location
+    posted_at: list[Location] = field(default_factory=list)
+
+
+@dataclass(frozen=True, order=True)
+class Diagnostic:
+    """One of clang's own diagnostics, kept as data."""
+
+    file: str
+    line: int
+    column: int
+    severity: str  # "note", "warning", "error", "fatal"
+    message: str
+
+    def to_json(self) -> dict:
+        return {
+            "file": self.file,
+            "line": self.line,
+            "column": self.column,
+            "severity": self.severity,
+            "message": self.message,
+        }
+
+
+@dataclass(frozen=True, order=True)
+class Failure:
+    """A translation unit that gave no facts (unreadable, crashed the parser, timed out)."""
+
+    file: str
+    message: str
+
+
+@dataclass
+class Model:
+    machines: dict[str, Machine] = field(default_factory=dict)  # by USR, sorted by name
+    events: dict[str, Event] = field(default_factory=dict)  # event types defined in project files
+    #: Display names of every USR the model mentions, including targets that are no state.
+    names: dict[str, str] = field(default_factory=dict)
+    diagnostics: list[Diagnostic] = field(default_factory=list)
+    failures: list[Failure] = field(default_factory=list)
+    files: list[str] = field(default_factory=list)  # translation units analysed
+
+    def name(self, usr: str) -> str:
+        return self.names.get(usr, usr)
+
+    def states(self) -> list[State]:
+        return [s for m in self.machines.values() for s in m.states.values()]
+
+    def state(self, usr: str) -> State | None:
+        for machine in self.machines.values():
+            if usr in machine.states:
+                return machine.states[usr]
+        return None
+
+    def reactions(self) -> list[Reaction]:
+        return [r for m in self.machines.values() for r in m.reactions()]
+
+    def to_json(self) -> dict:
+        """The public ``sclint model`` shape (schema sclint-model/1)."""
+        name = self.name
+        return {
+            "schema": SCHEMA,
+            "machines": [
+                {
+                    "name": m.name,
+                    "kind": m.kind,
+                    "initial": [name(u) for u in m.initial],
+                    "location": m.location.to_json(),
+                    "states": [
+                        {
+                            "name": s.name,
+                            "parent": name(s.parent),
+                            "region": s.region,
+                            "initial": [name(u) for u in s.initial],
+                            "history": s.history,
+                            "has_reactions_typedef": s.has_reactions_typedef,
+                            "location": s.location.to_json(),
+                            "unresolved": list(s.unresolved),
+                        }
+                        for s in m.states.values()
+                    ],
+                    "reactions": [
+                        {
+                            "state": s.name,
+                            "kind": r.kind,
+                            "event": name(r.event),
+                            "targets": sorted(name(u) for u in r.targets),
+                            "history": r.history,
+                            "action": r.action,
+                            "results": sorted(r.results),
+                            "location": r.location.to_json(),
+                        }
+                        for s in m.states.values()
+                        for r in s.reactions
+                    ],
+                }
+                for m in self.machines.values()
+            ],
+            "events": [
+                {
+                    "name": e.name,
+                    "location": e.location.to_json(),
+                    "posted_at": [loc.to_json() for loc in e.posted_at],
+                }
+                for e in self.events.values()
+            ],
+            "diagnostics": [d.to_json() for d in self.diagnostics],
+            "failures": [{"file": f.file, "message": f.message} for f in self.failures],
+        }

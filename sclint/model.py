@@ -167,8 +167,9 @@ class Diagnostic:
     file: str
     line: int
     column: int
-    severity: str  # "note", "warning", "error", "fatal"
+    severity: str  # "warning", "error", "fatal"
     message: str
+    in_project: bool = True  # located in a project file (not a system or Boost header)
 
     def to_json(self) -> dict:
         return {
@@ -177,6 +178,7 @@ class Diagnostic:
             "column": self.column,
             "severity": self.severity,
             "message": self.message,
+            "in_project": self.in_project,
         }
 
 

@@ -133,8 +133,8 @@ class Extractor:
 
     # -- where ------------------------------------------------------------------------
 
-    def is_project(self, cursor: ci.Cursor) -> bool:
-        loc = cursor.location
+    def is_project(self, located: ci.Cursor | ci.Diagnostic) -> bool:
+        loc = located.location
         if loc.file is None:
             return False
         name = loc.file.name
@@ -186,16 +186,17 @@ class Extractor:
             elif kind in FUNCTION_KINDS and cursor.is_definition():
                 self.visit_function(cursor)
 
-    @staticmethod
-    def diagnostic(diag: ci.Diagnostic) -> Diagnostic:
+    def diagnostic(self, diag: ci.Diagnostic) -> Diagnostic:
         loc = diag.location
         severity = {2: "warning", 3: "error", 4: "fatal"}[diag.severity]
+        in_project = loc.file is not None and self.is_project(diag)
         return Diagnostic(
             os.path.abspath(loc.file.name) if loc.file else "",
             loc.line,
             loc.column,
             severity,
             diag.spelling,
+            in_project,
         )
 
     # -- types ------------------------------------------------------------------------

@@ -1,0 +1,45 @@
+# make demo: sclint on the bundled fixtures, outputs under out/.
+# make test: the test suite.  Both install what they need on a fresh Debian machine.
+PYTHON ?= python3
+VENV := .venv
+BIN := $(VENV)/bin
+INSTALLED := $(VENV)/.installed
+# Boost headers to parse against, Graphviz to render diagrams; the tests also read
+# the Boost.Statechart examples that Debian ships in libboost1.74-doc.
+DEMO_PACKAGES := libboost-dev graphviz
+TEST_PACKAGES := $(DEMO_PACKAGES) libboost1.74-doc
+JOBS ?= 2
+
+.PHONY: demo test soak debian-packages clean
+
+demo: PACKAGES = $(DEMO_PACKAGES)
+demo: debian-packages $(INSTALLED)
+	@mkdir -p out
+	$(BIN)/sclint model fixtures/document > out/model.json
+	@echo "wrote out/model.json"
+
+test: PACKAGES = $(TEST_PACKAGES)
+test: debian-packages $(INSTALLED)
+	$(BIN)/pytest -n $(JOBS) -q
+
+# Installs the missing Debian packages when root, else says exactly what to install.
+debian-packages:
+	@missing=""; for p in $(PACKAGES); do dpkg -s $$p >/dev/null 2>&1 || missing="$$missing $$p"; done; \
+	if [ -n "$$missing" ]; then \
+	  if [ "$$(id -u)" = 0 ] && command -v apt-get >/dev/null; then \
+	    echo "installing Debian packages:$$missing"; \
+	    apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq $$missing >/dev/null; \
+	  else \
+	    echo "sclint needs these Debian packages:$$missing"; \
+	    echo "install them with: sudo apt-get install$$missing"; exit 1; \
+	  fi; \
+	fi
+
+$(INSTALLED): pyproject.toml
+	$(PYTHON) -m venv $(VENV)
+	$(BIN)/pip install -q --upgrade pip
+	$(BIN)/pip install -q -e '.[test]'
+	@touch $@
+
+clean:
+	rm -rf $(VENV) out .sclint_cache

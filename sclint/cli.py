@@ -4,7 +4,9 @@ from __future__ import annotations
 
 import argparse
 import json
+import os
 import sys
+import tempfile
 
 from sclint import __version__
 from sclint.analyzer import AnalysisError, DatabaseError, Request, analyze
@@ -21,6 +23,28 @@ class UsageError(Exception):
 class ArgumentParser(argparse.ArgumentParser):
     def error(self, message):  # argparse would exit itself; we want one line and exit 2
         raise UsageError(message)
+
+
+def write_output(path: str, text: str | bytes) -> None:
+    """Write a whole file or none: a temporary file beside it, renamed over it at the end,
+    so an interrupted run leaves the old file (or no file), never half of one.
+    ``-`` writes to stdout."""
+    if path == "-":
+        if isinstance(text, bytes):
+            sys.stdout.buffer.write(text)
+        else:
+            sys.stdout.write(text)
+        return
+    folder = os.path.dirname(os.path.abspath(path))
+    os.makedirs(folder, exist_ok=True)
+    fd, tmp = tempfile.mkstemp(dir=folder, prefix=f".{os.path.basename(path)}.", suffix=".tmp")
+    try:
+        with os.fdopen(fd, "wb") as out:
+            out.write(text.encode("utf-8") if isinstance(text, str) else text)
+        os.replace(tmp, path)
+    except BaseException:
+        os.unlink(tmp)
+        raise
 
 
 def add_input_arguments(parser: argparse.ArgumentParser) -> None:

@@ -10,7 +10,7 @@ from __future__ import annotations
 import importlib
 import pkgutil
 from collections.abc import Callable, Iterator
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 from sclint.model import Location, Model
 
@@ -88,3 +88,15 @@ def find_rule(key: str) -> Rule | None:
         if key in (candidate.id, candidate.name) or key.upper() == candidate.id:
             return candidate
     return None
+
+
+def run_all(model: Model, rules: list[Rule] | None = None) -> list[Finding]:
+    """The findings of ``rules`` (default: all) over the model, each with its rule's
+    default severity unless the rule set one, sorted by location."""
+    findings = []
+    for current in REGISTRY if rules is None else rules:
+        for finding in current.check(model):
+            if not finding.severity:
+                finding = replace(finding, severity=current.severity)
+            findings.append(finding)
+    return sorted(findings, key=Finding.sort_key)

@@ -450,19 +450,33 @@ class Extractor:
     def visit_react(self, function: ci.Cursor, owner: ci.Cursor) -> None:
         state_usr, _ = self.name_of(primary(owner))
         body = ReactBody(state_usr, self.react_event(function), self.location(function))
+        self.follow_returns(function, body, set())
+        self.facts.react_bodies.append(body)
+
+    def follow_returns(self, function: ci.Cursor, body: ReactBody, visited: set[str]) -> None:
+        """What ``function`` may return, following helpers that return an sc::result
+        (PingPong's ``return DestroyMyself();``) when their body is in a project file."""
+        visited.add(function.get_usr())
         for node in function.walk_preorder():
             if node.kind != K.RETURN_STMT:
                 continue
-            calls = [c for c in node.walk_preorder() if c.kind == K.CALL_EXPR and c.spelling in RESULT_CALLS]
-            if not calls:
-                text = " ".join(tok.spelling for tok in node.get_tokens())[:80]
-                body.unresolved = f"react() returns '{text}', which sclint cannot follow"
-            for call in calls:
+            calls = [c for c in node.walk_preorder() if c.kind == K.CALL_EXPR]
+            results = [c for c in calls if c.spelling in RESULT_CALLS]
+            for call in results:
                 result = RESULT_CALLS[call.spelling]
                 body.results.add(result)
                 if result == "transit":
                     body.transits.append(self.transit(call))
-        self.facts.react_bodies.append(body)
+            if results:
+                continue
+            helper = calls[0].referenced if calls else None
+            definition = helper.get_definition() if helper is not None else None
+            if definition is not None and self.is_project(definition) and len(visited) < 8:
+                if definition.get_usr() not in visited:
+                    self.follow_returns(definition, body, visited)
+                continue
+            text = " ".join(tok.spelling for tok in node.get_tokens())[:80]
+            body.unresolved = f"react() returns '{text}', which sclint cannot follow"
 
     def transit(self, call: ci.Cursor) -> Transit:
         target = None
@@ -490,21 +504,30 @@ class Extractor:
         return Transit(target.usr if target else None, history, action, self.location(call))
 
     def visit_call(self, call: ci.Cursor) -> None:
-        """Record every class handed to a call: post_event, process_event, queue_event,
-        a timer's runTimer(...).  merge.py keeps the ones that are events."""
+        """Record every class handed to a call (post_event, process_event, queue_event, a
+        timer's runTimer, ...), also inside smart pointers; merge.py keeps the events."""
         ref = call.referenced
         if ref is not None and ref.kind == K.CONSTRUCTOR:
             return
         for argument in call.get_arguments():
-            seen = set()
+            seen: set[str] = set()
             for node in argument.walk_preorder():
-                decl = None
-                if node.kind == K.TYPE_REF:
-                    decl = node.referenced
-                elif node.kind == K.CALL_EXPR and node.referenced is not None and node.referenced.kind == K.CONSTRUCTOR:
-                    decl = node.referenced.semantic_parent
-                if decl is not None and decl.kind in CLASS_KINDS:
-                    usr = primary(decl).get_usr()
-                    if usr not in seen:
-                        seen.add(usr)
-                        self.facts.posts.append(PostFact(usr, self.location(argument)))
+                if node.kind == K.TYPE_REF and node.referenced is not None:
+                    self.classes_in(node.referenced.type, seen)
+                elif node.kind.is_expression():
+                    self.classes_in(node.type, seen)
+            location = self.location(argument)
+            self.facts.posts += [PostFact(usr, location) for usr in sorted(seen)]
+
+    def classes_in(self, t: ci.Type, seen: set[str], depth: int = 0) -> None:
+        """USRs of the class a type names and of its template arguments (intrusive_ptr<E>)."""
+        t = t.get_canonical()
+        while t.kind in (T.POINTER, T.LVALUEREFERENCE, T.RVALUEREFERENCE):
+            t = t.get_pointee().get_canonical()
+        if t.kind != T.RECORD:
+            return
+        decl = t.get_declaration()
+        seen.add(primary(decl).get_usr())
+        if depth < 2:
+            for i in range(max(t.get_num_template_arguments(), 0)):
+                self.classes_in(t.get_template_argument_type(i), seen, depth + 1)

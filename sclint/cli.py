@@ -10,6 +10,8 @@ import tempfile
 
 from sclint import __version__
 from sclint.analyzer import AnalysisError, DatabaseError, Request, analyze
+from sclint.reporters import table
+from sclint.rules import run_all
 
 EXIT_CLEAN = 0
 EXIT_FINDINGS = 1
@@ -58,6 +60,7 @@ def build_parser() -> ArgumentParser:
     commands = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=ArgumentParser)
     model = commands.add_parser("model", help="print the statechart model as JSON")
     add_input_arguments(model)
+    add_table_parser(commands)
     return parser
 
 
@@ -80,7 +83,23 @@ def run_model(args, extra) -> int:
     return EXIT_CLEAN
 
 
-COMMANDS = {"model": run_model}
+def add_table_parser(commands) -> None:
+    parser = commands.add_parser("table", help="print the transition table and the statistics of each machine")
+    add_input_arguments(parser)
+    parser.add_argument("--format", choices=table.FORMATS, default="text", help="output format (default: text)")
+    parser.add_argument("-o", dest="output", metavar="FILE", default="-", help="write to FILE (default: stdout)")
+
+
+def run_table(args, extra) -> int:
+    """Informational, so never exit 1; files that gave no facts make the table partial: exit 2."""
+    model = analyze(request_from(args, extra))
+    write_output(args.output, table.render(model, run_all(model), args.format))
+    for failure in model.failures:
+        print(f"sclint: error: {failure.file}: {failure.message}", file=sys.stderr)
+    return EXIT_FAILURE if model.failures else EXIT_CLEAN
+
+
+COMMANDS = {"model": run_model, "table": run_table}
 
 
 def main(argv: list[str] | None = None) -> int:

@@ -1,0 +1,303 @@
+"""The transition table and the statistics of each machine (``sclint table``).
+
+One row per reaction: machine, source state, event, kind, target(s), action, location.
+Names are shown relative to the machine's namespace (``washer::Running`` in machine
+``washer::Washer`` is ``Running``) and a state is shown by its path from the machine
+(``Shooting/Focusing``), so that rows stay short and same-named states in different
+composites stay apart.  Everything is sorted, so the output is a stable snapshot.
+"""
+
+from __future__ import annotations
+
+import csv
+import io
+import json
+from collections import Counter
+from dataclasses import dataclass
+
+from sclint.model import EVENT_BASE_USR, Location, Machine, Model, Reaction
+from sclint.rules import REGISTRY, SEVERITIES, Finding, Rule
+
+FORMATS = ("text", "markdown", "csv", "json")
+COLUMNS = ("machine", "state", "event", "kind", "targets", "action", "location")
+HEADINGS = ("Machine", "State", "Event", "Kind", "Target", "Action", "Location")
+
+#: What a custom reaction's react() may do besides transit<>, shown among its targets.
+OUTCOMES_BESIDES_TRANSIT = ("defer", "discard", "forward", "terminate")
+
+
+@dataclass(frozen=True, order=True)
+class Row:
+    machine: str
+    state: str  # path from the machine, e.g. "Shooting/Focusing"
+    event: str
+    kind: str  # one of model.REACTION_KINDS
+    targets: tuple[str, ...]  # state paths; "(discard)" etc. for a custom reaction's other outcomes
+    action: str
+    location: Location
+
+    def cells(self) -> tuple[str, ...]:
+        return (
+            self.machine,
+            self.state,
+            self.event,
+            self.kind,
+            ", ".join(self.targets),
+            self.action,
+            f"{self.location.file}:{self.location.line}",
+        )
+
+    def to_json(self) -> dict:
+        """The row without its machine, which the JSON nests it under."""
+        return {
+            "state": self.state,
+            "event": self.event,
+            "kind": self.kind,
+            "targets": list(self.targets),
+            "action": self.action,
+            "location": f"{self.location.file}:{self.location.line}",
+        }
+
+
+def split_scope(name: str) -> list[str]:
+    """``a::b<c::d>::e`` -> ``["a", "b<c::d>", "e"]``: ``::`` inside template arguments stays."""
+    parts, depth, start, at = [], 0, 0, 0
+    while at < len(name):
+        char = name[at]
+        if char == "<":
+            depth += 1
+        elif char == ">":
+            depth -= 1
+        elif depth == 0 and name.startswith("::", at):
+            parts.append(name[start:at])
+            start = at + 2
+            at += 1
+        at += 1
+    parts.append(name[start:])
+    return parts
+
+
+class Namer:
+    """Display names inside one machine: relative to its namespace, states as paths."""
+
+    def __init__(self, model: Model, machine: Machine):
+        self.model = model
+        self.machine = machine
+        scope = split_scope(machine.name)[:-1]
+        self.prefix = "::".join(scope) + "::" if scope else ""
+
+    def name(self, usr: str) -> str:
+        name = self.model.name(usr)
+        return name[len(self.prefix) :] if self.prefix and name.startswith(self.prefix) else name
+
+    def path(self, state_usr: str) -> str:
+        """A state of this machine by its path from the machine; any other USR by its name."""
+        if state_usr not in self.machine.states:
+            return self.model.name(state_usr)
+        chain = [state_usr, *self.machine.ancestors(state_usr)]
+        return "/".join(self.name(usr) for usr in reversed(chain))
+
+    def targets(self, reaction: Reaction) -> tuple[str, ...]:
+        shown = sorted(self.path(usr) for usr in reaction.targets)
+        if reaction.history:
+            shown = [f"{path} ({reaction.history} history)" for path in shown]
+        if reaction.kind == "custom":
+            shown += [f"({outcome})" for outcome in OUTCOMES_BESIDES_TRANSIT if outcome in reaction.results]
+        return tuple(shown)
+
+
+def machine_rows(model: Model, machine: Machine) -> list[Row]:
+    namer = Namer(model, machine)
+    return sorted(
+        Row(
+            machine=machine.name,
+            state=namer.path(reaction.state),
+            event=namer.name(reaction.event),
+            kind=reaction.kind,
+            targets=namer.targets(reaction),
+            action=namer.name(reaction.action) if reaction.action else "",
+            location=reaction.location,
+        )
+        for reaction in machine.reactions()
+    )
+
+
+def rows(model: Model) -> list[Row]:
+    """Every reaction of every machine, sorted by machine, state, event, kind, targets."""
+    return sorted(row for machine in model.machines.values() for row in machine_rows(model, machine))
+
+
+def depth(machine: Machine, state_usr: str) -> int:
+    """1 for an outermost state."""
+    return 1 + len(machine.ancestors(state_usr))
+
+
+def history_pseudo_states(reactions: list[Reaction], machine: Machine) -> set[tuple[str, str]]:
+    """(composite, mode) pairs that some reaction enters through its history.
+
+    ``shallow_history< D >`` and ``deep_history< D >`` name the history of D's outer state.
+    """
+    return {
+        (machine.states[target].parent, reaction.history)
+        for reaction in reactions
+        if reaction.history
+        for target in reaction.targets
+        if target in machine.states
+    }
+
+
+def severity_counts(findings: list[Finding], rules: list[Rule]) -> dict[str, int]:
+    default = {r.id: r.severity for r in rules}
+    counts = Counter(f.severity or default.get(f.rule, "warning") for f in findings)
+    return {severity: counts[severity] for severity in reversed(SEVERITIES)}
+
+
+def used_events(reactions: list[Reaction]) -> set[str]:
+    """Event types reacted to; the catch-all ``event_base`` is no event type of its own."""
+    return {r.event for r in reactions if r.event != EVENT_BASE_USR}
+
+
+def count_statistics(machines: list[Machine], findings: list[Finding], rules: list[Rule]) -> dict:
+    """The counts of one machine, or of several added up (max_depth: the deepest)."""
+    states = [s for m in machines for s in m.states.values()]
+    reactions = [r for m in machines for r in m.reactions()]
+    kinds = Counter(r.kind for r in reactions)
+    custom_targets = sum(len(r.targets) for r in reactions if r.kind == "custom")
+    composites = [s for s in states if s.is_composite]
+    return {
+        "states": len(states),
+        "leaf_states": len(states) - len(composites),
+        "composite_states": len(composites),
+        # every region a state can be in: the machine's own and each composite's
+        "regions": sum(len(m.initial) for m in machines) + sum(len(s.initial) for s in composites),
+        "max_depth": max((depth(m, usr) for m in machines for usr in m.states), default=0),
+        "events": len(used_events(reactions)),
+        "transitions": kinds["transition"] + custom_targets,
+        "transitions_by_kind": {"transition": kinds["transition"], "custom": custom_targets},
+        "custom_reactions": kinds["custom"],
+        "terminations": kinds["termination"],
+        "deferrals": kinds["deferral"],
+        "in_state_reactions": kinds["in_state"],
+        "history_pseudo_states": sum(len(history_pseudo_states(m.reactions(), m)) for m in machines),
+        "findings": severity_counts(findings, rules),
+    }
+
+
+def findings_about(machine: Machine, findings: list[Finding]) -> list[Finding]:
+    """Findings whose subject is the machine or one of its states."""
+    subjects = {machine.name} | {s.name for s in machine.states.values()}
+    return [f for f in findings if f.subject in subjects]
+
+
+def statistics(model: Model, findings: list[Finding], rules: list[Rule] = REGISTRY) -> dict:
+    """``{"machines": [{"name", "statistics", "rows"}], "total": {...}}``, the JSON shape.
+
+    Events belong to no machine in Boost.Statechart (any machine may react to any event),
+    so "events" of a machine counts the event types it reacts to, and only the total says
+    how many are defined in the project and how many of those no machine reacts to.
+    The total counts every finding, also those about events or about no machine.
+    """
+    machines = sorted(model.machines.values(), key=lambda m: m.name)
+    total = count_statistics(machines, findings, rules)
+    used = used_events(model.reactions())
+    total["events_defined"] = len(model.events)
+    total["events_unused"] = len(set(model.events) - used)
+    return {
+        "machines": [
+            {
+                "name": machine.name,
+                "statistics": count_statistics([machine], findings_about(machine, findings), rules),
+                "rows": [row.to_json() for row in machine_rows(model, machine)],
+            }
+            for machine in machines
+        ],
+        "total": total,
+    }
+
+
+#: The statistics as the text and markdown formats list them: (label, key path).
+STATISTIC_LINES = (
+    ("states", ("states",)),
+    ("  leaf", ("leaf_states",)),
+    ("  composite", ("composite_states",)),
+    ("regions", ("regions",)),
+    ("maximum depth", ("max_depth",)),
+    ("events reacted to", ("events",)),
+    ("  defined", ("events_defined",)),
+    ("  unused", ("events_unused",)),
+    ("transitions", ("transitions",)),
+    ("  transition<>", ("transitions_by_kind", "transition")),
+    ("  custom reaction targets", ("transitions_by_kind", "custom")),
+    ("custom reactions", ("custom_reactions",)),
+    ("terminations", ("terminations",)),
+    ("deferrals", ("deferrals",)),
+    ("in-state reactions", ("in_state_reactions",)),
+    ("history pseudo-states", ("history_pseudo_states",)),
+    *((f"{severity}s", ("findings", severity)) for severity in reversed(SEVERITIES)),
+)
+
+
+def statistic_rows(report: dict) -> tuple[tuple[str, ...], list[tuple[str, ...]]]:
+    """The statistics as a table: one line per statistic, one column per machine and the total.
+    A count that does not apply to a single machine is "-"."""
+    columns = [m["statistics"] for m in report["machines"]] + [report["total"]]
+
+    def cell(counts: dict, keys: tuple[str, ...]) -> str:
+        for key in keys:
+            if key not in counts:
+                return "-"
+            counts = counts[key]
+        return str(counts)
+
+    heading = ("Statistic", *(m["name"] for m in report["machines"]), "total")
+    return heading, [(label, *(cell(c, keys) for c in columns)) for label, keys in STATISTIC_LINES]
+
+
+def aligned(heading: tuple[str, ...], lines: list[tuple[str, ...]], numeric_from: int | None = None) -> str:
+    """Columns padded to their widest cell; columns from ``numeric_from`` on are right-aligned."""
+    widths = [max(len(line[i]) for line in [heading, *lines]) for i in range(len(heading))]
+
+    def join(line, ruler=False):
+        cells = []
+        for i, (cell, width) in enumerate(zip(line, widths)):
+            right = numeric_from is not None and i >= numeric_from and not ruler
+            cells.append(cell.rjust(width) if right else cell.ljust(width))
+        return "  ".join(cells).rstrip()
+
+    ruler = tuple("-" * width for width in widths)
+    return "\n".join([join(heading), join(ruler, ruler=True), *(join(line) for line in lines)]) + "\n"
+
+
+MARKDOWN_SPECIAL = {c: "\\" + c for c in "\\`*_|[]"} | {"<": "&lt;", ">": "&gt;", "&": "&amp;"}
+
+
+def markdown_table(heading: tuple[str, ...], lines: list[tuple[str, ...]], numeric_from: int | None = None) -> str:
+    def escape(cell: str) -> str:
+        text = cell.lstrip(" ")
+        indent = "&nbsp;" * (len(cell) - len(text))  # markdown would drop the spaces
+        return indent + "".join(MARKDOWN_SPECIAL.get(c, c) for c in text)
+
+    def join(line):
+        return "| " + " | ".join(escape(cell) for cell in line) + " |"
+
+    rulers = ["---:" if numeric_from is not None and i >= numeric_from else "---" for i in range(len(heading))]
+    return "\n".join([join(heading), "| " + " | ".join(rulers) + " |", *(join(line) for line in lines)]) + "\n"
+
+
+def render(model: Model, findings: list[Finding], format: str = "text", rules: list[Rule] = REGISTRY) -> str:
+    """The table in one of FORMATS.  CSV holds the rows only (one table a file is what
+    spreadsheets read); the other formats also hold the statistics."""
+    if format == "json":
+        return json.dumps(statistics(model, findings, rules), indent=2) + "\n"
+    table = [row.cells() for row in rows(model)]
+    if format == "csv":
+        out = io.StringIO()
+        writer = csv.writer(out, lineterminator="\n")
+        writer.writerow(COLUMNS)
+        writer.writerows(table)
+        return out.getvalue()
+    layout = {"text": aligned, "markdown": markdown_table}.get(format)
+    if layout is None:
+        raise ValueError(f"unknown table format {format!r} (one of {', '.join(FORMATS)})")
+    stats_heading, stats_lines = statistic_rows(statistics(model, findings, rules))
+    return layout(HEADINGS, table) + "\n" + layout(stats_heading, stats_lines, numeric_from=1)

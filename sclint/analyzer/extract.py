@@ -393,7 +393,7 @@ class Extractor:
         elements = top.args if is_list else (top,)
         if not any(e.template in REACTION_TEMPLATES for e in elements):
             if member.spelling == "reactions":
-                why = top.unresolved or f"reactions is '{written.spelling}', not a reaction list"
+                why = f"reactions is '{written.spelling}', which is no reaction list sclint can read"
                 return ReactionsTypedef("reactions", self.location(member), [], why)
             return None
         actions = self.refs_in(source, {K.CXX_METHOD})

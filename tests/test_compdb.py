@@ -1,0 +1,103 @@
+"""Compile databases: discovery as clang-tidy does it, and entries turned into parse flags."""
+
+from __future__ import annotations
+
+import json
+
+import pytest
+
+from sclint.analyzer import Request, plan
+from sclint.analyzer.compdb import DatabaseError, command_from_entry, find_database, load_database
+
+
+def test_entry_drops_compiler_output_and_source_and_resolves_paths():
+    entry = {
+        "directory": "/proj/build",
+        "file": "../src/door.cpp",
+        "arguments": [
+            "/usr/bin/c++", "-I../include", "-isystem", "third", "-DX=1", "-MD", "-MF", "door.d",
+            "-c", "../src/door.cpp", "-o", "door.o", "-std=c++20",
+        ],
+    }
+    command = command_from_entry(entry)
+    assert command.file == "/proj/src/door.cpp"
+    assert command.args == ("-I/proj/include", "-isystem", "/proj/build/third", "-DX=1", "-std=c++20")
+
+
+def test_entry_command_string_is_split_like_a_shell():
+    entry = {"directory": "/p", "file": "a.cpp", "command": "g++ -DNAME='\"x y\"' -Iinc -oa.o -c a.cpp"}
+    assert command_from_entry(entry).args == ('-DNAME="x y"', "-I/p/inc")
+
+
+def test_glued_path_flags_are_split_at_the_longest_flag():
+    entry = {"directory": "/p", "file": "a.cpp", "arguments": ["cc", "-isystemvendor", "-iquote", "q", "a.cpp"]}
+    assert command_from_entry(entry).args == ("-isystem/p/vendor", "-iquote", "/p/q")
+
+
+@pytest.mark.parametrize(
+    "text, message",
+    [
+        ("{not json", "is not valid JSON"),
+        ("[]", "has no entries"),
+        ('{"a": 1}', "must hold a JSON list"),
+        ('[{"file": "a.cpp"}]', "entry 1 is malformed"),
+        ('[{"directory": "/", "file": "a.cpp", "arguments": []}]', "entry 1 is malformed"),
+    ],
+)
+def test_unusable_database_is_one_clear_error(tmp_path, text, message):
+    path = tmp_path / "compile_commands.json"
+    path.write_text(text)
+    with pytest.raises(DatabaseError, match=message):
+        load_database(path)
+
+
+def test_explicit_build_dir_without_database_is_an_error(tmp_path):
+    with pytest.raises(DatabaseError, match="no compile_commands.json"):
+        find_database(str(tmp_path), [])
+
+
+@pytest.mark.parametrize("folder", ["", "build", "out", "cmake-build-debug"])
+def test_database_found_below_the_current_directory(tmp_path, monkeypatch, folder):
+    (tmp_path / folder).mkdir(exist_ok=True)
+    (tmp_path / folder / "compile_commands.json").write_text("[]")
+    monkeypatch.chdir(tmp_path)
+    assert find_database(None, []) == tmp_path / folder / "compile_commands.json"
+
+
+def test_database_found_in_a_parent_of_an_input(tmp_path, monkeypatch):
+    (tmp_path / "proj" / "src" / "deep").mkdir(parents=True)
+    (tmp_path / "proj" / "build").mkdir()
+    (tmp_path / "proj" / "build" / "compile_commands.json").write_text("[]")
+    (tmp_path / "elsewhere").mkdir()
+    monkeypatch.chdir(tmp_path / "elsewhere")
+    found = find_database(None, [str(tmp_path / "proj" / "src" / "deep" / "a.cpp")])
+    assert found == tmp_path / "proj" / "build" / "compile_commands.json"
+
+
+def write_database(folder, sources, flags=("-std=c++17",)):
+    entries = [
+        {"directory": str(folder), "file": name, "arguments": ["c++", *flags, "-c", name, "-o", name + ".o"]}
+        for name in sources
+    ]
+    (folder / "compile_commands.json").write_text(json.dumps(entries))
+
+
+def test_database_without_paths_plans_every_entry(tmp_path):
+    write_database(tmp_path, ["a.cpp", "b.cpp"], flags=("-Iinclude",))
+    commands = plan(Request(build_dir=str(tmp_path)))
+    assert [c.file for c in commands] == [str(tmp_path / "a.cpp"), str(tmp_path / "b.cpp")]
+    assert commands[0].args == (f"-I{tmp_path / 'include'}",)
+
+
+def test_paths_use_their_database_entry_and_default_flags_otherwise(tmp_path):
+    write_database(tmp_path, ["a.cpp"], flags=("-DFROM_DB",))
+    (tmp_path / "a.cpp").write_text("")
+    (tmp_path / "c.cpp").write_text("")
+    (tmp_path / "h.hpp").write_text("")
+    request = Request(paths=[str(tmp_path / n) for n in ("a.cpp", "c.cpp", "h.hpp")], extra_args=["-DEXTRA"])
+    args = {c.file.rsplit("/", 1)[1]: c.args for c in plan(request)}
+    assert args == {
+        "a.cpp": ("-DFROM_DB", "-DEXTRA"),
+        "c.cpp": ("-x", "c++", "-std=c++17", "-DEXTRA"),
+        "h.hpp": ("-x", "c++-header", "-std=c++17", "-DEXTRA"),
+    }

@@ -1,0 +1,178 @@
+"""Boost.Statechart's rules for entering, reacting and leaving, as pure functions of a Machine.
+
+The graph rules (unreachable, dead end, deferred events, equivalent events) ask the same
+questions: which reactions can fire, which states a transition enters, which states it
+exits.  Every answer here over-approximates what Boost can do, so that a rule built on
+them never reports something Boost could do as impossible.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterable
+
+import networkx as nx
+
+from sclint.model import EVENT_BASE_USR, Machine, Reaction, State
+
+
+def effective_reactions(state: State) -> list[Reaction]:
+    """The reactions Boost can use, in list order: the first one listed for each event,
+    and nothing after a catch-all for ``sc::event_base`` (which takes every event)."""
+    taken: list[Reaction] = []
+    seen: set[str] = set()
+    for reaction in sorted(state.reactions, key=lambda r: r.index):
+        if reaction.event in seen:
+            continue
+        seen.add(reaction.event)
+        taken.append(reaction)
+        if reaction.event == EVENT_BASE_USR:
+            break
+    return taken
+
+
+def handler(state: State, event: str) -> Reaction | None:
+    """The reaction of ``state`` itself that takes ``event`` (its own or a catch-all)."""
+    for reaction in effective_reactions(state):
+        if reaction.event in (event, EVENT_BASE_USR):
+            return reaction
+    return None
+
+
+def initial_graph(machine: Machine) -> nx.DiGraph:
+    """The "initial" edges of Machine.graph: from a state to each inner initial state."""
+    return nx.DiGraph(
+        (source, target) for source, target, kind in machine.graph.edges(data="kind") if kind == "initial"
+    )
+
+
+def entered_by(machine: Machine, target: str, initials: nx.DiGraph) -> set[str]:
+    """Every state that can become active when a transition enters ``target``.
+
+    That is the target, its outer states, the initial inner states of each of its regions
+    (recursively), and the initial states of the other regions of each outer state,
+    which Boost enters when the transition comes from outside that outer state.
+    """
+    entered = {target} | _initial_closure(initials, target)
+    child = target
+    for outer in machine.ancestors(target):
+        entered.add(outer)
+        region = machine.states[child].region
+        for index, initial in enumerate(machine.states[outer].initial):
+            if index != region:
+                entered |= {initial} | _initial_closure(initials, initial)
+        child = outer
+    return entered & machine.states.keys()
+
+
+def _initial_closure(initials: nx.DiGraph, usr: str) -> set[str]:
+    return nx.descendants(initials, usr) if usr in initials else set()
+
+
+def entry_graph(machine: Machine) -> nx.DiGraph:
+    """Edge A -> B when B can become active because A was: the machine enters its initial
+    configuration, and a state's reactions enter their targets whenever the state is
+    active, i.e. whenever any of its inner states is.  History targets enter their default
+    (what a history restores was active before, so it is reached already).  Each edge
+    carries the ``reactions`` that cause it (none for the machine's initial entry)."""
+    initials = initial_graph(machine)
+    graph = nx.DiGraph()
+    graph.add_node(machine.usr)
+    graph.add_nodes_from(machine.states)
+    for initial in machine.initial:
+        if initial in machine.states:
+            graph.add_edges_from((machine.usr, usr, {"reactions": []}) for usr in entered_by(machine, initial, initials))
+    for state in machine.states.values():
+        for reaction in effective_reactions(state):
+            for target in reaction.targets:
+                if target not in machine.states:
+                    continue  # another machine's state or no state: transition-to-foreign-state
+                for usr in entered_by(machine, target, initials):
+                    if not graph.has_edge(state.usr, usr):
+                        graph.add_edge(state.usr, usr, reactions=[])
+                    graph.edges[state.usr, usr]["reactions"].append(reaction)
+    return graph
+
+
+def reachable_states(machine: Machine, graph: nx.DiGraph | None = None) -> set[str]:
+    """The states that can become active from the machine's initial configuration."""
+    graph = entry_graph(machine) if graph is None else graph
+    return nx.descendants(graph, machine.usr) - {machine.usr}
+
+
+def reachable_from(machine: Machine, starts: Iterable[str], graph: nx.DiGraph) -> set[str]:
+    """The states that can become active once the ``starts`` are (the starts included)."""
+    found = set(starts)
+    for usr in list(found):
+        found |= nx.descendants(graph, usr)
+    return found & machine.states.keys()
+
+
+def all_resolved(machine: Machine, usrs: Iterable[str]) -> bool:
+    """No state among ``usrs`` has unresolved facts.  A reachable unresolved state may
+    react, enter or leave in ways the model does not show, so the graph rules say nothing
+    about its machine rather than guess."""
+    return not any(machine.states[usr].unresolved for usr in usrs)
+
+
+def may_be_active_together(machine: Machine, a: str, b: str) -> bool:
+    """True unless ``a`` and ``b`` lie in different inner states of the same region,
+    where Boost keeps at most one active."""
+    chain_a = [a, *machine.ancestors(a), machine.usr]
+    chain_b = [b, *machine.ancestors(b), machine.usr]
+    if a in chain_b or b in chain_a:
+        return True
+    common = next(usr for usr in chain_a if usr in chain_b)
+    below_a = chain_a[chain_a.index(common) - 1]
+    below_b = chain_b[chain_b.index(common) - 1]
+    return machine.states[below_a].region != machine.states[below_b].region
+
+
+def common_context(machine: Machine, source: str, destination: str) -> str:
+    """The innermost state that is an outer state of both (or the machine): a transition
+    exits everything inside it, as Boost's ``transit<>`` does."""
+    outers = set(machine.ancestors(destination)) | {machine.usr}
+    return next(usr for usr in [*machine.ancestors(source), machine.usr] if usr in outers)
+
+
+def may_exit(machine: Machine, reaction: Reaction, usr: str) -> bool:
+    """Can firing ``reaction`` exit state ``usr`` while ``usr`` is active?
+
+    A transition exits every active state inside the common context of the state that
+    declares it and its target; a termination exits the declaring state and its inner
+    states.  A custom reaction does what its react() may return; when that is unknown it
+    is assumed to leave.
+    """
+    source = reaction.state
+    if not may_be_active_together(machine, source, usr):
+        return False
+    if reaction.kind == "custom":
+        if not reaction.results:
+            return True
+        if "terminate" in reaction.results and _terminates(machine, source, usr):
+            return True
+        return "transit" in reaction.results and (
+            not reaction.targets or any(_transit_exits(machine, reaction, t, usr) for t in reaction.targets)
+        )
+    if reaction.kind == "termination":
+        return _terminates(machine, source, usr)
+    if reaction.kind == "transition":
+        return any(_transit_exits(machine, reaction, t, usr) for t in reaction.targets)
+    return False
+
+
+def _terminates(machine: Machine, source: str, usr: str) -> bool:
+    return usr == source or source in machine.ancestors(usr)
+
+
+def _transit_exits(machine: Machine, reaction: Reaction, target: str, usr: str) -> bool:
+    if target not in machine.states:
+        return True  # a foreign target is its own finding; do not build on it
+    destination = target
+    if reaction.history:
+        # A history transition enters the default's outer state: measuring the common
+        # context from there exits at least as much as Boost does.
+        destination = machine.states[target].parent
+        if destination not in machine.states:
+            return True
+    context = common_context(machine, reaction.state, destination)
+    return context == machine.usr or context in machine.ancestors(usr)

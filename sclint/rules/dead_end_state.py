@@ -1,0 +1,74 @@
+from __future__ import annotations
+
+from sclint.rules import Finding, Related, rule
+from sclint.rules._semantics import all_resolved, effective_reactions, entry_graph, may_exit, reachable_states
+
+
+@rule("SC102", "dead-end-state", "warning")
+def check(model):
+    """A reachable state that the machine can never leave.
+
+    ## What it does
+    Reports a reachable innermost state that no reaction can exit: neither the state
+    nor any outer state (nor a state of another region of an outer state) has a
+    transition, a termination, or a custom reaction whose `react()` can return
+    `transit<>()` or `terminate()` that leaves it. Composite states are not reported:
+    one whose inner states still change is not stuck (an outermost state that lives as
+    long as the machine is normal), and one whose inner states are stuck is reported
+    through them, innermost first, once.
+
+    ## Why is this bad?
+    Once the machine gets there, every later event is discarded, deferred or handled in
+    place: the machine is stuck until it is destroyed. That is rarely intended; mostly a
+    transition out was forgotten, or a custom reaction only ever discards.
+
+    ## Example
+    ```cpp
+    struct Moving : sc::simple_state< Moving, Robot > {
+      typedef sc::transition< EvObstacle, Blocked > reactions;
+    };
+    struct Blocked : sc::simple_state< Blocked, Robot > {
+      typedef sc::in_state_reaction< EvObstacle > reactions;  // never leaves
+    };
+    ```
+
+    ## Use instead
+    Give the state (or an outer state) a way out:
+    ```cpp
+    struct Blocked : sc::simple_state< Blocked, Robot > {
+      typedef mpl::list<
+        sc::in_state_reaction< EvObstacle >,
+        sc::transition< EvPathClear, Moving >
+      > reactions;
+    };
+    ```
+    """
+    for machine in model.machines.values():
+        reachable = reachable_states(machine, entry_graph(machine))
+        if not all_resolved(machine, reachable):
+            continue
+        firing = [reaction for usr in reachable for reaction in effective_reactions(machine.states[usr])]
+        for state in machine.states.values():
+            if state.usr not in reachable or state.is_composite:
+                continue
+            if any(may_exit(machine, reaction, state.usr) for reaction in firing):
+                continue
+            kept = [
+                reaction
+                for usr in [state.usr, *machine.ancestors(state.usr)]
+                for reaction in effective_reactions(machine.states[usr])
+            ]
+            yield Finding(
+                "SC102",
+                f"state '{state.name}' can never be left: no transition, termination or custom "
+                "reaction leaves it",
+                state.location,
+                subject=state.name,
+                related=tuple(
+                    Related(
+                        reaction.location,
+                        f"'{model.name(reaction.event)}' is handled here without leaving '{state.name}'",
+                    )
+                    for reaction in kept
+                ),
+            )

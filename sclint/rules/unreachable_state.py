@@ -1,0 +1,86 @@
+from __future__ import annotations
+
+from sclint.rules import Finding, Related, rule
+from sclint.rules._semantics import all_resolved, entry_graph, reachable_states
+
+
+@rule("SC101", "unreachable-state", "warning")
+def check(model):
+    """A state that the machine can never enter.
+
+    ## What it does
+    Follows every way Boost.Statechart enters states, starting from the machine's
+    initial configuration, and reports a state it never reaches, saying whether no
+    transition enters it at all or only states that are unreachable themselves do.
+    Entering a state enters its outer states and the initial inner state of each of
+    its regions; a reaction of a state can fire from any of its inner states; a history
+    target enters its default; only the first reaction a state lists for an event
+    counts. Inner states of an unreachable state are covered by its finding.
+
+    The search assumes every reaction can fire, so a state reported here is one Boost
+    cannot enter. A machine with a reachable state whose facts sclint could not resolve
+    is skipped.
+
+    ## Why is this bad?
+    The state's code is dead: its entry and exit actions never run and its reactions
+    never fire. Usually a transition to it was forgotten or removed by mistake; in the
+    document's motion machine, `close_to_target` kept its outgoing transitions after
+    the only way in was dropped.
+
+    ## Example
+    ```cpp
+    struct Idle : sc::simple_state< Idle, Robot > {
+      typedef sc::transition< EvGo, Moving > reactions;
+    };
+    struct Moving : sc::simple_state< Moving, Robot > {
+      typedef sc::transition< EvStop, Idle > reactions;
+    };
+    struct Docking : sc::simple_state< Docking, Robot > {  // nothing enters it
+      typedef sc::transition< EvDocked, Idle > reactions;
+    };
+    ```
+
+    ## Use instead
+    Add the transition that should enter the state, or delete the state:
+    ```cpp
+    struct Moving : sc::simple_state< Moving, Robot > {
+      typedef mpl::list<
+        sc::transition< EvStop, Idle >,
+        sc::transition< EvDock, Docking >
+      > reactions;
+    };
+    ```
+    """
+    for machine in model.machines.values():
+        graph = entry_graph(machine)
+        reachable = reachable_states(machine, graph)
+        if not all_resolved(machine, reachable):
+            continue
+        for state in machine.states.values():
+            if state.usr in reachable or state.unresolved:
+                continue
+            if state.parent in machine.states and state.parent not in reachable:
+                continue  # reported with its outer state
+            entries = sorted(
+                {reaction.location: reaction for _, _, reactions in graph.in_edges(state.usr, data="reactions")
+                 for reaction in reactions}.values(),
+                key=lambda reaction: reaction.location,
+            )
+            if not entries:
+                yield Finding(
+                    "SC101",
+                    f"state '{state.name}' cannot be entered: no transition enters it",
+                    state.location,
+                    subject=state.name,
+                )
+                continue
+            yield Finding(
+                "SC101",
+                f"state '{state.name}' cannot be entered: entered only from unreachable states",
+                state.location,
+                subject=state.name,
+                related=tuple(
+                    Related(reaction.location, f"entered from '{model.name(reaction.state)}', which cannot be entered")
+                    for reaction in entries
+                ),
+            )

@@ -10,7 +10,10 @@ import tempfile
 
 from sclint import __version__
 from sclint.analyzer import AnalysisError, DatabaseError, Request, analyze
+from sclint.render import GraphvizMissing, RenderError, render
 from sclint.reporters import table
+from sclint.reporters.dot import to_dot
+from sclint.reporters.mermaid import to_mermaid
 from sclint.rules import run_all
 
 EXIT_CLEAN = 0
@@ -61,6 +64,7 @@ def build_parser() -> ArgumentParser:
     model = commands.add_parser("model", help="print the statechart model as JSON")
     add_input_arguments(model)
     add_table_parser(commands)
+    add_diagram_parser(commands)
     return parser
 
 
@@ -99,7 +103,85 @@ def run_table(args, extra) -> int:
     return EXIT_FAILURE if model.failures else EXIT_CLEAN
 
 
-COMMANDS = {"model": run_model, "table": run_table}
+#: Diagram formats by the output's extension; Graphviz renders all but dot and Mermaid.
+DIAGRAM_FORMATS = {".dot": "dot", ".svg": "svg", ".png": "png", ".pdf": "pdf", ".mmd": "mermaid"}
+
+
+def add_diagram_parser(commands) -> None:
+    parser = commands.add_parser("diagram", help="draw the machines: dot, SVG, PNG, PDF or Mermaid")
+    add_input_arguments(parser)
+    parser.add_argument("--machine", metavar="NAME", help="draw only this machine (qualified or unqualified name)")
+    parser.add_argument(
+        "-o",
+        dest="output",
+        metavar="OUT",
+        default="-",
+        help="output file; its extension picks the format (" + ", ".join(DIAGRAM_FORMATS) + "); "
+        "{machine} in it gives one file per machine; - writes dot to stdout (default)",
+    )
+
+
+def diagram_format(output: str) -> str:
+    if output == "-":
+        return "dot"
+    extension = os.path.splitext(output)[1].lower()
+    if extension not in DIAGRAM_FORMATS:
+        raise UsageError(f"{output}: unknown diagram format '{extension}' (use one of {', '.join(DIAGRAM_FORMATS)})")
+    return DIAGRAM_FORMATS[extension]
+
+
+def machine_file_name(name: str) -> str:
+    """A machine's name as a file name part: ``ns::Machine`` -> ``ns_Machine``."""
+    return "".join(ch if ch.isalnum() or ch in "_-." else "_" for ch in name.replace("::", "_"))
+
+
+def diagram_outputs(model, output: str, wanted: str | None) -> list[tuple[str, list[str]]]:
+    """(file, machine USRs) pairs: one file per machine with ``{machine}``, else one for all."""
+    machines = list(model.machines.values())
+    if wanted:
+        machines = [m for m in machines if wanted in (m.name, m.name.rpartition("::")[2])]
+        if not machines:
+            known = ", ".join(m.name for m in model.machines.values()) or "none"
+            raise UsageError(f"no machine named '{wanted}' (machines: {known})")
+    if not machines:
+        raise UsageError("no state machine found in the input")
+    if "{machine}" in output:
+        return [(output.replace("{machine}", machine_file_name(m.name)), [m.usr]) for m in machines]
+    return [(output, [m.usr for m in machines])]
+
+
+def run_diagram(args, extra) -> int:
+    """Without Graphviz, each drawing is still written as .dot next to where it was asked
+    for, and one line says what to install; exit 2 then, as for unparseable files."""
+    fmt = diagram_format(args.output)
+    model = analyze(request_from(args, extra))
+    findings = run_all(model)
+    missing: GraphvizMissing | None = None
+    for path, machines in diagram_outputs(model, args.output, args.machine):
+        if fmt == "mermaid":
+            write_output(path, to_mermaid(model, findings, machines=machines))
+            continue
+        folder = "." if path == "-" else os.path.relpath(os.path.dirname(os.path.abspath(path)))
+        dot_text = to_dot(model, findings, machines=machines, link_from=folder)
+        if fmt == "dot":
+            write_output(path, dot_text)
+            continue
+        try:
+            write_output(path, render(dot_text, fmt))
+        except GraphvizMissing as err:
+            missing = err
+            write_output(os.path.splitext(path)[0] + ".dot", dot_text)
+        except RenderError as err:
+            print(f"sclint: error: {path}: {err}", file=sys.stderr)
+            return EXIT_FAILURE
+    if missing:
+        print(f"sclint: error: {missing}; wrote the .dot file(s) instead", file=sys.stderr)
+    for failure in model.failures:
+        print(f"sclint: error: {failure.file}: {failure.message}", file=sys.stderr)
+    return EXIT_FAILURE if missing or model.failures else EXIT_CLEAN
+
+
+COMMANDS = {"model": run_model, "table": run_table, "diagram": run_diagram}
 
 
 def main(argv: list[str] | None = None) -> int:

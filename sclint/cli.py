@@ -3,18 +3,21 @@
 from __future__ import annotations
 
 import argparse
+import importlib
 import json
 import os
 import sys
 import tempfile
 
 from sclint import __version__
-from sclint.analyzer import AnalysisError, DatabaseError, Request, analyze
+from sclint.analyzer import AnalysisError, DatabaseError, Request, analyze, plan
+from sclint.config import Config, ConfigError, check_selectors, find_config, load_config
+from sclint.docs import reference_markdown, rule_markdown
 from sclint.render import GraphvizMissing, RenderError, render
 from sclint.reporters import table
 from sclint.reporters.dot import to_dot
 from sclint.reporters.mermaid import to_mermaid
-from sclint.rules import run_all
+from sclint.rules import REGISTRY, SEVERITIES, find_rule, lint, run_all
 
 EXIT_CLEAN = 0
 EXIT_FINDINGS = 1
@@ -64,6 +67,7 @@ def build_parser() -> ArgumentParser:
     model = commands.add_parser("model", help="print the statechart model as JSON")
     add_input_arguments(model)
     add_table_parser(commands)
+    add_check_parsers(commands)
     add_diagram_parser(commands)
     return parser
 
@@ -181,7 +185,100 @@ def run_diagram(args, extra) -> int:
     return EXIT_FAILURE if missing or model.failures else EXIT_CLEAN
 
 
-COMMANDS = {"model": run_model, "table": run_table, "diagram": run_diagram}
+CHECK_FORMATS = ("text", "json", "sarif", "github")
+
+
+def comma_list(text: str) -> list[str]:
+    return [item.strip() for item in text.split(",") if item.strip()]
+
+
+def add_check_parsers(commands) -> None:
+    check = commands.add_parser("check", help="report what the rules find")
+    add_input_arguments(check)
+    check.add_argument("--format", choices=CHECK_FORMATS, default="text", help="output format (default: text)")
+    check.add_argument("-o", dest="output", metavar="FILE", default="-", help="write to FILE (default: stdout)")
+    check.add_argument("--select", type=comma_list, metavar="RULES", help="rule ids, id prefixes or names to run")
+    check.add_argument("--ignore", type=comma_list, metavar="RULES", help="rule ids, id prefixes or names not to run")
+    check.add_argument(
+        "--fail-on", choices=SEVERITIES, default="warning", help="exit 1 on findings this severe (default: warning)"
+    )
+    check.add_argument("--exit-zero", action="store_true", help="exit 0 even when there are findings")
+    check.add_argument("-v", "--verbose", action="store_true", help="also list what sclint could not resolve")
+    rules = commands.add_parser("rules", help="list the rules")
+    rules.add_argument("--markdown", action="store_true", help="print the rules reference (docs/rules.md)")
+    rules.add_argument("-o", dest="output", metavar="FILE", default="-", help="write to FILE (default: stdout)")
+    one = commands.add_parser("rule", help="print a rule's documentation")
+    one.add_argument("key", metavar="ID|NAME")
+
+
+def check_config(args, extra: list[str]) -> tuple[Config, Request]:
+    """The configuration file's settings with the command line's on top, and what to analyse."""
+    found = find_config(args.paths)
+    config = load_config(found) if found else Config()
+    if args.select is not None:
+        config.select = check_selectors(args.select, "--select")
+    if args.ignore is not None:
+        config.ignore = check_selectors(args.ignore, "--ignore")
+    request = Request(
+        paths=list(args.paths),
+        build_dir=args.build_dir or config.compile_commands,
+        extra_args=config.extra_args + extra,  # the command line's flags last, so they win
+    )
+    if config.exclude:
+        kept = [c.file for c in plan(request) if not config.excluded(c.file)]
+        if not kept:
+            raise UsageError(f"every input is excluded by {config.path}")
+        request.paths = kept
+    return config, request
+
+
+def render_findings(output_format: str, model, findings) -> str:
+    # imported when asked for, so that one format's module cannot break the others
+    return importlib.import_module(f"sclint.reporters.{output_format}").render(model, findings)
+
+
+def run_check(args, extra) -> int:
+    """Exit 2 when some file gave no facts, else 1 when a finding reaches --fail-on."""
+    from sclint.reporters.text import summary
+
+    config, request = check_config(args, extra)
+    model = analyze(request)
+    findings = lint(model, config)
+    write_output(args.output, render_findings(args.format, model, findings))
+    for failure in model.failures:
+        print(f"sclint: error: {failure.file}: {failure.message}", file=sys.stderr)
+    if args.verbose:
+        for state in model.states():
+            for reason in state.unresolved:
+                at = state.location
+                print(f"sclint: unresolved: {at.file}:{at.line}: state '{state.name}': {reason}", file=sys.stderr)
+    print(summary(model, findings), file=sys.stderr)
+    if model.failures:
+        return EXIT_FAILURE
+    threshold = SEVERITIES.index(args.fail_on)
+    failing = any(SEVERITIES.index(f.severity) >= threshold for f in findings)
+    return EXIT_FINDINGS if failing and not args.exit_zero else EXIT_CLEAN
+
+
+def run_rules(args, extra) -> int:
+    if args.markdown:
+        text = reference_markdown(REGISTRY)
+    else:
+        width = max(len(r.name) for r in REGISTRY)
+        text = "".join(f"{r.id}  {r.name:<{width}}  {r.severity:<7}  {r.summary}\n" for r in REGISTRY)
+    write_output(args.output, text)
+    return EXIT_CLEAN
+
+
+def run_rule(args, extra) -> int:
+    found = find_rule(args.key)
+    if found is None:
+        raise UsageError(f"no rule {args.key!r} (try 'sclint rules')")
+    sys.stdout.write(rule_markdown(found))
+    return EXIT_CLEAN
+
+
+COMMANDS = {"model": run_model, "table": run_table, "diagram": run_diagram, "check": run_check, "rules": run_rules, "rule": run_rule}
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -193,7 +290,7 @@ def main(argv: list[str] | None = None) -> int:
         if args.command is None:
             raise UsageError("missing command (try 'sclint --help')")
         return COMMANDS[args.command](args, extra)
-    except (UsageError, AnalysisError, DatabaseError) as err:
+    except (UsageError, ConfigError, AnalysisError, DatabaseError) as err:
         print(f"sclint: error: {err}", file=sys.stderr)
         return EXIT_FAILURE
     except KeyboardInterrupt:

@@ -3,19 +3,32 @@
 Each module in this package declares one rule in one place: a ``RULE`` (id, name,
 default severity, doc) and a ``check(model)`` that yields findings and never prints.
 The registry imports every module here and sorts the rules by id.
+
+Rules run in one of two phases.  ``model`` rules read the model.  ``suppressions``
+rules (only SC901) read the suppression comments after every finding was matched
+against them: whether a comment suppressed something is known only then, so
+``lint()`` runs them last, on what ``sclint.suppress`` matched.
 """
 
 from __future__ import annotations
 
 import importlib
+import inspect
 import pkgutil
-from collections.abc import Callable, Iterator
+from collections.abc import Callable, Iterable, Iterator
 from dataclasses import dataclass, field, replace
 
+from typing import TYPE_CHECKING
+
+from sclint import suppress
 from sclint.model import Location, Model
+
+if TYPE_CHECKING:
+    from sclint.config import Config
 
 SEVERITIES = ("note", "warning", "error")  # in rising order
 DOC_SECTIONS = ("What it does", "Why is this bad?", "Example", "Use instead")
+PHASES = ("model", "suppressions")
 
 
 @dataclass(frozen=True)
@@ -45,8 +58,10 @@ class Rule:
     name: str  # kebab-case, names the bad pattern
     severity: str  # default severity
     doc: str  # markdown with the DOC_SECTIONS as "## " headings
-    check: Callable[[Model], Iterator[Finding]] = field(compare=False)
+    #: ``check(model)``; for the ``suppressions`` phase ``check(suppressions)``.
+    check: Callable[..., Iterator[Finding]] = field(compare=False)
     tags: tuple[str, ...] = ()
+    phase: str = "model"  # one of PHASES
 
     @property
     def summary(self) -> str:
@@ -54,14 +69,16 @@ class Rule:
         return self.doc.strip().splitlines()[0]
 
 
-def rule(id: str, name: str, severity: str, tags: tuple[str, ...] = ()):
+def rule(id: str, name: str, severity: str, tags: tuple[str, ...] = (), phase: str = "model"):
     """Declare a module's rule: ``@rule("SC101", "unreachable-state", "warning")`` on check().
 
     The decorated function's docstring is the rule's doc.
     """
+    if severity not in SEVERITIES or phase not in PHASES:
+        raise ValueError(f"{id}: severity {severity!r} or phase {phase!r} is not one sclint knows")
 
     def declare(check):
-        check.RULE = Rule(id, name, severity, check.__doc__ or "", check, tags)
+        check.RULE = Rule(id, name, severity, inspect.cleandoc(check.__doc__ or ""), check, tags, phase)
         return check
 
     return declare
@@ -91,12 +108,32 @@ def find_rule(key: str) -> Rule | None:
 
 
 def run_all(model: Model, rules: list[Rule] | None = None) -> list[Finding]:
-    """The findings of ``rules`` (default: all) over the model, each with its rule's
-    default severity unless the rule set one, sorted by location."""
+    """The findings of the model-phase ``rules`` (default: all) over the model, each
+    with its rule's default severity unless the rule set one, sorted by location."""
     findings = []
     for current in REGISTRY if rules is None else rules:
-        for finding in current.check(model):
-            if not finding.severity:
-                finding = replace(finding, severity=current.severity)
-            findings.append(finding)
+        if current.phase == "model":
+            findings += _with_severity(current, current.check(model))
     return sorted(findings, key=Finding.sort_key)
+
+
+def _with_severity(current: Rule, findings: Iterable[Finding]) -> list[Finding]:
+    return [f if f.severity else replace(f, severity=current.severity) for f in findings]
+
+
+def lint(model: Model, config: Config, read_source: Callable[[str], str] = suppress.read_source) -> list[Finding]:
+    """What ``sclint check`` reports: the enabled rules' findings less suppression
+    comments, plus the findings of the suppressions-phase rules, with the configured
+    severities and per-file ignores, sorted by location.
+
+    ``read_source(path)`` gives a file's text for its suppression comments.
+    """
+    enabled = config.enabled_rules()
+    findings = config.apply(run_all(model, enabled))
+    files = sorted(suppress.project_files(model) | {finding.location.file for finding in findings})
+    comments = [c for path in files for c in suppress.parse(path, read_source(path))]
+    kept = suppress.apply(findings, comments, find_rule, {r.id for r in enabled})
+    for current in enabled:
+        if current.phase == "suppressions":
+            kept += config.apply(_with_severity(current, current.check(comments)))
+    return sorted(kept, key=Finding.sort_key)

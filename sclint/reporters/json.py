@@ -1,0 +1,35 @@
+"""Findings as one JSON document: ``{"findings": [...], "summary": {...}}``."""
+
+from __future__ import annotations
+
+import json
+from collections import Counter
+
+from sclint.model import Model
+from sclint.rules import SEVERITIES, Finding, find_rule
+
+
+def finding_to_json(finding: Finding) -> dict:
+    found = find_rule(finding.rule)
+    return {
+        "rule": finding.rule,
+        "name": found.name if found else None,
+        "severity": finding.severity,
+        "message": finding.message,
+        "subject": finding.subject,
+        "location": finding.location.to_json(),
+        "related": [{"message": r.message, "location": r.location.to_json()} for r in finding.related],
+    }
+
+
+def render(model: Model, findings: list[Finding]) -> str:
+    counts = Counter(f.severity for f in findings)
+    document = {
+        "findings": [finding_to_json(f) for f in findings],
+        "summary": {
+            **{severity: counts[severity] for severity in SEVERITIES},
+            "files": len(model.files),
+            "failures": [{"file": f.file, "message": f.message} for f in model.failures],
+        },
+    }
+    return json.dumps(document, indent=2) + "\n"

@@ -1,0 +1,101 @@
+from __future__ import annotations
+
+from sclint.model import EVENT_BASE_USR
+from sclint.rules import Finding, rule
+from sclint.rules._semantics import (
+    all_resolved,
+    effective_reactions,
+    entered_by,
+    entry_graph,
+    handler,
+    initial_graph,
+    may_be_active_together,
+    may_exit,
+    reachable_from,
+    reachable_states,
+)
+
+
+@rule("SC103", "deferred-never-handled", "warning")
+def check(model):
+    """An event deferred in a state that no state reacts to once it is left.
+
+    ## What it does
+    For each `sc::deferral< E >` of a reachable state, collects the states that can be
+    active after the state is left (the states that stay active, the states the leaving
+    reactions enter, and everything reachable from those) and reports the deferral when
+    none of them reacts to `E` other than by deferring it again. A state that is never
+    left never hands its deferred events back, so its deferrals are reported too.
+
+    ## Why is this bad?
+    Boost.Statechart keeps a deferred event queued and posts it again when the deferring
+    state is exited. If no state that can then be active reacts to it, the event is
+    discarded at best and, when every state on the way defers it, stays in the queue
+    for as long as the machine lives.
+
+    ## Example
+    ```cpp
+    struct Busy : sc::simple_state< Busy, Printer > {
+      typedef mpl::list<
+        sc::deferral< EvPrint >,
+        sc::transition< EvDone, Idle >
+      > reactions;
+    };
+    struct Idle : sc::simple_state< Idle, Printer > {
+      typedef sc::transition< EvJob, Busy > reactions;  // EvPrint is lost here
+    };
+    ```
+
+    ## Use instead
+    React to the deferred event in a state that follows:
+    ```cpp
+    struct Idle : sc::simple_state< Idle, Printer > {
+      typedef mpl::list<
+        sc::transition< EvJob, Busy >,
+        sc::transition< EvPrint, Busy >
+      > reactions;
+    };
+    ```
+    """
+    for machine in model.machines.values():
+        graph = entry_graph(machine)
+        reachable = reachable_states(machine, graph)
+        if not all_resolved(machine, reachable):
+            continue
+        initials = initial_graph(machine)
+        firing = [reaction for usr in reachable for reaction in effective_reactions(machine.states[usr])]
+        for usr in sorted(reachable):
+            deferring = machine.states[usr]
+            deferrals = [r for r in effective_reactions(deferring) if r.kind == "deferral"]
+            if not deferrals:
+                continue
+            leaving = [reaction for reaction in firing if may_exit(machine, reaction, usr)]
+            after: set[str] = set()
+            if leaving:
+                staying = {other for other in reachable if other != usr and may_be_active_together(machine, other, usr)}
+                entered = {
+                    entered_usr
+                    for reaction in leaving
+                    for target in reaction.targets
+                    if target in machine.states
+                    for entered_usr in entered_by(machine, target, initials)
+                }
+                after = reachable_from(machine, staying | entered, graph)
+            for deferral in deferrals:
+                if deferral.event == EVENT_BASE_USR:
+                    continue  # deferring every event: there is no one event to look for
+                if any(_reacts(machine.states[other], deferral.event) for other in after):
+                    continue
+                event = model.name(deferral.event)
+                yield Finding(
+                    "SC103",
+                    f"event '{event}' is deferred in state '{deferring.name}' but no state active after "
+                    f"leaving '{deferring.name}' reacts to it: it is never handled",
+                    deferral.location,
+                    subject=event,
+                )
+
+
+def _reacts(state, event: str) -> bool:
+    taken = handler(state, event)
+    return taken is not None and taken.kind != "deferral"

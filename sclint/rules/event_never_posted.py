@@ -1,0 +1,53 @@
+from __future__ import annotations
+
+from sclint.rules import Finding, Related, rule
+
+
+@rule("SC302", "event-never-posted", "note")
+def check(model):
+    """An event that states react to but that the analysed code never sends.
+
+    ## What it does
+    Reports an event defined in the project that some reaction names (a catch-all for
+    `sc::event_base` does not count) but that no analysed code posts, processes, queues
+    or hands to a timer. The notes point at the reactions waiting for it.
+
+    It is a note: the event may come from code that was not analysed (another library,
+    a test), or be constructed where sclint cannot see which event it is.
+
+    ## Why is this bad?
+    The reactions to it never fire, so the transitions they describe never happen. Often
+    the code sends a similar event instead, or the sending code was removed.
+
+    ## Example
+    ```cpp
+    struct EvTimeout : sc::event< EvTimeout > {};
+    struct Waiting : sc::simple_state< Waiting, Link > {
+      typedef sc::transition< EvTimeout, Retrying > reactions;
+    };
+    // ... nothing calls process_event( EvTimeout() ) or starts a timer with it
+    ```
+
+    ## Use instead
+    Send the event where it happens:
+    ```cpp
+    void Link::onTimer() { process_event( EvTimeout() ); }
+    ```
+    """
+    reactions_by_event = {}
+    for reaction in model.reactions():
+        reactions_by_event.setdefault(reaction.event, []).append(reaction)
+    for event in model.events.values():
+        reactions = reactions_by_event.get(event.usr)
+        if not reactions or event.posted_at:
+            continue
+        yield Finding(
+            "SC302",
+            f"event '{event.name}' is reacted to but never posted, processed or queued",
+            event.location,
+            subject=event.name,
+            related=tuple(
+                Related(reaction.location, f"'{model.name(reaction.state)}' reacts to it here")
+                for reaction in sorted(reactions, key=lambda r: r.location)
+            ),
+        )

@@ -1,0 +1,48 @@
+from __future__ import annotations
+
+from sclint.rules import Finding, rule
+
+
+@rule("SC301", "unused-event", "warning")
+def check(model):
+    """An event type defined in the project that no reaction names.
+
+    ## What it does
+    Reports an event defined in the analysed files (not in a library header) that no
+    `reactions` list of any state names, after merging every translation unit. A reaction
+    to `sc::event_base` does not count as naming it. When some state's reactions could
+    not be resolved, the rule says nothing, since that state might name the event.
+
+    ## Why is this bad?
+    Posting the event does nothing but reach the outer states' catch-all, if any, and be
+    discarded. Either the event is left over from a removed reaction, or the reaction
+    meant for it was forgotten (or names another event by mistake).
+
+    ## Example
+    ```cpp
+    struct EvStart : sc::event< EvStart > {};
+    struct EvPause : sc::event< EvPause > {};  // no state reacts to it
+    struct Idle : sc::simple_state< Idle, Player > {
+      typedef sc::transition< EvStart, Playing > reactions;
+    };
+    ```
+
+    ## Use instead
+    React to it where it matters, or delete it:
+    ```cpp
+    struct Playing : sc::simple_state< Playing, Player > {
+      typedef sc::transition< EvPause, Paused > reactions;
+    };
+    ```
+    """
+    if any(state.unresolved for state in model.states()):
+        return
+    named = {reaction.event for reaction in model.reactions()}
+    for event in model.events.values():
+        if event.usr not in named:
+            yield Finding(
+                "SC301",
+                f"event '{event.name}' is defined but no state reacts to it",
+                event.location,
+                subject=event.name,
+            )

@@ -1,0 +1,232 @@
+"""SARIF 2.1.0 for code scanning (``sclint check --format sarif``).
+
+One run; the rules are described from their docs; each finding is a result with one
+primary location relative to ``%SRCROOT%``.  GitHub's limits are kept: at most
+MAX_RESULTS results (the most severe first) and descriptions of at most
+MAX_DESCRIPTION characters.  Nothing time-dependent is written, so the same input
+gives the same file.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+import os
+import re
+from collections import Counter
+from collections.abc import Callable
+from pathlib import Path
+from urllib.parse import quote
+
+from sclint import __version__
+from sclint.model import Location, Model
+from sclint.rules import REGISTRY, SEVERITIES, Finding, Rule
+
+SCHEMA_URI = "https://docs.oasis-open.org/sarif/sarif/v2.1.0/errata01/os/schemas/sarif-schema-2.1.0.json"
+INFORMATION_URI = "https://github.com/sclint/sclint"
+SRCROOT = "%SRCROOT%"
+MAX_RESULTS = 25_000
+MAX_DESCRIPTION = 1_024
+#: How sure a rule's finding is real, by the rule's default severity: sclint's notes
+#: point at code that is often written so on purpose (a state left only through its
+#: outer state), so code scanning may rank them below the warnings.
+PRECISION = {"error": "very-high", "warning": "high", "note": "medium"}
+IDENTIFIER = re.compile(r"[A-Za-z_]\w*")
+
+
+def truncate(text: str, limit: int = MAX_DESCRIPTION) -> str:
+    return text if len(text) <= limit else text[: limit - 1] + "…"
+
+
+def doc_section(doc: str, heading: str) -> str:
+    """The text under ``## heading`` in a rule's doc, joined into one paragraph."""
+    match = re.search(rf"^## {re.escape(heading)}\s*$(.*?)(?=^## |\Z)", doc, re.MULTILINE | re.DOTALL)
+    return " ".join(match.group(1).split()) if match else ""
+
+
+def rule_descriptor(rule: Rule) -> dict:
+    return {
+        "id": rule.id,
+        "name": rule.name,
+        "shortDescription": {"text": truncate(rule.summary)},
+        "fullDescription": {"text": truncate(doc_section(rule.doc, "What it does") or rule.summary)},
+        "help": {"text": rule.doc, "markdown": rule.doc},
+        "defaultConfiguration": {"level": rule.severity},
+        "properties": {"tags": list(rule.tags), "precision": PRECISION[rule.severity]},
+    }
+
+
+class Sources:
+    """Lines of the analysed files, read once each; a file that cannot be read has none."""
+
+    def __init__(self, read_source: Callable[[str], str] | None = None):
+        self.read_source = read_source or (lambda path: Path(path).read_text(encoding="utf-8", errors="replace"))
+        self.cache: dict[str, list[str]] = {}
+
+    def line(self, path: str, number: int) -> str:
+        if path not in self.cache:
+            try:
+                self.cache[path] = self.read_source(path).splitlines()
+            except OSError:
+                self.cache[path] = []
+        lines = self.cache[path]
+        return lines[number - 1] if 1 <= number <= len(lines) else ""
+
+
+class Locator:
+    """SARIF physical locations: paths under the source root relative to ``%SRCROOT%``,
+    others as absolute file URIs."""
+
+    def __init__(self, root: str, sources: Sources):
+        self.root = os.path.abspath(root)
+        self.sources = sources
+
+    def artifact(self, path: str) -> dict:
+        absolute = os.path.abspath(path)
+        relative = os.path.relpath(absolute, self.root)
+        if relative.split(os.sep)[0] == os.pardir:
+            return {"uri": Path(absolute).as_uri()}
+        return {"uri": quote(Path(relative).as_posix()), "uriBaseId": SRCROOT}
+
+    def region(self, location: Location) -> dict | None:
+        """From the location to the end of the name that starts there (one column if none)."""
+        if location.line < 1:
+            return None
+        if location.column < 1:
+            return {"startLine": location.line}
+        name = IDENTIFIER.match(self.sources.line(location.file, location.line), location.column - 1)
+        end = location.column + (len(name.group()) if name else 1)
+        return {
+            "startLine": location.line,
+            "startColumn": location.column,
+            "endLine": location.line,
+            "endColumn": end,
+        }
+
+    def physical(self, location: Location) -> dict:
+        physical = {"artifactLocation": self.artifact(location.file)}
+        region = self.region(location)
+        if region:
+            physical["region"] = region
+        return physical
+
+
+def line_hashes(findings: list[Finding], sources: Sources) -> list[str]:
+    """primaryLocationLineHash of each finding: its rule, subject and the stripped text
+    of its line, plus a counter for identical ones; not the line number, so that the
+    hash survives edits elsewhere in the file."""
+    seen: Counter[tuple[str, str]] = Counter()
+    hashes = []
+    for finding in findings:
+        text = sources.line(finding.location.file, finding.location.line).strip()
+        digest = hashlib.sha256("\0".join((finding.rule, finding.subject, text)).encode()).hexdigest()[:16]
+        seen[finding.location.file, digest] += 1
+        hashes.append(f"{digest}:{seen[finding.location.file, digest]}")
+    return hashes
+
+
+def severity_of(finding: Finding, rules_by_id: dict[str, Rule]) -> str:
+    rule = rules_by_id.get(finding.rule)
+    return finding.severity or (rule.severity if rule else "warning")
+
+
+def most_severe(findings: list[Finding], rules_by_id: dict[str, Rule], limit: int) -> list[Finding]:
+    """At most ``limit`` findings, the most severe kept, in location order."""
+    if len(findings) <= limit:
+        return findings
+    ranked = sorted(findings, key=lambda f: (-SEVERITIES.index(severity_of(f, rules_by_id)), f.sort_key()))
+    return sorted(ranked[:limit], key=Finding.sort_key)
+
+
+def notifications(model: Model, locator: Locator, left_out: int) -> list[dict]:
+    """What went wrong while analysing: files without facts, clang's errors, results cut."""
+    found = [
+        {
+            "level": "error",
+            "message": {"text": f"no facts from this file: {failure.message}"},
+            "locations": [{"physicalLocation": {"artifactLocation": locator.artifact(failure.file)}}],
+        }
+        for failure in sorted(model.failures)
+    ]
+    found += [
+        {
+            "level": "error",
+            "message": {"text": f"clang {diagnostic.severity}: {diagnostic.message}"},
+            "locations": [
+                {"physicalLocation": locator.physical(Location(diagnostic.file, diagnostic.line, diagnostic.column))}
+            ],
+        }
+        for diagnostic in sorted(model.diagnostics)
+        if diagnostic.severity in ("error", "fatal")
+    ]
+    if left_out:
+        found.append(
+            {
+                "level": "warning",
+                "message": {"text": f"{left_out} results left out: code scanning takes at most {MAX_RESULTS} a run"},
+            }
+        )
+    return found
+
+
+def render(
+    model: Model,
+    findings: list[Finding],
+    rules: list[Rule] = REGISTRY,
+    *,
+    source_root: str | None = None,
+    read_source: Callable[[str], str] | None = None,
+) -> str:
+    """The SARIF log of one run as JSON text.
+
+    ``source_root`` is the folder ``%SRCROOT%`` stands for (default: the current folder,
+    which the model's relative paths are relative to); ``read_source(path)`` gives a
+    file's text, for regions and fingerprints.
+    """
+    root = os.path.abspath(source_root or os.getcwd())
+    sources = Sources(read_source)
+    locator = Locator(root, sources)
+    rule_index = {rule.id: index for index, rule in enumerate(rules)}
+    rules_by_id = {rule.id: rule for rule in rules}
+    ordered = sorted(findings, key=Finding.sort_key)
+    kept = most_severe(ordered, rules_by_id, MAX_RESULTS)
+
+    results = []
+    for finding, line_hash in zip(kept, line_hashes(kept, sources)):
+        result = {"ruleId": finding.rule}
+        if finding.rule in rule_index:
+            result["ruleIndex"] = rule_index[finding.rule]
+        result |= {
+            "level": severity_of(finding, rules_by_id),
+            "message": {"text": finding.message},
+            "locations": [{"physicalLocation": locator.physical(finding.location)}],
+            "partialFingerprints": {"primaryLocationLineHash": line_hash},
+        }
+        if finding.related:
+            result["relatedLocations"] = [
+                {"id": index, "physicalLocation": locator.physical(related.location), "message": {"text": related.message}}
+                for index, related in enumerate(finding.related)
+            ]
+        results.append(result)
+
+    run = {
+        "tool": {
+            "driver": {
+                "name": "sclint",
+                "version": __version__,
+                "semanticVersion": __version__,
+                "informationUri": INFORMATION_URI,
+                "rules": [rule_descriptor(rule) for rule in rules],
+            }
+        },
+        "invocations": [
+            {
+                "executionSuccessful": not model.failures,
+                "toolExecutionNotifications": notifications(model, locator, len(ordered) - len(kept)),
+            }
+        ],
+        "originalUriBaseIds": {SRCROOT: {"uri": Path(root).as_uri().rstrip("/") + "/"}},
+        "results": results,
+    }
+    log = {"$schema": SCHEMA_URI, "version": "2.1.0", "runs": [run]}
+    return json.dumps(log, indent=2, ensure_ascii=False) + "\n"

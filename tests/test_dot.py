@@ -1,0 +1,208 @@
+"""The dot drawing: UML conventions, findings, links, quoting, and validity on every input."""
+
+from __future__ import annotations
+
+import re
+import subprocess
+from pathlib import Path
+
+import pytest
+from conftest import BOOST_EXAMPLES, FIXTURES, model_of
+from snapshot import assert_snapshot
+
+from sclint.model import Location, Machine, Model, Reaction, State
+from sclint.reporters.dot import dot_id, to_dot
+from sclint.rules import Finding, run_all
+
+DOCUMENT = FIXTURES / "document"
+CONSTRUCTS = FIXTURES / "constructs"
+
+
+def drawing(path: Path, findings=()) -> str:
+    return to_dot(model_of(path), list(findings))
+
+
+def statement(text: str, node: str) -> str:
+    """The node statement declaring ``node`` (its id quoted, followed by attributes)."""
+    found = re.findall(rf'^\s*"{re.escape(node)}" \[.*\];$', text, re.M)
+    assert len(found) == 1, f"{node} declared {len(found)} times"
+    return found[0]
+
+
+def cluster_body(text: str, cluster: str) -> str:
+    """The statements between ``subgraph "cluster" {`` and its closing brace."""
+    lines = text.splitlines()
+    start = next(i for i, line in enumerate(lines) if line.strip() == f'subgraph "{cluster}" {{')
+    indent = len(lines[start]) - len(lines[start].lstrip())
+    end = next(i for i in range(start + 1, len(lines)) if lines[i] == " " * indent + "}")
+    return "\n".join(lines[start + 1 : end])
+
+
+def edges(text: str, tail: str, head: str) -> list[str]:
+    return re.findall(rf'^\s*"{re.escape(tail)}" -> "{re.escape(head)}" \[.*\];$', text, re.M)
+
+
+def test_composite_state_is_a_cluster_and_never_a_node(in_root):
+    text = drawing(DOCUMENT / "traffic_light.cpp")
+    running = dot_id("c:@S@running")
+    assert f'subgraph "cluster.{running}" {{' in text
+    assert not re.search(rf'^\s*"{re.escape(running)}" \[', text, re.M)
+    # transitions to and from it are clipped at its border
+    [entering] = edges(text, dot_id("c:@S@stopped"), f"{running}.initial0")
+    assert f'lhead="cluster.{running}"' in entering
+    [leaving] = edges(text, f"{running}.initial0", dot_id("c:@S@stopped"))
+    assert f'ltail="cluster.{running}"' in leaving
+
+
+def test_initial_states_are_double_outlined_and_bullets_point_at_them(in_root):
+    text = drawing(DOCUMENT / "traffic_light.cpp")
+    assert 'peripheries="2"' in statement(text, dot_id("c:@S@red"))
+    assert "peripheries" not in statement(text, dot_id("c:@S@green"))
+    bullet = statement(text, f"{dot_id('c:@S@running')}.initial0")
+    assert 'shape="point"' in bullet
+    assert len(edges(text, f"{dot_id('c:@S@running')}.initial0", dot_id("c:@S@red"))) == 1
+
+
+def test_orthogonal_regions_are_dashed_sub_clusters_each_with_its_bullet(in_root):
+    text = drawing(CONSTRUCTS / "orthogonal_regions.cpp")
+    player = dot_id("c:@N@media@S@Player")
+    for region, initial in enumerate(["Paused", "Loud"]):
+        body = cluster_body(text, f"cluster.{player}.region{region}")
+        assert body.lstrip().startswith('graph [label="", style="dashed"')
+        assert f'"{player}.initial{region}"' in body
+        assert f'"{dot_id("c:@N@media@S@" + initial)}" [' in body
+
+
+def test_history_pseudo_states_sit_inside_their_composite(in_root):
+    text = drawing(CONSTRUCTS / "history_full.cpp")
+    tuner = dot_id("c:@N@radio@S@Tuner")
+    body = cluster_body(text, f"cluster.{tuner}")
+    assert 'label="H",' in statement(body, f"{tuner}.H")
+    assert 'label="H*",' in statement(body, f"{tuner}.Hstar")
+    [hang_up] = edges(text, dot_id("c:@N@radio@S@Call"), f"{tuner}.H")
+    assert 'label="EvHangUp"' in hang_up
+    [resume] = edges(text, dot_id("c:@N@radio@S@Call"), f"{tuner}.Hstar")
+    assert 'label="EvResume"' in resume
+
+
+def test_termination_ends_in_a_bullseye_of_the_terminating_states_container(in_root):
+    text = drawing(CONSTRUCTS / "termination.cpp")
+    alive, machine = dot_id("c:@N@proc@S@Alive"), dot_id("c:@N@proc@S@Process")
+    assert 'peripheries="2"' in statement(cluster_body(text, f"cluster.{alive}"), f"{alive}.final")
+    [exit_edge] = edges(text, dot_id("c:@N@proc@S@Working"), f"{alive}.final")
+    assert 'label="EvExit"' in exit_edge
+    [kill] = edges(text, f"{alive}.initial0", f"{machine}.final")
+    assert f'ltail="cluster.{alive}"' in kill
+
+
+def test_custom_reaction_is_one_dashed_edge_per_possible_target(in_root):
+    text = drawing(CONSTRUCTS / "custom_reaction_results.cpp")
+    ready = dot_id("c:@N@job@S@Ready")
+    for head in (dot_id("c:@N@job@S@Running"), dot_id("c:@N@job@S@Suspended"), f"{dot_id('c:@N@job@S@Shell')}.final"):
+        [edge] = edges(text, ready, head)
+        assert 'style="dashed"' in edge and 'label="EvCommand"' in edge
+
+
+def test_parallel_reactions_share_one_edge_listing_their_events(in_root):
+    text = drawing(DOCUMENT / "motion_new.cpp")
+    [edge] = edges(text, dot_id("c:@S@movement"), dot_id("c:@S@wait_and_try_again"))
+    assert 'label="evObstacle\\nevObstacleSide\\nevObstacleBehind"' in edge
+    assert edge.count(".cpp:") == 3  # the tooltip names each reaction's line
+
+
+def test_deferrals_and_in_state_reactions_are_listed_in_the_label(in_root):
+    camera = drawing(BOOST_EXAMPLES / "Camera")
+    assert "EvShutterFull / defer" in statement(camera, dot_id("c:@S@Focusing"))
+    counting = statement(drawing(CONSTRUCTS / "in_state_reaction.cpp"), dot_id("c:@N@counter@S@Counting"))
+    assert "EvTick / in state: Counting::tick" in counting and "EvIgnore / in state" in counting
+
+
+def test_findings_are_drawn_on_their_states(in_root):
+    model = model_of(DOCUMENT / "traffic_light.cpp")
+    at = Location("fixtures/document/traffic_light.cpp", 1, 1)
+    findings = [
+        Finding("SC101", "never entered", at, "green", severity="warning"),
+        Finding("SC102", "never left", at, "orange", severity="warning"),
+        Finding("SC202", "no reactions", at, "stopped", severity="note"),
+    ]
+    text = to_dot(model, findings)
+    green = statement(text, dot_id("c:@S@green"))
+    assert 'style="rounded,dashed"' in green and 'color="gray55"' in green and "SC101: never entered" in green
+    orange = statement(text, dot_id("c:@S@orange"))
+    assert 'style="rounded,filled"' in orange and "<I>dead end</I>" in orange
+    assert 'color="red"' in statement(text, dot_id("c:@S@stopped"))
+    assert 'color="red"' not in statement(text, dot_id("c:@S@red"))
+
+
+def test_every_node_and_edge_links_to_its_source_line(in_root):
+    text = drawing(DOCUMENT / "competition.cpp")
+    statements = [line for line in text.splitlines() if re.match(r'^\s*"[^"]+"( -> "[^"]+")? \[', line)]
+    assert len(statements) > 10
+    for line in statements:
+        if line.strip().startswith('"legend"'):
+            continue
+        assert re.search(r'href="fixtures/document/competition\.cpp#L\d+"', line), line
+        assert re.search(r'tooltip="[^"]*fixtures/document/competition\.cpp:\d+', line), line
+
+
+def test_links_are_relative_to_the_drawings_folder(in_root):
+    text = to_dot(model_of(DOCUMENT / "traffic_light.cpp"), [], link_from="docs/img")
+    assert 'href="../../fixtures/document/traffic_light.cpp#L28"' in text
+
+
+def hand_made_model() -> Model:
+    """Names no analysed C++ has: dot keywords, ``::``, ``<>`` and quotes."""
+    at = Location("odd.cpp", 3, 1)
+    machine = Machine("c:@S@graph", "ns::graph", "sync", at, initial=["c:@S@node"])
+    node = State("c:@S@node", "ns::node", machine.usr, machine.usr, at, has_reactions_typedef=True)
+    edge = State("c:@S@edge>#I", 'ns::edge<"1">', machine.usr, machine.usr, at, has_reactions_typedef=True)
+    node.reactions = [Reaction(node.usr, "transition", "c:@S@subgraph", at, targets=(edge.usr,), action="ns::a<b>")]
+    edge.reactions = [Reaction(edge.usr, "deferral", "c:@S@strict", at)]
+    machine.states = {edge.usr: edge, node.usr: node}
+    names = {machine.usr: machine.name, node.usr: node.name, edge.usr: edge.name, "c:@S@subgraph": "ns::subgraph", "c:@S@strict": "ns::strict&"}
+    return Model(machines={machine.usr: machine}, names=names)
+
+
+def test_dot_keywords_and_cxx_punctuation_are_quoted_and_escaped():
+    text = to_dot(hand_made_model(), [])
+    assert '"c_3A.S.node" -> "c_3A.S.edge_3E_23I"' in text
+    assert "edge&lt;&quot;1&quot;&gt;" in text and "strict&amp; / defer" in text
+    assert 'label="subgraph / a<b>"' in text
+    done = subprocess.run(["dot", "-Tsvg"], input=text, capture_output=True, text=True)
+    assert done.returncode == 0 and not done.stderr, done.stderr
+
+
+def test_ids_are_distinct_for_distinct_usrs():
+    assert dot_id("c:@S@A_B") != dot_id("c:@S@A@B")
+    assert dot_id("c:@S@A.B") != dot_id("c:@S@A@B")
+
+
+def test_output_is_deterministic(in_root):
+    model = model_of(BOOST_EXAMPLES / "Keyboard")
+    assert to_dot(model, []) == to_dot(model, [])
+
+
+RENDERED = sorted(str(p.relative_to(FIXTURES)) for p in FIXTURES.rglob("*.cpp")) + sorted(
+    f"boost:{p.name}" for p in BOOST_EXAMPLES.iterdir() if p.is_dir()
+)
+
+
+@pytest.mark.parametrize("name", RENDERED)
+def test_graphviz_renders_every_fixture_and_boost_example(in_root, name):
+    path = BOOST_EXAMPLES / name.removeprefix("boost:") if name.startswith("boost:") else FIXTURES / name
+    model = model_of(path)
+    done = subprocess.run(["dot", "-Tsvg"], input=to_dot(model, run_all(model)), capture_output=True, text=True)
+    assert done.returncode == 0, done.stderr
+    assert not done.stderr, done.stderr  # a warning (e.g. an ignored lhead) is a drawing bug
+    assert "<svg" in done.stdout
+
+
+SNAPSHOT_INPUTS = sorted(
+    [p for folder in (CONSTRUCTS, DOCUMENT) for p in folder.glob("*.cpp")] + [CONSTRUCTS / "custom_reaction_out_of_line"]
+)
+
+
+@pytest.mark.parametrize("path", SNAPSHOT_INPUTS, ids=lambda p: f"{p.parent.name}/{p.stem}")
+def test_dot_snapshot(in_root, path):
+    """Without findings, so the golden files change only when the drawing does."""
+    assert_snapshot(f"dot/{path.parent.name}/{path.stem}.dot", to_dot(model_of(path), []))

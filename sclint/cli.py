@@ -101,7 +101,9 @@ def add_table_parser(commands) -> None:
 def run_table(args, extra) -> int:
     """Informational, so never exit 1; files that gave no facts make the table partial: exit 2."""
     model = analyze(request_from(args, extra))
-    write_output(args.output, table.render(model, run_all(model), args.format))
+    found = find_config(args.paths)
+    findings = lint(model, load_config(found) if found else Config())  # counted as `check` reports them
+    write_output(args.output, table.render(model, findings, args.format))
     for failure in model.failures:
         print(f"sclint: error: {failure.file}: {failure.message}", file=sys.stderr)
     return EXIT_FAILURE if model.failures else EXIT_CLEAN

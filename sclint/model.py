@@ -199,6 +199,7 @@ class Model:
     diagnostics: list[Diagnostic] = field(default_factory=list)
     failures: list[Failure] = field(default_factory=list)
     files: list[str] = field(default_factory=list)  # translation units analysed
+    from_cache: list[str] = field(default_factory=list)  # of those, the ones not parsed again
 
     def name(self, usr: str) -> str:
         return self.names.get(usr, usr)

@@ -7,6 +7,7 @@ object leaves this package.
 from __future__ import annotations
 
 import os
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -18,7 +19,9 @@ from sclint.analyzer.compdb import (
     find_database,
     load_database,
 )
+from sclint.analyzer.facts import TUFacts
 from sclint.analyzer.merge import Merger
+from sclint.analyzer.runner import default_jobs, run_parallel
 from sclint.model import Failure, Model
 
 SOURCE_SUFFIXES = (".cpp", ".cc", ".cxx", ".c++", ".C", ".cp")
@@ -37,6 +40,9 @@ class Request:
     build_dir: str | None = None  # -p
     extra_args: list[str] = field(default_factory=list)  # after --
     use_database: bool = True
+    jobs: int = field(default_factory=default_jobs)
+    tu_timeout: float | None = 300.0  # seconds a TU may take before it is given up
+    cache_dir: Path | None = None  # None: no cache
 
 
 def collect_sources(paths: list[str]) -> list[str]:
@@ -100,14 +106,39 @@ def analyze_one(command: CompileCommand):
         del tu
 
 
-def analyze(request: Request) -> Model:
+def analyze(request: Request, progress: Callable[[int, int], None] | None = None) -> Model:
+    """The model of every planned translation unit: from the cache where it is still
+    valid, else parsed in worker processes.  ``progress(done, total)`` follows the run."""
+    from sclint.analyzer.cache import FactsCache
+
     commands = plan(request)
+    cache = FactsCache(request.cache_dir) if request.cache_dir is not None else None
+    results: dict[int, TUFacts | Failure] = {}
+    for number, command in enumerate(commands):
+        cached = cache.get(command) if cache else None
+        if cached is not None:
+            results[number] = cached
+    from_cache = [commands[n].file for n in results]
+    todo = [n for n in range(len(commands)) if n not in results]
+    by_command = {id(commands[n]): n for n in todo}
+    if progress:
+        progress(len(results), len(commands))
+    for command, result in run_parallel([commands[n] for n in todo], analyze_one, request.jobs, request.tu_timeout):
+        results[by_command[id(command)]] = result
+        if cache and isinstance(result, TUFacts):
+            cache.put(command, result)
+        if progress:
+            progress(len(results), len(commands))
+    if cache:
+        cache.evict()
     merger = Merger()
     failures = []
-    for command in commands:
-        result = analyze_one(command)
+    for number in range(len(commands)):  # in plan order, so that the model is deterministic
+        result = results[number]
         if isinstance(result, Failure):
             failures.append(result)
         else:
             merger.add(result)
-    return merger.build(failures)
+    model = merger.build(failures)
+    model.from_cache = sorted(merger.display(f) for f in from_cache)
+    return model

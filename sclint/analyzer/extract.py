@@ -165,8 +165,10 @@ class Extractor:
     def run(self) -> TUFacts:
         self.walk(self.tu.cursor)
         self.facts.diagnostics = [self.diagnostic(d) for d in self.tu.diagnostics if d.severity >= 2]
+        # realpath, not abspath: clang names GCC's headers "/../lib/gcc/.../../../../include",
+        # which only resolves right through the /lib -> /usr/lib symlink.
         self.facts.includes = sorted(
-            {os.path.abspath(inc.include.name) for inc in self.tu.get_includes()}
+            {os.path.realpath(inc.include.name) for inc in self.tu.get_includes()}
         )
         return self.facts
 

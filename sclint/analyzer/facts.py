@@ -122,5 +122,5 @@ class TUFacts:
     react_bodies: list[ReactBody] = field(default_factory=list)
     posts: list[PostFact] = field(default_factory=list)
     diagnostics: list[Diagnostic] = field(default_factory=list)
-    includes: list[str] = field(default_factory=list)  # absolute paths of every included file
+    includes: list[str] = field(default_factory=list)  # real paths of every included file
     names: dict[str, str] = field(default_factory=dict)  # USR -> qualified name

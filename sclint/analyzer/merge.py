@@ -63,8 +63,11 @@ class Merger:
 
     # -- building the model -----------------------------------------------------------
 
+    def display(self, path: str) -> str:
+        return display_path(path, self.root)
+
     def loc(self, location: Location) -> Location:
-        return replace(location, file=display_path(location.file, self.root))
+        return replace(location, file=self.display(location.file))
 
     def machine_of(self, state: StateFact) -> str | None:
         seen = set()
@@ -91,10 +94,10 @@ class Merger:
             posted = sorted(self.loc(loc) for loc in self.posts.get(usr, ()))
             model.events[usr] = Event(usr, fact.name, self.loc(fact.location), posted)
         model.diagnostics = sorted(
-            replace(d, file=display_path(d.file, self.root)) for d in self.diagnostics
+            replace(d, file=self.display(d.file)) for d in self.diagnostics
         )
-        model.failures = sorted(replace(f, file=display_path(f.file, self.root)) for f in failures)
-        model.files = sorted(display_path(f, self.root) for f in self.files)
+        model.failures = sorted(replace(f, file=self.display(f.file)) for f in failures)
+        model.files = sorted(self.display(f) for f in self.files)
         return model
 
     def state(self, fact: StateFact, machine: str) -> State:

@@ -1,0 +1,144 @@
+"""Per-translation-unit facts cache, so that a warm run re-parses nothing.
+
+An entry is found by a hash of the TU's path, content and flags and of the sclint and
+libclang versions; it holds the facts and the files the TU included, each with its
+size, mtime and content hash, and it is used only while every one of them still
+matches (a changed header invalidates exactly the TUs that include it).  Entries are
+written to a temporary file and renamed, so two runs can share the folder; an entry
+that cannot be read is ignored and rebuilt.  The folder is bounded in size: the least
+recently used entries go first.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import os
+import pickle
+import tempfile
+from dataclasses import dataclass, field
+from pathlib import Path
+
+from sclint import __version__
+from sclint.analyzer.compdb import CompileCommand
+from sclint.analyzer.facts import TUFacts
+
+CACHE_ENV = "SCLINT_CACHE_DIR"
+DEFAULT_DIR = ".sclint_cache"
+DEFAULT_LIMIT = 256 * 1024 * 1024
+FORMAT = 1  # bump when the facts' shape changes
+
+
+@dataclass(frozen=True)
+class FileStamp:
+    path: str
+    size: int
+    mtime_ns: int
+    digest: str
+
+
+@dataclass
+class Entry:
+    facts: TUFacts
+    inputs: list[FileStamp] = field(default_factory=list)
+
+
+def default_dir() -> Path:
+    return Path(os.environ.get(CACHE_ENV) or DEFAULT_DIR)
+
+
+class FactsCache:
+    def __init__(self, folder: Path, limit: int = DEFAULT_LIMIT):
+        from sclint.analyzer.libclang import version
+
+        self.folder = Path(folder)
+        self.limit = limit
+        self._salt = f"{FORMAT}\0{__version__}\0{version()}".encode()
+        self._digests: dict[tuple[str, int, int], str] = {}  # one hash per file per run
+
+    def _file_digest(self, path: str, stat: os.stat_result) -> str:
+        key = (path, stat.st_size, stat.st_mtime_ns)
+        digest = self._digests.get(key)
+        if digest is None:
+            with open(path, "rb") as f:
+                digest = hashlib.sha1(f.read()).hexdigest()
+            self._digests[key] = digest
+        return digest
+
+    def stamp(self, path: str) -> FileStamp | None:
+        try:
+            stat = os.stat(path)
+            return FileStamp(path, stat.st_size, stat.st_mtime_ns, self._file_digest(path, stat))
+        except OSError:
+            return None
+
+    def _still_valid(self, stamp: FileStamp) -> bool:
+        try:
+            stat = os.stat(stamp.path)
+        except OSError:
+            return False
+        if (stat.st_size, stat.st_mtime_ns) == (stamp.size, stamp.mtime_ns):
+            return True
+        return stat.st_size == stamp.size and self._file_digest(stamp.path, stat) == stamp.digest
+
+    def key(self, command: CompileCommand) -> str | None:
+        source = self.stamp(command.file)
+        if source is None:
+            return None
+        text = "\0".join((command.file, source.digest, *command.args)).encode()
+        return hashlib.sha256(self._salt + b"\0" + text).hexdigest()
+
+    def _path(self, key: str) -> Path:
+        return self.folder / key[:2] / f"{key}.pickle"
+
+    def get(self, command: CompileCommand) -> TUFacts | None:
+        key = self.key(command)
+        if key is None:
+            return None
+        path = self._path(key)
+        try:
+            with open(path, "rb") as f:
+                entry = pickle.load(f)
+        except FileNotFoundError:
+            return None
+        except Exception:  # corrupt or from an incompatible sclint: rebuilt on the next put()
+            return None
+        if not isinstance(entry, Entry) or not all(self._still_valid(s) for s in entry.inputs):
+            return None
+        try:
+            os.utime(path)  # recently used: evicted last
+        except OSError:
+            pass
+        return entry.facts
+
+    def put(self, command: CompileCommand, facts: TUFacts) -> None:
+        key = self.key(command)
+        if key is None:
+            return
+        stamps = [self.stamp(p) for p in facts.includes]
+        if any(s is None for s in stamps):
+            return  # an included file vanished meanwhile: nothing trustworthy to store
+        path = self._path(key)
+        try:
+            path.parent.mkdir(parents=True, exist_ok=True)
+            fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=".", suffix=".tmp")
+            with os.fdopen(fd, "wb") as f:
+                pickle.dump(Entry(facts, stamps), f, protocol=pickle.HIGHEST_PROTOCOL)
+            os.replace(tmp, path)
+        except OSError:
+            return  # a read-only or full disk costs speed, never a result
+
+    def evict(self) -> None:
+        """Remove least recently used entries until the folder is under its limit."""
+        try:
+            entries = [(p.stat(), p) for p in self.folder.glob("*/*.pickle")]
+        except OSError:
+            return
+        total = sum(stat.st_size for stat, _ in entries)
+        for stat, path in sorted(entries, key=lambda item: item[0].st_mtime_ns):
+            if total <= self.limit:
+                break
+            try:
+                path.unlink()
+                total -= stat.st_size
+            except OSError:
+                pass

@@ -1,0 +1,112 @@
+"""Running translation units in worker processes.
+
+libclang can crash (a segfault takes the whole process) or hang on hostile input, so
+every translation unit is parsed in a forked child that sends its facts back through
+a pipe and exits: a crash or a time-out loses that TU only, reported as a Failure,
+and no translation unit outlives the taking of its facts.  Up to ``jobs`` children
+run at once; each builds its own libclang Index.
+"""
+
+from __future__ import annotations
+
+import faulthandler
+import multiprocessing
+import os
+import pickle
+import signal
+import time
+from collections.abc import Callable, Iterator
+from multiprocessing.connection import Connection, wait
+
+from sclint.analyzer.compdb import CompileCommand
+from sclint.analyzer.facts import TUFacts
+from sclint.model import Failure
+
+Result = TUFacts | Failure
+
+#: fork: children inherit the loaded bindings, so starting one costs milliseconds.
+_CONTEXT = multiprocessing.get_context("fork")
+
+
+def _child(command: CompileCommand, analyze_one: Callable, conn: Connection) -> None:
+    # Ctrl-C is the parent's to handle: it stops the children itself; and a crash is
+    # the parent's to report, as a Failure, without a dump from an inherited faulthandler.
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+    faulthandler.disable()
+    try:
+        result = analyze_one(command)
+    except BaseException as err:  # a bug in sclint must not lose the other TUs either
+        result = Failure(command.file, f"internal error: {type(err).__name__}: {err}")
+    conn.send_bytes(pickle.dumps(result, protocol=pickle.HIGHEST_PROTOCOL))
+    conn.close()
+
+
+def _signal_name(exitcode: int) -> str:
+    try:
+        return signal.Signals(-exitcode).name
+    except ValueError:
+        return f"signal {-exitcode}"
+
+
+class _Running:
+    def __init__(self, command: CompileCommand, analyze_one: Callable):
+        self.command = command
+        self.reader, writer = _CONTEXT.Pipe(duplex=False)
+        self.process = _CONTEXT.Process(target=_child, args=(command, analyze_one, writer), daemon=True)
+        self.process.start()
+        writer.close()
+        self.started = time.monotonic()
+
+    def collect(self) -> Result:
+        """The child's result; call when its pipe is readable (data, or closed by its death)."""
+        try:
+            data = self.reader.recv_bytes()
+        except (EOFError, OSError):
+            data = None
+        self.reader.close()
+        self.process.join()
+        if data is not None:
+            return pickle.loads(data)
+        code = self.process.exitcode
+        why = f"killed by {_signal_name(code)}" if code is not None and code < 0 else f"exit code {code}"
+        return Failure(self.command.file, f"the parser crashed ({why}); this translation unit was skipped")
+
+    def stop(self, why: str) -> Failure:
+        self.process.kill()
+        self.process.join()
+        self.reader.close()
+        return Failure(self.command.file, why)
+
+
+def run_parallel(
+    commands: list[CompileCommand],
+    analyze_one: Callable[[CompileCommand], Result],
+    jobs: int,
+    timeout: float | None,
+) -> Iterator[tuple[CompileCommand, Result]]:
+    """Results in completion order; every command gives exactly one."""
+    pending = list(reversed(commands))
+    running: list[_Running] = []
+    try:
+        while pending or running:
+            while pending and len(running) < max(jobs, 1):
+                running.append(_Running(pending.pop(), analyze_one))
+            wait_for = None
+            if timeout is not None:
+                soonest = min(r.started for r in running) + timeout
+                wait_for = max(0.0, soonest - time.monotonic())
+            ready = wait([r.reader for r in running], wait_for)
+            for unit in list(running):
+                if unit.reader in ready:
+                    running.remove(unit)
+                    yield unit.command, unit.collect()
+                elif timeout is not None and time.monotonic() - unit.started > timeout:
+                    running.remove(unit)
+                    yield unit.command, unit.stop(f"timed out after {timeout:g} s (--tu-timeout); skipped")
+    finally:  # interrupted or abandoned: leave no child behind
+        for unit in running:
+            unit.stop("interrupted")
+
+
+def default_jobs() -> int:
+    return len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else os.cpu_count() or 1

@@ -1,0 +1,65 @@
+"""``sclint diagram``: formats by extension, one file per machine, Graphviz missing."""
+
+from __future__ import annotations
+
+from conftest import FIXTURES
+
+from sclint.cli import main
+
+SEVERAL = str(FIXTURES / "constructs" / "several_machines.cpp")
+TRAFFIC = str(FIXTURES / "document" / "traffic_light.cpp")
+
+
+def test_extension_picks_the_format(in_root, tmp_path):
+    for name, start in [("d.dot", b"digraph"), ("d.svg", b"<?xml"), ("d.png", b"\x89PNG"), ("d.pdf", b"%PDF"), ("d.mmd", b"stateDiagram-v2")]:
+        assert main(["diagram", TRAFFIC, "-o", str(tmp_path / name)]) == 0
+        assert (tmp_path / name).read_bytes().startswith(start), name
+
+
+def test_dash_writes_dot_to_stdout(in_root, capsys):
+    assert main(["diagram", TRAFFIC, "-o", "-"]) == 0
+    assert capsys.readouterr().out.startswith("digraph statechart {")
+
+
+def test_machine_placeholder_writes_one_file_per_machine(in_root, tmp_path):
+    assert main(["diagram", SEVERAL, "-o", str(tmp_path / "{machine}.dot")]) == 0
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["Fan.dot", "Lamp.dot", "Tank.dot"]
+    lamp = (tmp_path / "Lamp.dot").read_text()
+    assert "LampOn" in lamp and "FanFast" not in lamp
+
+
+def test_without_placeholder_all_machines_share_one_drawing_each_in_its_frame(in_root, tmp_path):
+    out = tmp_path / "all.dot"
+    assert main(["diagram", SEVERAL, "-o", str(out)]) == 0
+    assert out.read_text().count('subgraph "cluster.c_3A.S.') >= 3 + 1  # three frames, plus FanRunning
+
+
+def test_machine_option_selects_by_short_name(in_root, tmp_path, capsys):
+    out = tmp_path / "fan.mmd"
+    assert main(["diagram", SEVERAL, "--machine", "Fan", "-o", str(out)]) == 0
+    assert "FanSlow" in out.read_text() and "Lamp" not in out.read_text()
+    assert main(["diagram", SEVERAL, "--machine", "Nope", "-o", str(out)]) == 2
+    assert "no machine named 'Nope' (machines: Fan, Lamp, Tank)" in capsys.readouterr().err
+
+
+def test_unknown_extension_is_a_usage_error(in_root, tmp_path, capsys):
+    assert main(["diagram", TRAFFIC, "-o", str(tmp_path / "d.txt")]) == 2
+    assert "unknown diagram format '.txt'" in capsys.readouterr().err
+    assert not list(tmp_path.iterdir())
+
+
+def test_findings_are_drawn(in_root, tmp_path):
+    out = tmp_path / "motion.dot"
+    assert main(["diagram", str(FIXTURES / "document" / "motion_old.cpp"), "-o", str(out)]) == 0
+    close = next(line for line in out.read_text().splitlines() if line.strip().startswith('"c_3A.S.close_5Fto_5Ftarget" ['))
+    assert 'style="rounded,dashed"' in close and "SC101" in close
+
+
+def test_missing_graphviz_still_writes_the_dot_and_says_what_to_install(in_root, tmp_path, monkeypatch, capsys):
+    monkeypatch.setenv("PATH", str(tmp_path / "empty"))
+    out = tmp_path / "d.svg"
+    assert main(["diagram", TRAFFIC, "-o", str(out)]) == 2
+    assert not out.exists()
+    assert (tmp_path / "d.dot").read_text().startswith("digraph statechart {")
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "'dot' not found" in err[0] and "apt-get install graphviz" in err[0]

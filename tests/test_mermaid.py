@@ -1,0 +1,70 @@
+"""The Mermaid stateDiagram-v2: blocks, regions, what Mermaid cannot show, golden files."""
+
+from __future__ import annotations
+
+import pytest
+from conftest import BOOST_EXAMPLES, FIXTURES, model_of
+from snapshot import assert_snapshot
+
+from sclint.model import Location
+from sclint.reporters.mermaid import text as label
+from sclint.reporters.mermaid import to_mermaid
+from sclint.rules import Finding
+
+CONSTRUCTS, DOCUMENT = FIXTURES / "constructs", FIXTURES / "document"
+
+
+def test_composite_states_are_blocks_with_their_initial_state(in_root):
+    text = to_mermaid(model_of(DOCUMENT / "traffic_light.cpp"), [])
+    assert text.startswith("stateDiagram-v2\n")
+    block = text[text.index('state "running" as running {') : text.index("    }")]
+    assert "[*] --> red" in block and "red --> green : evTimeout" in block
+    assert "orange --> red : evTimeout (custom)" in block
+    assert "stopped --> running : evStartStop" in text.split("    }")[1]
+
+
+def test_orthogonal_regions_are_separated_by_dashes(in_root):
+    text = to_mermaid(model_of(BOOST_EXAMPLES / "Keyboard"), [])
+    block = text[text.index('state "Active" as Active {') :]
+    assert block.count("\n        --\n") == 2
+    assert block.count("[*] --> ") == 3
+
+
+def test_history_is_said_in_a_comment_and_points_at_the_default(in_root):
+    text = to_mermaid(model_of(CONSTRUCTS / "history_deep.cpp"), [])
+    assert "%% Help --EvBack--> deep history of Editing (default Insert)" in text
+    assert "editor__Help --> editor__Insert : EvBack (H*)" in text
+
+
+def test_termination_goes_to_the_end_of_its_block(in_root):
+    text = to_mermaid(model_of(CONSTRUCTS / "termination.cpp"), [])
+    alive = text[text.index('state "Alive" as proc__Alive {') : text.index("    }")]
+    assert "proc__Working --> [*] : EvExit" in alive
+    assert "    proc__Alive --> [*] : EvKill" in text
+
+
+def test_several_machines_are_each_a_block(in_root):
+    text = to_mermaid(model_of(CONSTRUCTS / "namespaces.cpp"), [])
+    assert 'state "printer::Printer" as printer__Printer {' in text
+    assert 'state "scanner::Scanner" as scanner__Scanner {' in text
+    assert "printer__Idle" in text and "scanner__Idle" in text  # same short names, distinct ids
+
+
+def test_findings_become_classes_on_leaf_states(in_root):
+    model = model_of(DOCUMENT / "motion_old.cpp")
+    at = Location("fixtures/document/motion_old.cpp", 1, 1)
+    text = to_mermaid(model, [Finding("SC101", "never entered", at, "close_to_target", severity="warning")])
+    assert "%% SC101: never entered" in text
+    assert "class close_to_target unreachable" in text and "classDef unreachable" in text
+
+
+def test_label_text_cannot_end_a_statement(in_root):
+    assert label('a;b"c#') == "a#59;b#quot;c#35;"
+
+
+SNAPSHOT_INPUTS = sorted(p for folder in (CONSTRUCTS, DOCUMENT) for p in folder.glob("*.cpp"))
+
+
+@pytest.mark.parametrize("path", SNAPSHOT_INPUTS, ids=lambda p: f"{p.parent.name}/{p.stem}")
+def test_mermaid_snapshot(in_root, path):
+    assert_snapshot(f"mermaid/{path.parent.name}/{path.stem}.mmd", to_mermaid(model_of(path), []))

@@ -8,9 +8,13 @@ import json
 import os
 import sys
 import tempfile
+from pathlib import Path
 
 from sclint import __version__
 from sclint.analyzer import AnalysisError, DatabaseError, Request, analyze, plan
+from sclint.analyzer.cache import CACHE_ENV, DEFAULT_DIR
+from sclint.analyzer.cache import default_dir as default_cache_dir
+from sclint.analyzer.runner import default_jobs
 from sclint.config import Config, ConfigError, check_selectors, find_config, load_config
 from sclint.docs import reference_markdown, rule_markdown
 from sclint.render import GraphvizMissing, RenderError, render
@@ -49,15 +53,30 @@ def write_output(path: str, text: str | bytes) -> None:
     try:
         with os.fdopen(fd, "wb") as out:
             out.write(text.encode("utf-8") if isinstance(text, str) else text)
+        # mkstemp makes the file 0600; give it the mode an ordinary open() would have
+        os.chmod(tmp, existing_mode(path))
         os.replace(tmp, path)
     except BaseException:
         os.unlink(tmp)
         raise
 
 
+def existing_mode(path: str) -> int:
+    try:
+        return os.stat(path).st_mode & 0o7777
+    except OSError:
+        umask = os.umask(0)
+        os.umask(umask)
+        return 0o666 & ~umask
+
+
 def add_input_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("paths", nargs="*", help="C++ files or folders (default: every TU of the compile database)")
     parser.add_argument("-p", dest="build_dir", metavar="DIR", help="build folder holding compile_commands.json")
+    parser.add_argument("-j", "--jobs", type=positive_int, default=default_jobs(), help="translation units parsed at once (default: the number of CPUs)")
+    parser.add_argument("--tu-timeout", type=float, default=300.0, metavar="SECONDS", help="give up a translation unit after this long (default: 300)")
+    parser.add_argument("--no-cache", action="store_true", help="parse everything again; neither read nor write the cache")
+    parser.add_argument("--cache-dir", metavar="DIR", help=f"facts cache (default: ${CACHE_ENV} or {DEFAULT_DIR})")
 
 
 def build_parser() -> ArgumentParser:
@@ -80,8 +99,23 @@ def split_extra_args(argv: list[str]) -> tuple[list[str], list[str]]:
     return argv, []
 
 
+def positive_int(text: str) -> int:
+    value = int(text)
+    if value < 1:
+        raise argparse.ArgumentTypeError(f"must be at least 1, not {value}")
+    return value
+
+
 def request_from(args, extra: list[str]) -> Request:
-    return Request(paths=list(args.paths), build_dir=args.build_dir, extra_args=extra)
+    cache = None if args.no_cache else Path(args.cache_dir) if args.cache_dir else default_cache_dir()
+    return Request(
+        paths=list(args.paths),
+        build_dir=args.build_dir,
+        extra_args=extra,
+        jobs=args.jobs,
+        tu_timeout=args.tu_timeout,
+        cache_dir=cache,
+    )
 
 
 def run_model(args, extra) -> int:
@@ -107,84 +141,6 @@ def run_table(args, extra) -> int:
     for failure in model.failures:
         print(f"sclint: error: {failure.file}: {failure.message}", file=sys.stderr)
     return EXIT_FAILURE if model.failures else EXIT_CLEAN
-
-
-#: Diagram formats by the output's extension; Graphviz renders all but dot and Mermaid.
-DIAGRAM_FORMATS = {".dot": "dot", ".svg": "svg", ".png": "png", ".pdf": "pdf", ".mmd": "mermaid"}
-
-
-def add_diagram_parser(commands) -> None:
-    parser = commands.add_parser("diagram", help="draw the machines: dot, SVG, PNG, PDF or Mermaid")
-    add_input_arguments(parser)
-    parser.add_argument("--machine", metavar="NAME", help="draw only this machine (qualified or unqualified name)")
-    parser.add_argument(
-        "-o",
-        dest="output",
-        metavar="OUT",
-        default="-",
-        help="output file; its extension picks the format (" + ", ".join(DIAGRAM_FORMATS) + "); "
-        "{machine} in it gives one file per machine; - writes dot to stdout (default)",
-    )
-
-
-def diagram_format(output: str) -> str:
-    if output == "-":
-        return "dot"
-    extension = os.path.splitext(output)[1].lower()
-    if extension not in DIAGRAM_FORMATS:
-        raise UsageError(f"{output}: unknown diagram format '{extension}' (use one of {', '.join(DIAGRAM_FORMATS)})")
-    return DIAGRAM_FORMATS[extension]
-
-
-def machine_file_name(name: str) -> str:
-    """A machine's name as a file name part: ``ns::Machine`` -> ``ns_Machine``."""
-    return "".join(ch if ch.isalnum() or ch in "_-." else "_" for ch in name.replace("::", "_"))
-
-
-def diagram_outputs(model, output: str, wanted: str | None) -> list[tuple[str, list[str]]]:
-    """(file, machine USRs) pairs: one file per machine with ``{machine}``, else one for all."""
-    machines = list(model.machines.values())
-    if wanted:
-        machines = [m for m in machines if wanted in (m.name, m.name.rpartition("::")[2])]
-        if not machines:
-            known = ", ".join(m.name for m in model.machines.values()) or "none"
-            raise UsageError(f"no machine named '{wanted}' (machines: {known})")
-    if not machines:
-        raise UsageError("no state machine found in the input")
-    if "{machine}" in output:
-        return [(output.replace("{machine}", machine_file_name(m.name)), [m.usr]) for m in machines]
-    return [(output, [m.usr for m in machines])]
-
-
-def run_diagram(args, extra) -> int:
-    """Without Graphviz, each drawing is still written as .dot next to where it was asked
-    for, and one line says what to install; exit 2 then, as for unparseable files."""
-    fmt = diagram_format(args.output)
-    model = analyze(request_from(args, extra))
-    findings = run_all(model)
-    missing: GraphvizMissing | None = None
-    for path, machines in diagram_outputs(model, args.output, args.machine):
-        if fmt == "mermaid":
-            write_output(path, to_mermaid(model, findings, machines=machines))
-            continue
-        folder = "." if path == "-" else os.path.relpath(os.path.dirname(os.path.abspath(path)))
-        dot_text = to_dot(model, findings, machines=machines, link_from=folder)
-        if fmt == "dot":
-            write_output(path, dot_text)
-            continue
-        try:
-            write_output(path, render(dot_text, fmt))
-        except GraphvizMissing as err:
-            missing = err
-            write_output(os.path.splitext(path)[0] + ".dot", dot_text)
-        except RenderError as err:
-            print(f"sclint: error: {path}: {err}", file=sys.stderr)
-            return EXIT_FAILURE
-    if missing:
-        print(f"sclint: error: {missing}; wrote the .dot file(s) instead", file=sys.stderr)
-    for failure in model.failures:
-        print(f"sclint: error: {failure.file}: {failure.message}", file=sys.stderr)
-    return EXIT_FAILURE if missing or model.failures else EXIT_CLEAN
 
 
 CHECK_FORMATS = ("text", "json", "sarif", "github")
@@ -280,7 +236,85 @@ def run_rule(args, extra) -> int:
     return EXIT_CLEAN
 
 
-COMMANDS = {"model": run_model, "table": run_table, "diagram": run_diagram, "check": run_check, "rules": run_rules, "rule": run_rule}
+#: Diagram formats by the output's extension; Graphviz renders all but dot and Mermaid.
+DIAGRAM_FORMATS = {".dot": "dot", ".svg": "svg", ".png": "png", ".pdf": "pdf", ".mmd": "mermaid"}
+
+
+def add_diagram_parser(commands) -> None:
+    parser = commands.add_parser("diagram", help="draw the machines: dot, SVG, PNG, PDF or Mermaid")
+    add_input_arguments(parser)
+    parser.add_argument("--machine", metavar="NAME", help="draw only this machine (qualified or unqualified name)")
+    parser.add_argument(
+        "-o",
+        dest="output",
+        metavar="OUT",
+        default="-",
+        help="output file; its extension picks the format (" + ", ".join(DIAGRAM_FORMATS) + "); "
+        "{machine} in it gives one file per machine; - writes dot to stdout (default)",
+    )
+
+
+def diagram_format(output: str) -> str:
+    if output == "-":
+        return "dot"
+    extension = os.path.splitext(output)[1].lower()
+    if extension not in DIAGRAM_FORMATS:
+        raise UsageError(f"{output}: unknown diagram format '{extension}' (use one of {', '.join(DIAGRAM_FORMATS)})")
+    return DIAGRAM_FORMATS[extension]
+
+
+def machine_file_name(name: str) -> str:
+    """A machine's name as a file name part: ``ns::Machine`` -> ``ns_Machine``."""
+    return "".join(ch if ch.isalnum() or ch in "_-." else "_" for ch in name.replace("::", "_"))
+
+
+def diagram_outputs(model, output: str, wanted: str | None) -> list[tuple[str, list[str]]]:
+    """(file, machine USRs) pairs: one file per machine with ``{machine}``, else one for all."""
+    machines = list(model.machines.values())
+    if wanted:
+        machines = [m for m in machines if wanted in (m.name, m.name.rpartition("::")[2])]
+        if not machines:
+            known = ", ".join(m.name for m in model.machines.values()) or "none"
+            raise UsageError(f"no machine named '{wanted}' (machines: {known})")
+    if not machines:
+        raise UsageError("no state machine found in the input")
+    if "{machine}" in output:
+        return [(output.replace("{machine}", machine_file_name(m.name)), [m.usr]) for m in machines]
+    return [(output, [m.usr for m in machines])]
+
+
+def run_diagram(args, extra) -> int:
+    """Without Graphviz, each drawing is still written as .dot next to where it was asked
+    for, and one line says what to install; exit 2 then, as for unparseable files."""
+    fmt = diagram_format(args.output)
+    model = analyze(request_from(args, extra))
+    findings = run_all(model)
+    missing: GraphvizMissing | None = None
+    for path, machines in diagram_outputs(model, args.output, args.machine):
+        if fmt == "mermaid":
+            write_output(path, to_mermaid(model, findings, machines=machines))
+            continue
+        folder = "." if path == "-" else os.path.relpath(os.path.dirname(os.path.abspath(path)))
+        dot_text = to_dot(model, findings, machines=machines, link_from=folder)
+        if fmt == "dot":
+            write_output(path, dot_text)
+            continue
+        try:
+            write_output(path, render(dot_text, fmt))
+        except GraphvizMissing as err:
+            missing = err
+            write_output(os.path.splitext(path)[0] + ".dot", dot_text)
+        except RenderError as err:
+            print(f"sclint: error: {path}: {err}", file=sys.stderr)
+            return EXIT_FAILURE
+    if missing:
+        print(f"sclint: error: {missing}; wrote the .dot file(s) instead", file=sys.stderr)
+    for failure in model.failures:
+        print(f"sclint: error: {failure.file}: {failure.message}", file=sys.stderr)
+    return EXIT_FAILURE if missing or model.failures else EXIT_CLEAN
+
+
+COMMANDS = {"model": run_model, "table": run_table, "check": run_check, "rules": run_rules, "rule": run_rule, "diagram": run_diagram}
 
 
 def main(argv: list[str] | None = None) -> int:

@@ -21,6 +21,7 @@ from sclint.render import GraphvizMissing, RenderError, render
 from sclint.reporters import table
 from sclint.reporters.dot import to_dot
 from sclint.reporters.mermaid import to_mermaid
+from sclint.reporters.text import summary as findings_summary
 from sclint.rules import REGISTRY, SEVERITIES, find_rule, lint, run_all
 
 EXIT_CLEAN = 0
@@ -177,11 +178,8 @@ def check_config(args, extra: list[str]) -> tuple[Config, Request]:
         config.select = check_selectors(args.select, "--select")
     if args.ignore is not None:
         config.ignore = check_selectors(args.ignore, "--ignore")
-    request = Request(
-        paths=list(args.paths),
-        build_dir=args.build_dir or config.compile_commands,
-        extra_args=config.extra_args + extra,  # the command line's flags last, so they win
-    )
+    request = request_from(args, config.extra_args + extra)  # the command line's flags last, so they win
+    request.build_dir = args.build_dir or config.compile_commands
     if config.exclude:
         kept = [c.file for c in plan(request) if not config.excluded(c.file)]
         if not kept:
@@ -197,8 +195,6 @@ def render_findings(output_format: str, model, findings) -> str:
 
 def run_check(args, extra) -> int:
     """Exit 2 when some file gave no facts, else 1 when a finding reaches --fail-on."""
-    from sclint.reporters.text import summary
-
     config, request = check_config(args, extra)
     model = analyze(request)
     findings = lint(model, config)
@@ -210,7 +206,7 @@ def run_check(args, extra) -> int:
             for reason in state.unresolved:
                 at = state.location
                 print(f"sclint: unresolved: {at.file}:{at.line}: state '{state.name}': {reason}", file=sys.stderr)
-    print(summary(model, findings), file=sys.stderr)
+    print(findings_summary(model, findings), file=sys.stderr)
     if model.failures:
         return EXIT_FAILURE
     threshold = SEVERITIES.index(args.fail_on)

@@ -16,7 +16,7 @@ from pathlib import Path
 
 import pytest
 
-from conftest import FIXTURES, model_of
+from conftest import FIXTURES, ROOT, model_of
 from sclint.config import Config
 from sclint.rules import REGISTRY, lint
 
@@ -59,7 +59,7 @@ def describe(keys, findings: dict) -> str:
     for path, line, rule_id in sorted(keys):
         finding = findings.get((path, line, rule_id))
         detail = f"  ({finding.message})" if finding else ""
-        lines.append(f"    {path.relative_to(FIXTURES)}:{line}: {rule_id}{detail}")
+        lines.append(f"    {path.relative_to(ROOT)}:{line}: {rule_id}{detail}")
     return "\n".join(lines) or "    (none)"
 
 
@@ -72,7 +72,7 @@ def test_findings_match_the_expect_markers(case, in_root):
     actual, findings = actual_findings(case)
     missing, unexpected = expected - actual, actual - expected
     assert not missing and not unexpected, (
-        f"{case.relative_to(FIXTURES)}: findings differ from its expect markers\n"
+        f"{case.relative_to(ROOT)}: findings differ from its expect markers\n"
         f"  missing:\n{describe(missing.elements(), findings)}\n"
         f"  unexpected:\n{describe(unexpected.elements(), findings)}"
     )

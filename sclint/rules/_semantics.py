@@ -80,7 +80,8 @@ def entry_graph(machine: Machine) -> nx.DiGraph:
     graph.add_nodes_from(machine.states)
     for initial in machine.initial:
         if initial in machine.states:
-            graph.add_edges_from((machine.usr, usr, {"reactions": []}) for usr in entered_by(machine, initial, initials))
+            entered = entered_by(machine, initial, initials)
+            graph.add_edges_from((machine.usr, usr, {"reactions": []}) for usr in entered)
     for state in machine.states.values():
         for reaction in effective_reactions(state):
             for target in reaction.targets:

@@ -121,17 +121,14 @@ def _with_severity(current: Rule, findings: Iterable[Finding]) -> list[Finding]:
     return [f if f.severity else replace(f, severity=current.severity) for f in findings]
 
 
-def lint(model: Model, config: Config, read_source: Callable[[str], str] = suppress.read_source) -> list[Finding]:
+def lint(model: Model, config: Config) -> list[Finding]:
     """What ``sclint check`` reports: the enabled rules' findings less suppression
     comments, plus the findings of the suppressions-phase rules, with the configured
-    severities and per-file ignores, sorted by location.
-
-    ``read_source(path)`` gives a file's text for its suppression comments.
-    """
+    severities and per-file ignores, sorted by location."""
     enabled = config.enabled_rules()
     findings = config.apply(run_all(model, enabled))
     files = sorted(suppress.project_files(model) | {finding.location.file for finding in findings})
-    comments = [c for path in files for c in suppress.parse(path, read_source(path))]
+    comments = [c for path in files for c in suppress.parse(path, suppress.read_source(path))]
     kept = suppress.apply(findings, comments, find_rule, {r.id for r in enabled})
     for current in enabled:
         if current.phase == "suppressions":

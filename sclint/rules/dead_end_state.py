@@ -1,7 +1,7 @@
 from __future__ import annotations
 
 from sclint.rules import Finding, Related, rule
-from sclint.rules._semantics import all_resolved, effective_reactions, entry_graph, may_exit, reachable_states
+from sclint.rules._semantics import all_resolved, effective_reactions, may_exit, reachable_states
 
 
 @rule("SC102", "dead-end-state", "warning")
@@ -44,7 +44,7 @@ def check(model):
     ```
     """
     for machine in model.machines.values():
-        reachable = reachable_states(machine, entry_graph(machine))
+        reachable = reachable_states(machine)
         if not all_resolved(machine, reachable):
             continue
         firing = [reaction for usr in reachable for reaction in effective_reactions(machine.states[usr])]

@@ -62,28 +62,17 @@ def check(model):
         reachable = reachable_states(machine, graph)
         if not all_resolved(machine, reachable):
             continue
-        initials = initial_graph(machine)
         firing = [reaction for usr in reachable for reaction in effective_reactions(machine.states[usr])]
-        for usr in sorted(reachable):
-            deferring = machine.states[usr]
-            deferrals = [r for r in effective_reactions(deferring) if r.kind == "deferral"]
+        for deferring in machine.states.values():
+            if deferring.usr not in reachable:
+                continue
+            deferrals = [
+                r for r in effective_reactions(deferring) if r.kind == "deferral" and r.event != EVENT_BASE_USR
+            ]  # deferring every event (sc::event_base) leaves no one event to look for
             if not deferrals:
                 continue
-            leaving = [reaction for reaction in firing if may_exit(machine, reaction, usr)]
-            after: set[str] = set()
-            if leaving:
-                staying = {other for other in reachable if other != usr and may_be_active_together(machine, other, usr)}
-                entered = {
-                    entered_usr
-                    for reaction in leaving
-                    for target in reaction.targets
-                    if target in machine.states
-                    for entered_usr in entered_by(machine, target, initials)
-                }
-                after = reachable_from(machine, staying | entered, graph)
+            after = _active_after_leaving(machine, deferring.usr, reachable, firing, graph)
             for deferral in deferrals:
-                if deferral.event == EVENT_BASE_USR:
-                    continue  # deferring every event: there is no one event to look for
                 if any(_reacts(machine.states[other], deferral.event) for other in after):
                     continue
                 event = model.name(deferral.event)
@@ -94,6 +83,25 @@ def check(model):
                     deferral.location,
                     subject=event,
                 )
+
+
+def _active_after_leaving(machine, usr: str, reachable: set[str], firing: list, graph) -> set[str]:
+    """The states that may be active once ``usr`` is left (when Boost posts its deferred
+    events again): those that may stay active beside it, those the reactions leaving it
+    enter, and everything reachable from there.  Empty when nothing leaves it."""
+    leaving = [reaction for reaction in firing if may_exit(machine, reaction, usr)]
+    if not leaving:
+        return set()
+    staying = {other for other in reachable if other != usr and may_be_active_together(machine, other, usr)}
+    initials = initial_graph(machine)
+    entered = {
+        entered_usr
+        for reaction in leaving
+        for target in reaction.targets
+        if target in machine.states
+        for entered_usr in entered_by(machine, target, initials)
+    }
+    return reachable_from(machine, staying | entered, graph)
 
 
 def _reacts(state, event: str) -> bool:

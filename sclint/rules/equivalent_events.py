@@ -2,7 +2,7 @@ from __future__ import annotations
 
 from sclint.model import EVENT_BASE_USR
 from sclint.rules import Finding, Related, rule
-from sclint.rules._semantics import all_resolved, effective_reactions, entry_graph, reachable_states
+from sclint.rules._semantics import all_resolved, effective_reactions, reachable_states
 
 
 @rule("SC303", "equivalent-events", "note")
@@ -44,7 +44,7 @@ def check(model):
     """
     handling: dict[str, set[tuple]] = {}
     for machine in model.machines.values():
-        reachable = reachable_states(machine, entry_graph(machine))
+        reachable = reachable_states(machine)
         if not all_resolved(machine, reachable):
             return  # an unresolved state may tell any two events apart
         for usr in reachable:

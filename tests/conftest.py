@@ -14,9 +14,14 @@ FIXTURES = ROOT / "fixtures"
 BOOST_EXAMPLES = Path("/usr/share/doc/libboost1.74-doc/examples/libs/statechart/example")
 
 
+#: Facts shared by every test process of a run (and by later runs: entries are checked
+#: against the sources, their includes and the analyzer's code, as for users).
+FACTS_CACHE = ROOT / ".pytest_cache" / "sclint-facts"
+
+
 @functools.lru_cache(maxsize=None)
 def _model(paths: tuple[str, ...], extra: tuple[str, ...] = ()):
-    return analyze(Request(paths=list(paths), extra_args=list(extra)))
+    return analyze(Request(paths=list(paths), extra_args=list(extra), cache_dir=FACTS_CACHE))
 
 
 def model_of(*paths, extra=()):

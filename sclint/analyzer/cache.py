@@ -1,7 +1,7 @@
 """Per-translation-unit facts cache, so that a warm run re-parses nothing.
 
-An entry is found by a hash of the TU's path, content and flags and of the sclint and
-libclang versions; it holds the facts and the files the TU included, each with its
+An entry is found by a hash of the TU's path, content and flags, of the sclint and
+libclang versions and of the analyzer's code; it holds the facts and the files the TU included, each with its
 size, mtime and content hash, and it is used only while every one of them still
 matches (a changed header invalidates exactly the TUs that include it).  Entries are
 written to a temporary file and renamed, so two runs can share the folder; an entry
@@ -25,7 +25,6 @@ from sclint.analyzer.facts import TUFacts
 CACHE_ENV = "SCLINT_CACHE_DIR"
 DEFAULT_DIR = ".sclint_cache"
 DEFAULT_LIMIT = 256 * 1024 * 1024
-FORMAT = 1  # bump when the facts' shape changes
 
 
 @dataclass(frozen=True)
@@ -46,13 +45,22 @@ def default_dir() -> Path:
     return Path(os.environ.get(CACHE_ENV) or DEFAULT_DIR)
 
 
+def analyzer_digest() -> str:
+    """A hash of the analyzer's own code: facts made by other code are other facts, even
+    under the same version number (a development checkout, a patched install)."""
+    digest = hashlib.sha1()
+    for source in sorted(Path(__file__).parent.glob("*.py")) + [Path(__file__).parent.parent / "model.py"]:
+        digest.update(source.read_bytes())
+    return digest.hexdigest()
+
+
 class FactsCache:
     def __init__(self, folder: Path, limit: int = DEFAULT_LIMIT):
         from sclint.analyzer.libclang import version
 
         self.folder = Path(folder)
         self.limit = limit
-        self._salt = f"{FORMAT}\0{__version__}\0{version()}".encode()
+        self._salt = f"{__version__}\0{analyzer_digest()}\0{version()}".encode()
         self._digests: dict[tuple[str, int, int], str] = {}  # one hash per file per run
 
     def _file_digest(self, path: str, stat: os.stat_result) -> str:

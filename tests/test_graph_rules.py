@@ -151,6 +151,12 @@ def test_a_reachable_unresolved_state_silences_its_machine():
     assert findings(dead_end_state, model) == []
 
 
+def test_a_machine_that_starts_in_a_state_sclint_does_not_know_is_not_judged():
+    model = build(state("A", MACHINE, reaction("deferral", "EvX")), initial="Unknown")
+    for rule_module in (unreachable_state, dead_end_state, deferred_never_handled, equivalent_events):
+        assert findings(rule_module, model) == []
+
+
 def test_an_unreachable_unresolved_state_is_not_reported():
     model = build(
         state("A", MACHINE, reaction("transition", "EvX", "A")),

@@ -108,11 +108,12 @@ def reachable_from(machine: Machine, starts: Iterable[str], graph: nx.DiGraph) -
     return found & machine.states.keys()
 
 
-def all_resolved(machine: Machine, usrs: Iterable[str]) -> bool:
-    """No state among ``usrs`` has unresolved facts.  A reachable unresolved state may
-    react, enter or leave in ways the model does not show, so the graph rules say nothing
-    about its machine rather than guess."""
-    return not any(machine.states[usr].unresolved for usr in usrs)
+def reachability_is_known(machine: Machine, reachable: Iterable[str]) -> bool:
+    """The machine starts in a state sclint knows, and no reachable state has unresolved
+    facts.  Otherwise the model may not show what the machine enters, how it reacts or
+    how it leaves, so the graph rules say nothing about the machine rather than guess."""
+    starts_known = any(usr in machine.states for usr in machine.initial)
+    return starts_known and not any(machine.states[usr].unresolved for usr in reachable)
 
 
 def may_be_active_together(machine: Machine, a: str, b: str) -> bool:

@@ -1,7 +1,7 @@
 from __future__ import annotations
 
 from sclint.rules import Finding, Related, rule
-from sclint.rules._semantics import all_resolved, effective_reactions, may_exit, reachable_states
+from sclint.rules._semantics import effective_reactions, may_exit, reachability_is_known, reachable_states
 
 
 @rule("SC102", "dead-end-state", "warning")
@@ -15,7 +15,8 @@ def check(model):
     `transit<>()` or `terminate()` that leaves it. Composite states are not reported:
     one whose inner states still change is not stuck (an outermost state that lives as
     long as the machine is normal), and one whose inner states are stuck is reported
-    through them, innermost first, once.
+    through them, innermost first, once. A machine whose initial state sclint does not
+    know, or with a reachable state whose facts it could not resolve, is skipped.
 
     ## Why is this bad?
     Once the machine gets there, every later event is discarded, deferred or handled in
@@ -45,7 +46,7 @@ def check(model):
     """
     for machine in model.machines.values():
         reachable = reachable_states(machine)
-        if not all_resolved(machine, reachable):
+        if not reachability_is_known(machine, reachable):
             continue
         firing = [reaction for usr in reachable for reaction in effective_reactions(machine.states[usr])]
         for state in machine.states.values():

@@ -3,7 +3,6 @@ from __future__ import annotations
 from sclint.model import EVENT_BASE_USR
 from sclint.rules import Finding, rule
 from sclint.rules._semantics import (
-    all_resolved,
     effective_reactions,
     entered_by,
     entry_graph,
@@ -11,6 +10,7 @@ from sclint.rules._semantics import (
     initial_graph,
     may_be_active_together,
     may_exit,
+    reachability_is_known,
     reachable_from,
     reachable_states,
 )
@@ -25,7 +25,9 @@ def check(model):
     active after the state is left (the states that stay active, the states the leaving
     reactions enter, and everything reachable from those) and reports the deferral when
     none of them reacts to `E` other than by deferring it again. A state that is never
-    left never hands its deferred events back, so its deferrals are reported too.
+    left never hands its deferred events back, so its deferrals are reported too. A
+    machine whose initial state sclint does not know, or with a reachable state whose
+    facts it could not resolve, is skipped.
 
     ## Why is this bad?
     Boost.Statechart keeps a deferred event queued and posts it again when the deferring
@@ -60,7 +62,7 @@ def check(model):
     for machine in model.machines.values():
         graph = entry_graph(machine)
         reachable = reachable_states(machine, graph)
-        if not all_resolved(machine, reachable):
+        if not reachability_is_known(machine, reachable):
             continue
         firing = [reaction for usr in reachable for reaction in effective_reactions(machine.states[usr])]
         for deferring in machine.states.values():

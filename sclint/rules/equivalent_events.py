@@ -2,7 +2,7 @@ from __future__ import annotations
 
 from sclint.model import EVENT_BASE_USR
 from sclint.rules import Finding, Related, rule
-from sclint.rules._semantics import all_resolved, effective_reactions, reachable_states
+from sclint.rules._semantics import effective_reactions, reachability_is_known, reachable_states
 
 
 @rule("SC303", "equivalent-events", "note")
@@ -14,8 +14,9 @@ def check(model):
     takes there (kind, targets, history, action) and reports each group of events whose
     handling is the same in all of them, once. Unreachable states are left out, since
     their reactions never fire. A custom reaction runs a `react()` of its own for each
-    event, so events handled by one are never called equivalent. When a reachable state
-    has unresolved facts the rule says nothing.
+    event, so events handled by one are never called equivalent. When a machine's
+    initial state is unknown or a reachable state has unresolved facts, the rule says
+    nothing.
 
     ## Why is this bad?
     The machine cannot tell the events apart, so one of them is redundant: keeping both
@@ -45,8 +46,8 @@ def check(model):
     handling: dict[str, set[tuple]] = {}
     for machine in model.machines.values():
         reachable = reachable_states(machine)
-        if not all_resolved(machine, reachable):
-            return  # an unresolved state may tell any two events apart
+        if not reachability_is_known(machine, reachable):
+            return  # a state sclint cannot see into may tell any two events apart
         for usr in reachable:
             for reaction in effective_reactions(machine.states[usr]):
                 if reaction.event == EVENT_BASE_USR:

@@ -1,7 +1,7 @@
 from __future__ import annotations
 
 from sclint.rules import Finding, Related, rule
-from sclint.rules._semantics import all_resolved, entry_graph, reachable_states
+from sclint.rules._semantics import entry_graph, reachability_is_known, reachable_states
 
 
 @rule("SC101", "unreachable-state", "warning")
@@ -18,8 +18,8 @@ def check(model):
     counts. Inner states of an unreachable state are covered by its finding.
 
     The search assumes every reaction can fire, so a state reported here is one Boost
-    cannot enter. A machine with a reachable state whose facts sclint could not resolve
-    is skipped.
+    cannot enter. A machine whose initial state sclint does not know, or with a
+    reachable state whose facts it could not resolve, is skipped.
 
     ## Why is this bad?
     The state's code is dead: its entry and exit actions never run and its reactions
@@ -54,7 +54,7 @@ def check(model):
     for machine in model.machines.values():
         graph = entry_graph(machine)
         reachable = reachable_states(machine, graph)
-        if not all_resolved(machine, reachable):
+        if not reachability_is_known(machine, reachable):
             continue
         for state in machine.states.values():
             if state.usr in reachable or state.unresolved:

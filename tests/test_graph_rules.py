@@ -10,7 +10,7 @@ from __future__ import annotations
 import pytest
 
 from conftest import FIXTURES, model_of
-from sclint.model import EVENT_BASE_USR, Event, Location, Machine, Model, Reaction, State
+from sclint.model import EVENT_BASE_USR, Event, Failure, Location, Machine, Model, Reaction, State
 from sclint.rules import find_rule
 from sclint.rules import (
     dead_end_state,
@@ -263,6 +263,13 @@ def test_any_unresolved_state_may_name_the_event():
     assert findings(unused_event, model) == []
     resolved = build(state("A", MACHINE, reaction("transition", "EvX", "A")))
     assert [f.subject for f in findings(unused_event, resolved)] == ["EvY"]
+
+
+def test_a_file_that_gave_no_facts_may_name_or_post_any_event():
+    model = build(state("A", MACHINE, reaction("transition", "EvX", "A")), posted=False)
+    assert [f.rule for f in findings(unused_event, model) + findings(event_never_posted, model)] == ["SC301", "SC302"]
+    model.failures = [Failure("other.cpp", "the parser crashed")]
+    assert findings(unused_event, model) + findings(event_never_posted, model) == []
 
 
 def test_an_event_reacted_to_but_never_sent(in_root):

@@ -13,7 +13,8 @@ def check(model):
     or hands to a timer. The notes point at the reactions waiting for it.
 
     It is a note: the event may come from code that was not analysed (another library,
-    a test), or be constructed where sclint cannot see which event it is.
+    a test), or be constructed where sclint cannot see which event it is. When some
+    file gave no facts, the rule says nothing.
 
     ## Why is this bad?
     The reactions to it never fire, so the transitions they describe never happen. Often
@@ -34,6 +35,8 @@ def check(model):
     void Link::onTimer() { process_event( EvTimeout() ); }
     ```
     """
+    if model.failures:
+        return  # the file that gave no facts may be the one that posts
     reactions_by_event = {}
     for reaction in model.reactions():
         reactions_by_event.setdefault(reaction.event, []).append(reaction)

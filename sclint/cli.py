@@ -11,7 +11,7 @@ import tempfile
 from pathlib import Path
 
 from sclint import __version__
-from sclint.analyzer import AnalysisError, DatabaseError, Request, analyze, plan
+from sclint.analyzer import AnalysisError, DatabaseError, Request, analyze, in_scope, plan, report_scope
 from sclint.analyzer.cache import CACHE_ENV, DEFAULT_DIR
 from sclint.analyzer.cache import default_dir as default_cache_dir
 from sclint.analyzer.runner import default_jobs
@@ -100,6 +100,20 @@ def split_extra_args(argv: list[str]) -> tuple[list[str], list[str]]:
     return argv, []
 
 
+def analyze_showing_progress(request: Request):
+    """analyze(), with a progress bar on stderr when it is a terminal (nothing otherwise,
+    so that CI logs and pre-commit output stay clean)."""
+    if not sys.stderr.isatty():
+        return analyze(request)
+    from rich.console import Console
+    from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn
+
+    columns = (TextColumn("analysing"), BarColumn(), MofNCompleteColumn(), TimeElapsedColumn())
+    with Progress(*columns, console=Console(stderr=True), transient=True) as bar:
+        task = bar.add_task("analysing", total=None)
+        return analyze(request, progress=lambda done, total: bar.update(task, completed=done, total=total))
+
+
 def positive_int(text: str) -> int:
     value = int(text)
     if value < 1:
@@ -120,7 +134,7 @@ def request_from(args, extra: list[str]) -> Request:
 
 
 def run_model(args, extra) -> int:
-    model = analyze(request_from(args, extra))
+    model = analyze_showing_progress(request_from(args, extra))
     json.dump(model.to_json(), sys.stdout, indent=2)
     sys.stdout.write("\n")
     return EXIT_CLEAN
@@ -135,7 +149,7 @@ def add_table_parser(commands) -> None:
 
 def run_table(args, extra) -> int:
     """Informational, so never exit 1; files that gave no facts make the table partial: exit 2."""
-    model = analyze(request_from(args, extra))
+    model = analyze_showing_progress(request_from(args, extra))
     found = find_config(args.paths)
     findings = lint(model, load_config(found) if found else Config())  # counted as `check` reports them
     write_output(args.output, table.render(model, findings, args.format))
@@ -163,6 +177,9 @@ def add_check_parsers(commands) -> None:
     )
     check.add_argument("--exit-zero", action="store_true", help="exit 0 even when there are findings")
     check.add_argument("-v", "--verbose", action="store_true", help="also list what sclint could not resolve")
+    check.add_argument(
+        "--baseline", metavar="SARIF", help="report only findings not in this earlier 'sclint check --format sarif' output"
+    )
     rules = commands.add_parser("rules", help="list the rules")
     rules.add_argument("--markdown", action="store_true", help="print the rules reference (docs/rules.md)")
     rules.add_argument("-o", dest="output", metavar="FILE", default="-", help="write to FILE (default: stdout)")
@@ -181,10 +198,9 @@ def check_config(args, extra: list[str]) -> tuple[Config, Request]:
     request = request_from(args, config.extra_args + extra)  # the command line's flags last, so they win
     request.build_dir = args.build_dir or config.compile_commands
     if config.exclude:
-        kept = [c.file for c in plan(request) if not config.excluded(c.file)]
-        if not kept:
+        request.exclude = config.excluded
+        if not plan(request):
             raise UsageError(f"every input is excluded by {config.path}")
-        request.paths = kept
     return config, request
 
 
@@ -196,8 +212,11 @@ def render_findings(output_format: str, model, findings) -> str:
 def run_check(args, extra) -> int:
     """Exit 2 when some file gave no facts, else 1 when a finding reaches --fail-on."""
     config, request = check_config(args, extra)
-    model = analyze(request)
-    findings = lint(model, config)
+    model = analyze_showing_progress(request)
+    scope = report_scope(request)  # the model may be the whole database's; report on the paths given
+    findings = [f for f in lint(model, config) if in_scope(f.location.file, scope)]
+    if args.baseline:
+        findings = new_findings(findings, load_baseline(args.baseline))
     write_output(args.output, render_findings(args.format, model, findings))
     for failure in model.failures:
         print(f"sclint: error: {failure.file}: {failure.message}", file=sys.stderr)
@@ -283,7 +302,7 @@ def run_diagram(args, extra) -> int:
     """Without Graphviz, each drawing is still written as .dot next to where it was asked
     for, and one line says what to install; exit 2 then, as for unparseable files."""
     fmt = diagram_format(args.output)
-    model = analyze(request_from(args, extra))
+    model = analyze_showing_progress(request_from(args, extra))
     findings = run_all(model)
     missing: GraphvizMissing | None = None
     for path, machines in diagram_outputs(model, args.output, args.machine):

@@ -15,6 +15,7 @@ from sclint.analyzer import AnalysisError, DatabaseError, Request, analyze, in_s
 from sclint.analyzer.cache import CACHE_ENV, DEFAULT_DIR
 from sclint.analyzer.cache import default_dir as default_cache_dir
 from sclint.analyzer.runner import default_jobs
+from sclint.baseline import BaselineError, load_baseline, new_findings
 from sclint.config import Config, ConfigError, check_selectors, find_config, load_config
 from sclint.docs import reference_markdown, rule_markdown
 from sclint.render import GraphvizMissing, RenderError, render
@@ -212,11 +213,12 @@ def render_findings(output_format: str, model, findings) -> str:
 def run_check(args, extra) -> int:
     """Exit 2 when some file gave no facts, else 1 when a finding reaches --fail-on."""
     config, request = check_config(args, extra)
+    baseline = load_baseline(args.baseline) if args.baseline else None  # before the analysis: fail fast
     model = analyze_showing_progress(request)
     scope = report_scope(request)  # the model may be the whole database's; report on the paths given
     findings = [f for f in lint(model, config) if in_scope(f.location.file, scope)]
-    if args.baseline:
-        findings = new_findings(findings, load_baseline(args.baseline))
+    if baseline is not None:
+        findings = new_findings(findings, baseline)
     write_output(args.output, render_findings(args.format, model, findings))
     for failure in model.failures:
         print(f"sclint: error: {failure.file}: {failure.message}", file=sys.stderr)
@@ -341,7 +343,7 @@ def main(argv: list[str] | None = None) -> int:
         if args.command is None:
             raise UsageError("missing command (try 'sclint --help')")
         return COMMANDS[args.command](args, extra)
-    except (UsageError, ConfigError, AnalysisError, DatabaseError) as err:
+    except (UsageError, ConfigError, AnalysisError, DatabaseError, BaselineError) as err:
         print(f"sclint: error: {err}", file=sys.stderr)
         return EXIT_FAILURE
     except KeyboardInterrupt:

@@ -90,7 +90,8 @@ def test_database_without_paths_plans_every_entry(tmp_path):
 
 
 def test_paths_use_their_database_entry_and_default_flags_otherwise(tmp_path):
-    write_database(tmp_path, ["a.cpp"], flags=("-DFROM_DB",))
+    # with a database every entry is planned (b.cpp too); a header is left to the TUs that include it
+    write_database(tmp_path, ["a.cpp", "b.cpp"], flags=("-DFROM_DB",))
     (tmp_path / "a.cpp").write_text("")
     (tmp_path / "c.cpp").write_text("")
     (tmp_path / "h.hpp").write_text("")
@@ -98,6 +99,6 @@ def test_paths_use_their_database_entry_and_default_flags_otherwise(tmp_path):
     args = {c.file.rsplit("/", 1)[1]: c.args for c in plan(request)}
     assert args == {
         "a.cpp": ("-DFROM_DB", "-DEXTRA"),
+        "b.cpp": ("-DFROM_DB", "-DEXTRA"),
         "c.cpp": ("-x", "c++", "-std=c++17", "-DEXTRA"),
-        "h.hpp": ("-x", "c++-header", "-std=c++17", "-DEXTRA"),
     }

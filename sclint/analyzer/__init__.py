@@ -27,7 +27,7 @@ from sclint.model import Failure, Model
 SOURCE_SUFFIXES = (".cpp", ".cc", ".cxx", ".c++", ".C", ".cp")
 HEADER_SUFFIXES = (".hpp", ".h", ".hh", ".hxx", ".h++", ".ipp", ".inl")
 
-__all__ = ["AnalysisError", "DatabaseError", "Request", "analyze", "plan"]
+__all__ = ["AnalysisError", "DatabaseError", "Request", "analyze", "plan", "report_scope", "in_scope"]
 
 
 class AnalysisError(Exception):
@@ -43,6 +43,8 @@ class Request:
     jobs: int = field(default_factory=default_jobs)
     tu_timeout: float | None = 300.0  # seconds a TU may take before it is given up
     cache_dir: Path | None = None  # None: no cache
+    #: Translation units not to parse (the configuration's ``exclude``); None: parse all.
+    exclude: Callable[[str], bool] | None = None
 
 
 def collect_sources(paths: list[str]) -> list[str]:
@@ -56,7 +58,7 @@ def collect_sources(paths: list[str]) -> list[str]:
                 for name in sorted(files):
                     if name.endswith(SOURCE_SUFFIXES):
                         found[os.path.abspath(os.path.join(root, name))] = None
-        elif path.exists():
+        elif os.path.lexists(path):  # a dangling symlink too: that file's failure, not the run's
             found[os.path.abspath(path)] = None
         else:
             raise AnalysisError(f"{item}: no such file or directory")
@@ -64,34 +66,74 @@ def collect_sources(paths: list[str]) -> list[str]:
 
 
 def plan(request: Request) -> list[CompileCommand]:
-    """The translation units to parse, with their flags."""
-    commands: list[CompileCommand] = []
-    database = find_database(request.build_dir, request.paths) if request.use_database else None
+    """The translation units to parse, with their flags.
+
+    With a compile database, every one of its translation units is parsed even when
+    paths are given: whole-model rules (unreachable states, unused events) need the
+    whole program, and pre-commit passes only the changed files, perhaps split over
+    several calls.  The paths then choose which findings are reported
+    (``report_scope``); a header among them is covered by the units that include it,
+    and a source the database does not know is parsed with the default flags.
+    Without a database, the paths are parsed themselves, headers as headers.
+    """
+    database = database_of(request)
     entries = load_database(database) if database else []
-    if database and not request.paths:
-        commands = entries
-    else:
-        if not request.paths:
-            raise AnalysisError("no input: name C++ files or folders, or a build folder with -p")
-        by_file = {entry.file: entry for entry in entries}
-        for path in collect_sources(request.paths):
-            entry = by_file.get(path)
-            if entry is None:
-                flags = HEADER_FLAGS if path.endswith(HEADER_SUFFIXES) else DEFAULT_FLAGS
-                entry = CompileCommand(path, os.path.dirname(path), tuple(flags))
-            commands.append(entry)
+    if not database and not request.paths:
+        raise AnalysisError("no input: name C++ files or folders, or a build folder with -p")
+    known = {entry.file for entry in entries}
+    commands = list(entries)
+    for path in collect_sources(request.paths):
+        if path in known or database and path.endswith(HEADER_SUFFIXES):
+            continue
+        flags = HEADER_FLAGS if path.endswith(HEADER_SUFFIXES) else DEFAULT_FLAGS
+        commands.append(CompileCommand(path, os.path.dirname(path), tuple(flags)))
     if not commands:
         raise AnalysisError("no C++ input found")
     extra = tuple(request.extra_args)
-    return [CompileCommand(c.file, c.directory, c.args + extra) for c in commands]
+    return [
+        CompileCommand(c.file, c.directory, c.args + extra)
+        for c in commands
+        if request.exclude is None or not request.exclude(c.file)
+    ]
+
+
+def database_of(request: Request) -> Path | None:
+    return find_database(request.build_dir, request.paths) if request.use_database else None
+
+
+def report_scope(request: Request) -> list[str] | None:
+    """The absolute paths (files or folders) whose findings alone are reported: the
+    paths given when the model is built from the whole compile database; None when
+    every finding is reported (no paths, or no database: the paths are the model)."""
+    if not request.paths or database_of(request) is None:
+        return None
+    return [os.path.abspath(path) for path in request.paths]
+
+
+def in_scope(path: str, scope: list[str] | None) -> bool:
+    """True when ``path`` is one of the ``scope`` paths or lies below one of them."""
+    if scope is None:
+        return True
+    absolute = os.path.abspath(path)
+    return any(absolute == item or absolute.startswith(item.rstrip(os.sep) + os.sep) for item in scope)
 
 
 def analyze_one(command: CompileCommand):
     """Facts of one translation unit, or a Failure; never raises."""
+    import stat
+
     from sclint.analyzer import libclang
     from sclint.analyzer.extract import Extractor
 
     try:
+        os.fsencode(command.file).decode("utf-8")
+    except UnicodeDecodeError:  # the bindings take and give names as UTF-8 only
+        shown = os.fsencode(command.file).decode("utf-8", "backslashreplace")  # text every output can hold
+        return Failure(shown, "cannot analyse: its name is not UTF-8, which libclang requires")
+    try:
+        # opening a FIFO or a device would block or never end: only regular files are read
+        if not stat.S_ISREG(os.stat(command.file).st_mode):
+            return Failure(command.file, "cannot read: not a regular file")
         with open(command.file, "rb"):
             pass
     except OSError as err:

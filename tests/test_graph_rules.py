@@ -205,6 +205,17 @@ def test_only_the_innermost_stuck_state_is_reported():
     assert [f.subject for f in findings(dead_end_state, model)] == ["A"]
 
 
+def test_a_region_that_never_changes_beside_one_that_does_is_not_stuck():
+    model = build(
+        state("P", MACHINE, reaction("in_state", "EvY"), initial=["A", "Monitor"]),
+        state("A", "P", reaction("transition", "EvX", "B"), declared_region=0),
+        state("B", "P", reaction("transition", "EvX", "A"), declared_region=0),
+        state("Monitor", "P", reaction("in_state", "EvX"), region=1, declared_region=1),
+        initial="P",
+    )
+    assert findings(dead_end_state, model) == []
+
+
 def test_a_custom_reaction_whose_results_are_unknown_may_leave():
     model = build(
         state("A", MACHINE, reaction("transition", "EvX", "B")),
@@ -238,6 +249,18 @@ def test_a_state_that_is_never_left_never_hands_its_deferred_events_back():
         state("B", MACHINE, reaction("transition", "EvX", "A")),
     )
     assert [f.subject for f in findings(deferred_never_handled, model)] == ["EvX"]
+
+
+def test_a_transition_in_one_region_does_not_leave_the_other():
+    model = build(
+        state("P", MACHINE, reaction("in_state", "EvZ"), initial=["A", "Busy"]),
+        state("A", "P", reaction("transition", "EvX", "B"), declared_region=0),
+        state("B", "P", reaction("transition", "EvX", "A"), reaction("transition", "EvY", "A"), declared_region=0),
+        state("Busy", "P", reaction("deferral", "EvY"), region=1, declared_region=1),
+        initial="P",
+        events=("EvX", "EvY", "EvZ"),
+    )
+    assert [(f.subject, f.location.line) for f in findings(deferred_never_handled, model)] == [("EvY", 10)]
 
 
 def test_deferring_again_is_not_handling():

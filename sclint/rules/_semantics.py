@@ -136,12 +136,18 @@ def common_context(machine: Machine, source: str, destination: str) -> str:
     return next(usr for usr in [*machine.ancestors(source), machine.usr] if usr in outers)
 
 
+def may_leave(reaction: Reaction) -> bool:
+    """Can firing ``reaction`` exit the state that declares it?  Reaction.can_leave, and a
+    custom reaction whose react() results are unknown is assumed to."""
+    return reaction.can_leave or (reaction.kind == "custom" and not reaction.results)
+
+
 def may_exit(machine: Machine, reaction: Reaction, usr: str) -> bool:
     """Can firing ``reaction`` exit state ``usr`` while ``usr`` is active?
 
-    A transition exits every active state inside the common context of the state that
-    declares it and its target; a termination exits the declaring state and its inner
-    states.  A custom reaction does what its react() may return; when that is unknown it
+    A transition exits the inner state of the common context (of the state that declares
+    it and its target) that holds the declaring state, with all its inner states; a
+    termination exits the declaring state and its inner states.  A custom reaction does what its react() may return; when that is unknown it
     is assumed to leave.
     """
     source = reaction.state
@@ -176,5 +182,9 @@ def _transit_exits(machine: Machine, reaction: Reaction, target: str, usr: str) 
         destination = machine.states[target].parent
         if destination not in machine.states:
             return True
+    # Boost exits the inner state of the common context that holds the source, with
+    # everything inside it; the context's other regions stay as they are.
     context = common_context(machine, reaction.state, destination)
-    return context == machine.usr or context in machine.ancestors(usr)
+    chain = [reaction.state, *machine.ancestors(reaction.state), machine.usr]
+    exited = chain[chain.index(context) - 1]
+    return usr == exited or exited in machine.ancestors(usr)

@@ -1,7 +1,13 @@
 from __future__ import annotations
 
 from sclint.rules import Finding, Related, rule
-from sclint.rules._semantics import effective_reactions, may_exit, reachability_is_known, reachable_states
+from sclint.rules._semantics import (
+    effective_reactions,
+    may_be_active_together,
+    may_leave,
+    reachability_is_known,
+    reachable_states,
+)
 
 
 @rule("SC102", "dead-end-state", "warning")
@@ -9,14 +15,16 @@ def check(model):
     """A reachable state that the machine can never leave.
 
     ## What it does
-    Reports a reachable innermost state that no reaction can exit: neither the state
-    nor any outer state (nor a state of another region of an outer state) has a
+    Reports a reachable innermost state in which the machine is stuck: neither the
+    state, nor an outer state, nor a state active beside it in another region has a
     transition, a termination, or a custom reaction whose `react()` can return
-    `transit<>()` or `terminate()` that leaves it. Composite states are not reported:
-    one whose inner states still change is not stuck (an outermost state that lives as
-    long as the machine is normal), and one whose inner states are stuck is reported
-    through them, innermost first, once. A machine whose initial state sclint does not
-    know, or with a reachable state whose facts it could not resolve, is skipped.
+    `transit<>()` or `terminate()`. Composite states are not reported: one whose inner
+    states still change is not stuck (an outermost state that lives as long as the
+    machine is normal), and one whose inner states are stuck is reported through them,
+    innermost first, once. For the same reason a state alone in its region beside
+    regions that change (a monitor that reacts in place) is not stuck. A machine whose
+    initial state sclint does not know, or with a reachable state whose facts it could
+    not resolve, is skipped.
 
     ## Why is this bad?
     Once the machine gets there, every later event is discarded, deferred or handled in
@@ -48,11 +56,11 @@ def check(model):
         reachable = reachable_states(machine)
         if not reachability_is_known(machine, reachable):
             continue
-        firing = [reaction for usr in reachable for reaction in effective_reactions(machine.states[usr])]
         for state in machine.states.values():
             if state.usr not in reachable or state.is_composite:
                 continue
-            if any(may_exit(machine, reaction, state.usr) for reaction in firing):
+            alongside = [usr for usr in reachable if may_be_active_together(machine, usr, state.usr)]
+            if any(may_leave(r) for usr in alongside for r in effective_reactions(machine.states[usr])):
                 continue
             kept = [
                 reaction

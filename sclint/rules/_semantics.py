@@ -130,16 +130,16 @@ def may_be_active_together(machine: Machine, a: str, b: str) -> bool:
 
 
 def common_context(machine: Machine, source: str, destination: str) -> str:
-    """The innermost state that is an outer state of both (or the machine): a transition
-    exits everything inside it, as Boost's ``transit<>`` does."""
+    """The innermost state that is an outer state of both (or the machine), as Boost's
+    ``transit<>`` computes it: a state is not its own outer state, so a transition to
+    itself, to an outer or to an inner state exits and re-enters the source."""
     outers = set(machine.ancestors(destination)) | {machine.usr}
     return next(usr for usr in [*machine.ancestors(source), machine.usr] if usr in outers)
 
 
 def may_leave(reaction: Reaction) -> bool:
-    """Can firing ``reaction`` exit the state that declares it?  Reaction.can_leave, and a
-    custom reaction whose react() results are unknown is assumed to."""
-    return reaction.can_leave or (reaction.kind == "custom" and not reaction.results)
+    """Can firing ``reaction`` exit the state that declares it?"""
+    return bool(_leaving_results(reaction))
 
 
 def may_exit(machine: Machine, reaction: Reaction, usr: str) -> bool:
@@ -147,25 +147,28 @@ def may_exit(machine: Machine, reaction: Reaction, usr: str) -> bool:
 
     A transition exits the inner state of the common context (of the state that declares
     it and its target) that holds the declaring state, with all its inner states; a
-    termination exits the declaring state and its inner states.  A custom reaction does what its react() may return; when that is unknown it
-    is assumed to leave.
+    termination exits the declaring state and its inner states.
     """
-    source = reaction.state
-    if not may_be_active_together(machine, source, usr):
+    results = _leaving_results(reaction)
+    if not results or not may_be_active_together(machine, reaction.state, usr):
         return False
-    if reaction.kind == "custom":
-        if not reaction.results:
-            return True
-        if "terminate" in reaction.results and _terminates(machine, source, usr):
-            return True
-        return "transit" in reaction.results and (
-            not reaction.targets or any(_transit_exits(machine, reaction, t, usr) for t in reaction.targets)
-        )
-    if reaction.kind == "termination":
-        return _terminates(machine, source, usr)
+    if "terminate" in results and _terminates(machine, reaction.state, usr):
+        return True
+    return "transit" in results and (
+        not reaction.targets or any(_transit_exits(machine, reaction, t, usr) for t in reaction.targets)
+    )
+
+
+def _leaving_results(reaction: Reaction) -> set[str]:
+    """Which of "transit" and "terminate" firing the reaction may do.  A custom reaction
+    does what its react() may return; when that is unknown, it may do either."""
     if reaction.kind == "transition":
-        return any(_transit_exits(machine, reaction, t, usr) for t in reaction.targets)
-    return False
+        return {"transit"}
+    if reaction.kind == "termination":
+        return {"terminate"}
+    if reaction.kind == "custom":
+        return set(reaction.results & {"transit", "terminate"}) if reaction.results else {"transit", "terminate"}
+    return set()
 
 
 def _terminates(machine: Machine, source: str, usr: str) -> bool:
@@ -181,7 +184,7 @@ def _transit_exits(machine: Machine, reaction: Reaction, target: str, usr: str) 
         # context from there exits at least as much as Boost does.
         destination = machine.states[target].parent
         if destination not in machine.states:
-            return True
+            return True  # the machine's own history, which is history-not-enabled
     # Boost exits the inner state of the common context that holds the source, with
     # everything inside it; the context's other regions stay as they are.
     context = common_context(machine, reaction.state, destination)

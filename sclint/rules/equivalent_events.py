@@ -52,7 +52,7 @@ def check(model):
             for reaction in effective_reactions(machine.states[usr]):
                 if reaction.event == EVENT_BASE_USR:
                     continue  # a catch-all handles every event alike
-                own = reaction.event if reaction.kind == "custom" else None
+                own = reaction.event if reaction.kind == "custom" else None  # a react() of its own
                 how = (usr, reaction.kind, reaction.targets, reaction.history, reaction.action, own)
                 handling.setdefault(reaction.event, set()).add(how)
     groups: dict[frozenset, list] = {}

@@ -61,11 +61,7 @@ def check(model):
                 continue
             if state.parent in machine.states and state.parent not in reachable:
                 continue  # reported with its outer state
-            entries = sorted(
-                {reaction.location: reaction for _, _, reactions in graph.in_edges(state.usr, data="reactions")
-                 for reaction in reactions}.values(),
-                key=lambda reaction: reaction.location,
-            )
+            entries = _entering_reactions(graph, state.usr)
             if not entries:
                 yield Finding(
                     "SC101",
@@ -84,3 +80,10 @@ def check(model):
                     for reaction in entries
                 ),
             )
+
+
+def _entering_reactions(graph, usr: str) -> list:
+    """The reactions that would enter the state, each once, in source order (all of
+    them in unreachable states, or the state would be reachable)."""
+    reactions = {r.location: r for _, _, listed in graph.in_edges(usr, data="reactions") for r in listed}
+    return [reactions[location] for location in sorted(reactions)]

@@ -42,9 +42,8 @@ def load_baseline(path: str) -> set[Fingerprint]:
             for result in run["results"]
         }
     except (KeyError, IndexError, TypeError) as err:
-        raise BaselineError(
-            f"baseline {path} is not a SARIF log of 'sclint check --format sarif' (missing {err})"
-        ) from None
+        missing = f" (missing {err})" if isinstance(err, KeyError) else ""
+        raise BaselineError(f"baseline {path} is not a SARIF log of 'sclint check --format sarif'{missing}") from None
 
 
 def fingerprints(findings: list[Finding], root: str | None = None) -> list[Fingerprint]:

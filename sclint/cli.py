@@ -6,6 +6,7 @@ import argparse
 import importlib
 import json
 import os
+import signal
 import sys
 import tempfile
 from pathlib import Path
@@ -32,6 +33,16 @@ EXIT_FAILURE = 2
 
 class UsageError(Exception):
     """Bad command-line use: reported in one line, exit 2."""
+
+
+class Terminated(BaseException):
+    """SIGTERM, raised where the run is, so that it unwinds as for Ctrl-C: workers
+    stopped, temporary files removed, the old output left in place.  A BaseException,
+    so that no ``except Exception`` on the way swallows it."""
+
+
+def raise_terminated(signum, frame):
+    raise Terminated
 
 
 class ArgumentParser(argparse.ArgumentParser):
@@ -269,6 +280,11 @@ def add_diagram_parser(commands) -> None:
         help="output file; its extension picks the format (" + ", ".join(DIAGRAM_FORMATS) + "); "
         "{machine} in it gives one file per machine; - writes dot to stdout (default)",
     )
+    parser.add_argument(
+        "--check",
+        action="store_true",
+        help="write nothing; exit 1 when a file on disk differs from what would be written (for pre-commit and CI)",
+    )
 
 
 def diagram_format(output: str) -> str:
@@ -302,23 +318,39 @@ def diagram_outputs(model, output: str, wanted: str | None) -> list[tuple[str, l
 
 def run_diagram(args, extra) -> int:
     """Without Graphviz, each drawing is still written as .dot next to where it was asked
-    for, and one line says what to install; exit 2 then, as for unparseable files."""
+    for, and one line says what to install; exit 2 then, as for unparseable files.
+
+    With ``--check`` nothing is written: each file that differs from what would be
+    written (or is missing) is named in one line, and the exit code is 1."""
     fmt = diagram_format(args.output)
+    if args.check and args.output == "-":
+        raise UsageError("--check compares diagram files: name them with -o")
     model = analyze_showing_progress(request_from(args, extra))
     findings = run_all(model)
     missing: GraphvizMissing | None = None
+    stale: list[str] = []
+
+    def emit(path: str, content: str | bytes) -> None:
+        if not args.check:
+            write_output(path, content)
+        elif read_bytes(path) != (content.encode("utf-8") if isinstance(content, str) else content):
+            stale.append(path)
+
     for path, machines in diagram_outputs(model, args.output, args.machine):
         if fmt == "mermaid":
-            write_output(path, to_mermaid(model, findings, machines=machines))
+            emit(path, to_mermaid(model, findings, machines=machines))
             continue
         folder = "." if path == "-" else os.path.relpath(os.path.dirname(os.path.abspath(path)))
         dot_text = to_dot(model, findings, machines=machines, link_from=folder)
         if fmt == "dot":
-            write_output(path, dot_text)
+            emit(path, dot_text)
             continue
         try:
-            write_output(path, render(dot_text, fmt))
+            emit(path, render(dot_text, fmt))
         except GraphvizMissing as err:
+            if args.check:
+                print(f"sclint: error: {err}; cannot compare {path}", file=sys.stderr)
+                return EXIT_FAILURE
             missing = err
             write_output(os.path.splitext(path)[0] + ".dot", dot_text)
         except RenderError as err:
@@ -326,9 +358,22 @@ def run_diagram(args, extra) -> int:
             return EXIT_FAILURE
     if missing:
         print(f"sclint: error: {missing}; wrote the .dot file(s) instead", file=sys.stderr)
+    for path in stale:
+        state = "differs from the code's diagram" if os.path.exists(path) else "is missing"
+        print(f"sclint: {path} {state}; run the command without --check to update it", file=sys.stderr)
     for failure in model.failures:
         print(f"sclint: error: {failure.file}: {failure.message}", file=sys.stderr)
-    return EXIT_FAILURE if missing or model.failures else EXIT_CLEAN
+    if missing or model.failures:
+        return EXIT_FAILURE
+    return EXIT_FINDINGS if stale else EXIT_CLEAN
+
+
+def read_bytes(path: str) -> bytes | None:
+    try:
+        with open(path, "rb") as file:
+            return file.read()
+    except OSError:
+        return None
 
 
 COMMANDS = {"model": run_model, "table": run_table, "check": run_check, "rules": run_rules, "rule": run_rule, "diagram": run_diagram}
@@ -338,6 +383,7 @@ def main(argv: list[str] | None = None) -> int:
     argv = list(sys.argv[1:] if argv is None else argv)
     ours, extra = split_extra_args(argv)
     parser = build_parser()
+    previous = signal.signal(signal.SIGTERM, raise_terminated)  # restored for in-process callers
     try:
         args = parser.parse_args(ours)
         if args.command is None:
@@ -348,7 +394,12 @@ def main(argv: list[str] | None = None) -> int:
         return EXIT_FAILURE
     except KeyboardInterrupt:
         print("sclint: interrupted", file=sys.stderr)
-        return 130
+        return 128 + signal.SIGINT
+    except Terminated:
+        print("sclint: terminated", file=sys.stderr)
+        return 128 + signal.SIGTERM
+    finally:
+        signal.signal(signal.SIGTERM, previous)
 
 
 if __name__ == "__main__":

@@ -129,6 +129,7 @@ class Extractor:
         self.tu = tu
         self.facts = TUFacts(file=os.path.abspath(tu.spelling))
         self._project_cache: dict[str, bool] = {}
+        self._qualnames: dict[str, str] = {}
         self._is_project_path = project_file or (lambda path: True)
 
     # -- where ------------------------------------------------------------------------
@@ -154,11 +155,19 @@ class Extractor:
         return Location(os.path.abspath(loc.file.name) if loc.file else "", loc.line, loc.column)
 
     def name_of(self, cursor: ci.Cursor) -> tuple[str, str]:
+        """(USR, qualified name) of a declaration the facts mention (recorded in names)."""
         usr = cursor.get_usr()
-        name = self.facts.names.get(usr)
-        if name is None:
-            name = self.facts.names[usr] = qualname(cursor)
+        name = self.facts.names[usr] = self.qualname(cursor, usr)
         return usr, name
+
+    def qualname(self, cursor: ci.Cursor, usr: str | None = None) -> str:
+        # cached: walking semantic parents is a dozen libclang calls, and the same few
+        # Boost templates are named for every state of a machine
+        usr = usr or cursor.get_usr()
+        name = self._qualnames.get(usr)
+        if name is None:
+            name = self._qualnames[usr] = qualname(cursor)
+        return name
 
     # -- walk -------------------------------------------------------------------------
 
@@ -310,7 +319,7 @@ class Extractor:
             if decl.kind == K.NO_DECL_FOUND:
                 continue
             main = primary(decl)
-            name = qualname(main)
+            name = self.qualname(main)
             nontype = self.refs_in(base, {K.ENUM_CONSTANT_DECL, K.TEMPLATE_NON_TYPE_PARAMETER})
             if name in STATE_BASES or name in MACHINE_BASES or name == EVENT_TEMPLATE:
                 return name, self.template_args(t, decl, subst, nontype), base
@@ -401,7 +410,7 @@ class Extractor:
         actions = self.refs_in(source, {K.CXX_METHOD})
         element_refs = deque(
             ref for ref in self.refs_in(source, {K.CLASS_TEMPLATE})
-            if qualname(ref.referenced) in REACTION_TEMPLATES
+            if self.qualname(ref.referenced) in REACTION_TEMPLATES
         )
         typedef = ReactionsTypedef(member.spelling, self.location(member))
         for element in elements:
@@ -489,7 +498,7 @@ class Extractor:
             for node in call.walk_preorder():
                 if node.kind in (K.TYPE_REF, K.TEMPLATE_REF) and node.referenced is not None:
                     referenced = node.referenced
-                    if node.kind == K.TEMPLATE_REF and qualname(referenced) in HISTORY_TEMPLATES:
+                    if node.kind == K.TEMPLATE_REF and self.qualname(referenced) in HISTORY_TEMPLATES:
                         continue
                     usr, name = self.name_of(primary(referenced))
                     target = TypeArg(usr=usr, name=name)
@@ -513,11 +522,16 @@ class Extractor:
             return
         for argument in call.get_arguments():
             seen: set[str] = set()
-            for node in argument.walk_preorder():
-                if node.kind == K.TYPE_REF and node.referenced is not None:
-                    self.classes_in(node.referenced.type, seen)
-                elif node.kind.is_expression():
-                    self.classes_in(node.type, seen)
+            # The argument and the implicit conversions it is wrapped in (EvX() handed to
+            # a `const event_base &` is a temporary inside a derived-to-base cast); calls
+            # nested deeper are CALL_EXPRs of their own and visited as such.
+            node = argument
+            for _ in range(8):
+                self.classes_in(node.type, seen)
+                inner = list(node.get_children()) if node.kind in (K.UNEXPOSED_EXPR, K.PAREN_EXPR) else []
+                if len(inner) != 1:
+                    break
+                node = inner[0]
             location = self.location(argument)
             self.facts.posts += [PostFact(usr, location) for usr in sorted(seen)]
 

@@ -28,7 +28,7 @@ struct Parked : sc::simple_state< Parked, Robot >
 
 
 def check(capsys, *argv):
-    code = cli.main(["check", *argv, "--cache-dir", str(FACTS_CACHE)])
+    code = cli.main(["check", "--cache-dir", str(FACTS_CACHE), *argv])
     out, err = capsys.readouterr()
     return code, out, err
 

@@ -15,6 +15,7 @@ import hashlib
 import os
 import pickle
 import tempfile
+from stat import S_ISREG
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -75,6 +76,8 @@ class FactsCache:
     def stamp(self, path: str) -> FileStamp | None:
         try:
             stat = os.stat(path)
+            if not S_ISREG(stat.st_mode):
+                return None  # a FIFO or a device: reading it to hash it could block forever
             return FileStamp(path, stat.st_size, stat.st_mtime_ns, self._file_digest(path, stat))
         except OSError:
             return None
@@ -92,7 +95,8 @@ class FactsCache:
         source = self.stamp(command.file)
         if source is None:
             return None
-        text = "\0".join((command.file, source.digest, *command.args)).encode()
+        # surrogateescape: a file name or flag that is not UTF-8 is still its own bytes
+        text = "\0".join((command.file, source.digest, *command.args)).encode("utf-8", "surrogateescape")
         return hashlib.sha256(self._salt + b"\0" + text).hexdigest()
 
     def _path(self, key: str) -> Path:
@@ -129,11 +133,16 @@ class FactsCache:
         try:
             path.parent.mkdir(parents=True, exist_ok=True)
             fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=".", suffix=".tmp")
+        except OSError:
+            return  # a read-only or full disk costs speed, never a result
+        try:
             with os.fdopen(fd, "wb") as f:
                 pickle.dump(Entry(facts, stamps), f, protocol=pickle.HIGHEST_PROTOCOL)
             os.replace(tmp, path)
-        except OSError:
-            return  # a read-only or full disk costs speed, never a result
+        except BaseException as err:  # interrupted too: no half-written entry left behind
+            os.unlink(tmp)
+            if not isinstance(err, OSError):
+                raise
 
     def evict(self) -> None:
         """Remove least recently used entries until the folder is under its limit."""

@@ -43,7 +43,7 @@ def find_database(build_dir: str | None, inputs: list[str]) -> Path | None:
         return path
     bases = [Path.cwd()]
     for item in inputs:
-        parent = Path(item).resolve().parent
+        parent = Path(os.path.realpath(item)).parent  # realpath: a symlink loop is a path, not an error
         bases += [parent, *parent.parents]
     seen = set()
     for base in bases:

@@ -200,14 +200,15 @@ class Extractor:
     def diagnostic(self, diag: ci.Diagnostic) -> Diagnostic:
         loc = diag.location
         severity = {2: "warning", 3: "error", 4: "fatal"}[diag.severity]
-        in_project = loc.file is not None and self.is_project(diag)
+        if loc.file is None:  # about the command line (an unknown flag): so about this translation unit
+            return Diagnostic(self.facts.file, 0, 0, severity, diag.spelling, True)
         return Diagnostic(
-            os.path.abspath(loc.file.name) if loc.file else "",
+            os.path.abspath(loc.file.name),
             loc.line,
             loc.column,
             severity,
             diag.spelling,
-            in_project,
+            self.is_project(diag),
         )
 
     # -- types ------------------------------------------------------------------------

@@ -32,6 +32,7 @@ def _child(command: CompileCommand, analyze_one: Callable, conn: Connection) -> 
     # Ctrl-C is the parent's to handle: it stops the children itself; and a crash is
     # the parent's to report, as a Failure, without a dump from an inherited faulthandler.
     signal.signal(signal.SIGINT, signal.SIG_IGN)
+    signal.signal(signal.SIGTERM, signal.SIG_DFL)  # not the parent's handler: a TERM ends a worker
     faulthandler.disable()
     try:
         result = analyze_one(command)

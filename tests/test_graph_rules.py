@@ -381,14 +381,11 @@ def test_an_outer_state_with_unresolved_initial_states_is_not_judged():
     assert findings(invalid_orthogonal_region, model) == []
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="the analyzer drops a class whose simple_state<> base fails Boost's static assertion, "
-    "so the misplaced states never reach the model",
-)
 def test_invalid_regions_in_cpp(in_root):
+    """Boost rejects these bases with static assertions, and clang drops them; the
+    analyzer reads them from their tokens so that the states and the mistake remain."""
     found = findings(invalid_orthogonal_region, model_of(RULES / "invalid-orthogonal-region/invalid_region.cpp"))
-    assert [f.location.line for f in found] == [43, 48]
+    assert [f.location.line for f in found] == [46, 51]
 
 
 # -- SC403 history-not-enabled / SC404 transition-to-foreign-state ------------------

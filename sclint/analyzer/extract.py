@@ -84,6 +84,25 @@ def _is_list_template(name: str) -> bool:
     return name.rstrip("0123456789") in ("boost::mpl::list", "boost::mpl::vector")
 
 
+def split_template_args(tokens: list[str]) -> list[list[str]]:
+    """The comma-separated arguments of a template argument list, given the tokens after
+    its ``<``; stops at the matching ``>`` (``>>`` closes two lists)."""
+    args, current, depth = [], [], 0
+    for token in tokens:
+        closers = token.count(">") if set(token) == {">"} else 0
+        if token == "," and depth == 0:
+            args.append(current)
+            current = []
+            continue
+        if closers > depth:  # this token also closes our list
+            args.append(current + [">"] * depth)
+            return args
+        depth += token.count("<") if set(token) == {"<"} else 0
+        depth -= closers
+        current.append(token)
+    return args
+
+
 def qualname(cursor: ci.Cursor) -> str:
     parts = []
     while cursor is not None and cursor.kind != K.TRANSLATION_UNIT:
@@ -342,7 +361,7 @@ class Extractor:
     # -- classes ----------------------------------------------------------------------
 
     def visit_class(self, cls: ci.Cursor) -> None:
-        found = self.statechart_base(cls, {})
+        found = self.statechart_base(cls, {}) or self.rejected_state_base(cls)
         if found is None:
             return
         template, args, base = found
@@ -357,6 +376,53 @@ class Extractor:
             )
         else:
             self.visit_state(cls, usr, name, location, STATE_BASES[template], args)
+
+    def rejected_state_base(self, cls: ci.Cursor):
+        """A simple_state/state base clause that clang dropped, read from its tokens.
+
+        Boost's static assertions reject some bases outright (``Outer::orthogonal<N>``
+        past Outer's regions, an outer state without inner initial state); clang then
+        drops the base, and the state would vanish from the model with the very
+        mistake a rule should name.  The context is resolved by name among the classes
+        seen so far (it must be complete, so defined above); nothing else is guessed.
+        """
+        if any(c.kind == K.CXX_BASE_SPECIFIER for c in cls.get_children()):
+            return None
+        tokens = []
+        for token in cls.get_tokens():
+            if token.spelling == "{":
+                break
+            tokens.append(token.spelling)
+        starts = [i for i, t in enumerate(tokens[:-1]) if t in ("simple_state", "state") and tokens[i + 1] == "<"]
+        if ":" not in tokens or not starts:
+            return None
+        args = split_template_args(tokens[starts[0] + 2 :])
+        if len(args) < 2:
+            return None
+        context = args[1]
+        region = None
+        if len(context) >= 5 and context[-4:-2] == ["orthogonal", "<"] and context[-2].isdigit():
+            region, context = int(context[-2]), context[: -5 if context[-5] == "::" else -4]
+        outer = self.lookup("".join(context).removeprefix("::"), qualname(cls))
+        if outer is None:
+            return None
+        usr, name = self.name_of(primary(cls))
+        context_arg = TypeArg(usr=outer, name=self.facts.names[outer])
+        if region is not None:
+            context_arg = TypeArg(usr=outer, name=context_arg.name, template=ORTHOGONAL_TEMPLATE, value=region)
+        unread = [TypeArg(unresolved="an argument of a base clause clang rejected")] * (len(args) - 2)
+        template = SC + ("state" if tokens[starts[0]] == "state" else "simple_state")
+        return template, [TypeArg(usr=usr, name=name), context_arg, *unread], None
+
+    def lookup(self, written: str, scope: str) -> str | None:
+        """The USR of a class seen so far that ``written`` names from within ``scope``."""
+        by_name = {name: usr for usr, name in self.facts.names.items()}
+        parts = scope.split("::")[:-1]
+        for depth in range(len(parts), -1, -1):
+            candidate = "::".join(parts[:depth] + [written])
+            if candidate in by_name:
+                return by_name[candidate]
+        return None
 
     def visit_state(self, cls, usr, name, location, base, args) -> None:
         most_derived = args[0] if args else TypeArg(unresolved="no arguments")
@@ -517,10 +583,8 @@ class Extractor:
 
     def visit_call(self, call: ci.Cursor) -> None:
         """Record every class handed to a call (post_event, process_event, queue_event, a
-        timer's runTimer, ...), also inside smart pointers; merge.py keeps the events."""
-        ref = call.referenced
-        if ref is not None and ref.kind == K.CONSTRUCTOR:
-            return
+        timer's runTimer, ...), also inside smart pointers, also to a constructor such as
+        ``intrusive_ptr< E >( new E )``; merge.py keeps the events."""
         for argument in call.get_arguments():
             seen: set[str] = set()
             # The argument and the implicit conversions it is wrapped in (EvX() handed to

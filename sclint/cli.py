@@ -170,7 +170,7 @@ def run_table(args, extra) -> int:
     return EXIT_FAILURE if model.failures else EXIT_CLEAN
 
 
-CHECK_FORMATS = ("text", "json", "sarif", "github")
+CHECK_FORMATS = ("text", "json", "sarif", "github", "gitlab")
 
 
 def comma_list(text: str) -> list[str]:

@@ -1,0 +1,591 @@
+"""Random valid Boost.Statechart charts as plain data, their C++ and their expected model.
+
+A ``Chart`` is one machine in a namespace of its own: states up to depth 4, orthogonal
+regions, every history mode, every reaction kind (transitions with and without action
+and to history, custom reactions whose react() returns several conditional results,
+deferrals, in-state reactions, terminations), wrapper templates between some states
+and ``simple_state``, and the states spread over the files of a ``Batch``.  A batch
+puts many charts into one set of 1 to 3 files, so that one analysis run (which costs
+~0.5 s a translation unit) checks them all:
+
+- 1 file:  ``chart.cpp`` holds everything;
+- 2 or 3:  ``chart.hpp`` holds the events, the machines and the states of file 0, and
+  each ``chart_<n>.cpp`` includes it and adds the states and react() bodies of file n.
+
+Only charts that Boost accepts are drawn: a transition never joins two regions of the
+same orthogonal state, a history target's outer state enables that history, deep
+history is not used above a state with several regions (Boost's static assertion), and
+every type a definition needs complete is defined in the header or in the same file
+(each outermost state lives with all its inner states in one file).
+
+``expected_model`` gives the sclint model the analyzer must extract (USRs are the
+qualified names there; ``describe`` compares models by name).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from pathlib import Path
+
+from hypothesis import strategies as st
+
+from sclint.model import EVENT_BASE_NAME, EVENT_BASE_USR, Event, Location, Machine, Model, Reaction, ReactMethod, State
+
+MAX_DEPTH = 4
+HISTORY_FLAGS = {
+    "none": "sc::has_no_history",
+    "shallow": "sc::has_shallow_history",
+    "deep": "sc::has_deep_history",
+    "full": "sc::has_full_history",
+}
+#: History modes that let a transition target shallow_history<> / deep_history<> of an inner state.
+ENABLES = {"shallow": ("shallow", "full"), "deep": ("deep", "full")}
+CATCH_ALL = "sc::event_base"  # how the C++ names a catch-all reaction's event
+
+
+@dataclass(frozen=True)
+class Result:
+    """One alternative a react() body may return."""
+
+    kind: str  # "transit", "discard", "forward", "defer", "terminate"
+    target: str | None = None  # transit: state name
+    with_action: bool = False  # transit< T >( &Machine::on_E, evt )
+
+
+@dataclass(frozen=True)
+class ReactionSpec:
+    kind: str  # one of sclint.model.REACTION_KINDS
+    event: str  # event name in the chart's namespace, or CATCH_ALL
+    target: str | None = None  # transition
+    history: str | None = None  # transition to "shallow"/"deep" history of target
+    action_class: str | None = None  # transition / in_state: whose on_<event>() runs
+    results: tuple[Result, ...] = ()  # custom
+    body_file: int = 0  # custom: the file holding react()'s body
+    out_of_line: bool = False  # custom: react() declared in the class, defined after it
+
+
+@dataclass
+class StateSpec:
+    name: str
+    parent: str | None  # None: outermost (the machine is the context)
+    region: int
+    file: int
+    base: str = "simple_state"  # or "state" (constructor taking my_context)
+    wrapper: str | None = None  # None, "timed" (simple_state's parameters) or "traced" (Ctx, Derived)
+    initial: list[str] = field(default_factory=list)  # per region
+    history: str = "none"
+    orthogonal_context: bool = False  # context written Parent::orthogonal< N >
+    reactions: list[ReactionSpec] = field(default_factory=list)
+    typedef_form: str = "typedef"  # "typedef", "using", "list" (mpl::list of one), "vector"
+
+
+@dataclass
+class Chart:
+    namespace: str  # "n3" or "n3::detail"
+    machine: str
+    initial: str
+    events: list[str]
+    states: list[StateSpec]  # a parent before its inner states
+
+    def state(self, name: str) -> StateSpec:
+        return next(s for s in self.states if s.name == name)
+
+    def chain(self, name: str | None) -> list[str | None]:
+        """``name``, its outer states, then None (the machine)."""
+        chain = [name]
+        while name is not None:
+            name = self.state(name).parent
+            chain.append(name)
+        return chain
+
+    def qual(self, name: str) -> str:
+        return f"{self.namespace}::{name}"
+
+
+@dataclass
+class Batch:
+    files: int  # 1 to 3
+    charts: list[Chart]
+
+
+# -- Boost's rules ----------------------------------------------------------------------
+
+
+def transition_is_valid(chart: Chart, source: str, target: str) -> bool:
+    """Boost's transit<>: the state below the innermost common context on the source's
+    side (which is exited) and the one on the target's side (which is entered) must be
+    in the same region of that context."""
+    source_chain, target_chain = chart.chain(source), chart.chain(target)
+    common = next(c for c in source_chain[1:] if c in target_chain[1:])
+    exited = source_chain[source_chain.index(common) - 1]
+    entered = target_chain[target_chain.index(common) - 1]
+    return chart.state(exited).region == chart.state(entered).region
+
+
+def visible_in(file: int) -> set[int]:
+    """Files whose definitions are complete in a definition in ``file``."""
+    return {0, file}
+
+
+# -- the strategy -----------------------------------------------------------------------
+
+
+@st.composite
+def charts(draw, namespace: str, files: int) -> Chart:
+    count = draw(st.integers(1, 10))
+    depth: dict[str, int] = {}
+    states: list[StateSpec] = []
+    for number in range(count):
+        name = f"S{number}"
+        parents = [None] + [s.name for s in states if depth[s.name] < MAX_DEPTH]
+        parent = draw(st.sampled_from(parents))
+        # An outermost state and all its inner states share a file: entering a state
+        # constructs its initial inner states, which must be complete there.
+        file = draw(st.integers(0, files - 1)) if parent is None else next(s.file for s in states if s.name == parent)
+        depth[name] = 1 if parent is None else depth[parent] + 1
+        states.append(StateSpec(name, parent, 0, file))
+    chart = Chart(namespace, "Machine", "", [f"Ev{n}" for n in range(draw(st.integers(1, 4)))], states)
+    _draw_regions(draw, chart)
+    outermost = [s.name for s in states if s.parent is None]
+    chart.initial = draw(st.sampled_from(outermost))
+    for state in states:
+        _draw_class(draw, chart, state)
+    for state in states:
+        _draw_reactions(draw, chart, state, files)
+    return chart
+
+
+def _draw_regions(draw, chart: Chart) -> None:
+    for state in chart.states:
+        inner = [s for s in chart.states if s.parent == state.name]
+        if not inner:
+            continue
+        regions = draw(st.integers(1, min(3, len(inner))))
+        for number, child in enumerate(inner):
+            child.region = number if number < regions else draw(st.integers(0, regions - 1))
+        state.initial = [
+            draw(st.sampled_from([c.name for c in inner if c.region == region])) for region in range(regions)
+        ]
+    for state in chart.states:
+        if not state.initial:
+            continue
+        below = [s for s in chart.states if state.name in chart.chain(s.name)[1:]]
+        # Boost has no deep history above a state with two or more regions.
+        deep_allowed = all(len(s.initial) < 2 for s in below)
+        state.history = draw(st.sampled_from(["none", "shallow", "deep", "full"] if deep_allowed else ["none", "shallow"]))
+
+
+def _draw_class(draw, chart: Chart, state: StateSpec) -> None:
+    state.base = draw(st.sampled_from(["simple_state", "simple_state", "state"]))
+    if state.base == "simple_state":
+        wrappers = [None, "timed"] + (["traced"] if not state.initial else [])
+        state.wrapper = draw(st.sampled_from(wrappers))
+    parent_regions = len(chart.state(state.parent).initial) if state.parent else 0
+    state.orthogonal_context = parent_regions > 1 or (parent_regions == 1 and draw(st.booleans()))
+    state.typedef_form = draw(st.sampled_from(["typedef", "using", "list", "vector"]))
+
+
+def _draw_reactions(draw, chart: Chart, state: StateSpec, files: int) -> None:
+    events = draw(st.lists(st.sampled_from(chart.events + [CATCH_ALL]), max_size=3, unique=True))
+    kinds = ["transition", "transition", "custom", "custom", "deferral", "in_state", "termination"]
+    for event in events:
+        kind = draw(st.sampled_from(kinds))
+        if kind == "transition":
+            state.reactions.append(_draw_transition(draw, chart, state, event))
+        elif kind == "custom":
+            state.reactions.append(_draw_custom(draw, chart, state, event, files))
+        elif kind == "in_state":
+            action_class = draw(st.sampled_from([None, state.name, chart.machine]))
+            state.reactions.append(ReactionSpec("in_state", event, action_class=action_class))
+        else:
+            state.reactions.append(ReactionSpec(kind, event))
+
+
+def _targets(chart: Chart, source: StateSpec, file: int) -> list[str]:
+    return [
+        t.name
+        for t in chart.states
+        if t.file in visible_in(file) and transition_is_valid(chart, source.name, t.name)
+    ]
+
+
+def _draw_transition(draw, chart: Chart, state: StateSpec, event: str) -> ReactionSpec:
+    target = draw(st.sampled_from(_targets(chart, state, state.file)))
+    outer = chart.state(target).parent
+    modes = [None] + [
+        mode for mode, enabling in ENABLES.items() if outer and chart.state(outer).history in enabling
+    ]
+    history = draw(st.sampled_from(modes))
+    action_class = None
+    if draw(st.booleans()):
+        # The action runs on the innermost common context (or an outer one): Boost calls
+        # it through context< TransitionContext >() of that state.
+        source_chain, target_chain = chart.chain(state.name), chart.chain(target)
+        common = next(c for c in source_chain[1:] if c in target_chain[1:])
+        action_class = draw(st.sampled_from([c or chart.machine for c in chart.chain(common)]))
+    return ReactionSpec("transition", event, target=target, history=history, action_class=action_class)
+
+
+def _draw_custom(draw, chart: Chart, state: StateSpec, event: str, files: int) -> ReactionSpec:
+    out_of_line = draw(st.booleans())
+    body_file = state.file
+    if out_of_line and files > 1:
+        body_file = draw(st.sampled_from([f for f in range(1, files) if state.file in visible_in(f)]))
+    targets = _targets(chart, state, body_file)
+    alternatives = st.one_of(
+        st.builds(Result, st.just("transit"), st.sampled_from(targets), st.booleans()),
+        st.sampled_from([Result("discard"), Result("forward"), Result("defer"), Result("terminate")]),
+    )
+    results = tuple(draw(st.lists(alternatives, min_size=1, max_size=4)))
+    return ReactionSpec("custom", event, results=results, body_file=body_file, out_of_line=out_of_line)
+
+
+@st.composite
+def batches(draw, size: int) -> Batch:
+    files = draw(st.integers(1, 3))
+    charts_ = []
+    for number in range(size):
+        namespace = f"n{number}" + ("::detail" if draw(st.booleans()) else "")
+        charts_.append(draw(charts(namespace, files)))
+    return Batch(files, charts_)
+
+
+# -- C++ --------------------------------------------------------------------------------
+
+HEADER = "chart.hpp"
+
+PRELUDE = """\
+#include <boost/statechart/event.hpp>
+#include <boost/statechart/state_machine.hpp>
+#include <boost/statechart/simple_state.hpp>
+#include <boost/statechart/state.hpp>
+#include <boost/statechart/transition.hpp>
+#include <boost/statechart/custom_reaction.hpp>
+#include <boost/statechart/deferral.hpp>
+#include <boost/statechart/in_state_reaction.hpp>
+#include <boost/statechart/termination.hpp>
+#include <boost/statechart/shallow_history.hpp>
+#include <boost/statechart/deep_history.hpp>
+#include <boost/mpl/list.hpp>
+#include <boost/mpl/vector.hpp>
+
+namespace sc = boost::statechart;
+namespace mpl = boost::mpl;
+
+namespace support
+{
+  // What a react() body branches on: the generated charts only need some condition.
+  inline int pick()
+  {
+    static int calls = 0;
+    return calls++ % 5;
+  }
+
+  // Wrapper templates between states and simple_state, as the document's
+  // TimedSimpleState (same parameters) and a helper with its parameters swapped.
+  template< class MostDerived, class Context,
+            class InnerInitial = mpl::list<>, sc::history_mode historyMode = sc::has_no_history >
+  struct Timed : sc::simple_state< MostDerived, Context, InnerInitial, historyMode >
+  {
+    void runTimer( int timer, unsigned ms ) { timers += timer + ms; }
+    unsigned timers = 0;
+  };
+
+  template< class Context, class MostDerived >
+  struct Traced : sc::simple_state< MostDerived, Context >
+  {
+    void trace() const {}
+  };
+}
+"""
+
+
+def file_names(batch: Batch) -> list[str]:
+    if batch.files == 1:
+        return ["chart.cpp"]
+    return [HEADER] + [f"chart_{n}.cpp" for n in range(1, batch.files)]
+
+
+def emit(batch: Batch, folder: Path) -> list[Path]:
+    """Write the batch's files into ``folder``; the translation units come back."""
+    names = file_names(batch)
+    texts = []
+    for number, name in enumerate(names):
+        parts = [_open_file(batch, number)]
+        parts += [_chart_part(chart, number) for chart in batch.charts]
+        parts.append("#endif\n" if name == HEADER else "")
+        texts.append("\n".join(parts))
+    paths = []
+    for name, text in zip(names, texts):
+        path = folder / name
+        path.write_text(text)
+        paths.append(path)
+    return [p for p in paths if p.suffix == ".cpp"]
+
+
+def emit_driver(batch: Batch, folder: Path) -> Path:
+    """One TU that includes every file and runs every machine, so that the compiler
+    instantiates all the templates (transit<>, constructors, history) of every chart."""
+    lines = [f'#include "{name}"' for name in file_names(batch)]
+    lines.append("\nint main()\n{")
+    for number, chart in enumerate(batch.charts):
+        lines.append(f"  {chart.qual(chart.machine)} machine{number};")
+        lines.append(f"  machine{number}.initiate();")
+        for event in chart.events:
+            lines.append(f"  machine{number}.process_event( {chart.qual(event)}() );")
+    lines.append("  return 0;\n}\n")
+    path = folder / "driver.cpp"
+    path.write_text("\n".join(lines))
+    return path
+
+
+def _open_file(batch: Batch, number: int) -> str:
+    if batch.files == 1:
+        return PRELUDE
+    if number == 0:
+        return "#ifndef GENERATED_CHART_HPP\n#define GENERATED_CHART_HPP\n\n" + PRELUDE
+    return f'#include "{HEADER}"\n'
+
+
+def _namespace(chart: Chart, body: list[str]) -> str:
+    names = chart.namespace.split("::")
+    opening = " ".join(f"namespace {n} {{" for n in names)
+    return "\n".join([opening, *body, "}" * len(names), ""])
+
+
+def _chart_part(chart: Chart, file: int) -> str:
+    body = []
+    if file == 0:
+        body += [f"struct {e} : sc::event< {e} > {{}};" for e in chart.events]
+        body += [f"struct {s.name};" for s in chart.states]
+        body.append(_machine(chart))
+    body += [_state(chart, s) for s in chart.states if s.file == file]
+    body += [
+        _react_body(chart, s, r, qualified=True)
+        for s in chart.states
+        for r in s.reactions
+        if r.kind == "custom" and r.out_of_line and r.body_file == file
+    ]
+    return _namespace(chart, body)
+
+
+def _event_type(event: str) -> str:
+    return event  # CATCH_ALL is spelled as C++ already
+
+
+def _action_name(event: str) -> str:
+    return "on_" + (event if event != CATCH_ALL else "event_base")
+
+
+def _actions_of(chart: Chart, cls: str) -> list[str]:
+    """on_<event>() members the reactions need in class ``cls`` (a state or the machine)."""
+    events = []
+    for state in chart.states:
+        for reaction in state.reactions:
+            if reaction.action_class == cls:
+                events.append(reaction.event)
+            if cls == chart.machine and any(r.with_action for r in reaction.results):
+                events.append(reaction.event)
+    return [
+        f"  void {_action_name(e)}( const {_event_type(e)} & ) {{}}" for e in dict.fromkeys(events)
+    ]
+
+
+def _machine(chart: Chart) -> str:
+    lines = [f"struct {chart.machine} : sc::state_machine< {chart.machine}, {chart.initial} >", "{"]
+    lines += _actions_of(chart, chart.machine)
+    lines.append("};")
+    return "\n".join(lines)
+
+
+def _base(chart: Chart, state: StateSpec) -> str:
+    if state.parent is None:
+        context = chart.machine
+    elif state.orthogonal_context:
+        context = f"{state.parent}::orthogonal< {state.region} >"
+    else:
+        context = state.parent
+    if state.wrapper == "traced":
+        return f"support::Traced< {context}, {state.name} >"
+    args = [state.name, context]
+    if state.initial:
+        inner = state.initial[0] if len(state.initial) == 1 and state.history == "none" else None
+        args.append(inner or f"mpl::list< {', '.join(state.initial)} >")
+        if state.history != "none":
+            args.append(HISTORY_FLAGS[state.history])
+    template = "support::Timed" if state.wrapper == "timed" else f"sc::{state.base}"
+    return f"{template}< {', '.join(args)} >"
+
+
+def _reaction(chart: Chart, state: StateSpec, reaction: ReactionSpec) -> str:
+    event = _event_type(reaction.event)
+    if reaction.kind == "transition":
+        target = reaction.target
+        if reaction.history:
+            target = f"sc::{reaction.history}_history< {target} >"
+        args = [event, target]
+        if reaction.action_class:
+            args += [reaction.action_class, f"&{reaction.action_class}::{_action_name(reaction.event)}"]
+        return f"sc::transition< {', '.join(args)} >"
+    if reaction.kind == "custom":
+        return f"sc::custom_reaction< {event} >"
+    if reaction.kind == "in_state" and reaction.action_class:
+        cls = reaction.action_class
+        return f"sc::in_state_reaction< {event}, {cls}, &{cls}::{_action_name(reaction.event)} >"
+    template = {"deferral": "deferral", "in_state": "in_state_reaction", "termination": "termination"}
+    return f"sc::{template[reaction.kind]}< {event} >"
+
+
+def _reactions_typedef(chart: Chart, state: StateSpec) -> list[str]:
+    if not state.reactions:
+        return []
+    listed = [_reaction(chart, state, r) for r in state.reactions]
+    if len(listed) == 1 and state.typedef_form == "typedef":
+        return [f"  typedef {listed[0]} reactions;"]
+    if len(listed) == 1 and state.typedef_form == "using":
+        return [f"  using reactions = {listed[0]};"]
+    sequence = "mpl::vector" if state.typedef_form == "vector" else "mpl::list"
+    inner = ",\n    ".join(listed)
+    return [f"  typedef {sequence}<\n    {inner}\n  > reactions;"]
+
+
+def _state(chart: Chart, state: StateSpec) -> str:
+    lines = [f"struct {state.name} : {_base(chart, state)}", "{"]
+    if state.base == "state":
+        lines.append(f"  {state.name}( my_context context ) : my_base( context ) {{}}")
+    lines += _actions_of(chart, state.name)
+    lines += _reactions_typedef(chart, state)
+    for reaction in state.reactions:
+        if reaction.kind != "custom":
+            continue
+        if reaction.out_of_line:
+            lines.append(f"  sc::result react( const {_event_type(reaction.event)} & );")
+        else:
+            lines.append(_react_body(chart, state, reaction, qualified=False))
+    lines.append("};")
+    return "\n".join(lines)
+
+
+def _result(chart: Chart, result: Result) -> str:
+    if result.kind == "transit":
+        action = f" &{chart.machine}::{{action}}, evt " if result.with_action else ""
+        return f"transit< {result.target} >({action})"
+    return {"discard": "discard_event()", "forward": "forward_event()", "defer": "defer_event()",
+            "terminate": "terminate()"}[result.kind]
+
+
+def _react_body(chart: Chart, state: StateSpec, reaction: ReactionSpec, qualified: bool) -> str:
+    name = f"{state.name}::react" if qualified else "react"
+    indent = "" if qualified else "  "
+    lines = [f"{indent}sc::result {name}( const {_event_type(reaction.event)} & evt )", f"{indent}{{"]
+    returns = [_result(chart, r).replace("{action}", _action_name(reaction.event)) for r in reaction.results]
+    for number, returned in enumerate(returns[:-1]):
+        lines.append(f"{indent}  if ( support::pick() == {number} ) return {returned};")
+    lines.append(f"{indent}  (void) evt;")
+    lines.append(f"{indent}  return {returns[-1]};")
+    lines.append(f"{indent}}}")
+    return "\n".join(lines)
+
+
+# -- the expected model -----------------------------------------------------------------
+
+
+def expected_model(charts_: list[Chart]) -> Model:
+    """The model sclint must extract from the charts' C++ (USRs are qualified names)."""
+    model = Model()
+    model.names[EVENT_BASE_USR] = EVENT_BASE_NAME
+    for chart in charts_:
+        _add_chart(model, chart)
+    return model
+
+
+def _event_usr(chart: Chart, event: str) -> str:
+    return EVENT_BASE_USR if event == CATCH_ALL else chart.qual(event)
+
+
+def _add_chart(model: Model, chart: Chart) -> None:
+    nowhere = Location(chart.namespace, 0, 0)
+    machine_usr = chart.qual(chart.machine)
+    machine = Machine(machine_usr, machine_usr, "sync", nowhere, [chart.qual(chart.initial)])
+    model.machines[machine_usr] = machine
+    model.names[machine_usr] = machine_usr
+    for event in chart.events:
+        model.events[chart.qual(event)] = Event(chart.qual(event), chart.qual(event), nowhere)
+        model.names[chart.qual(event)] = chart.qual(event)
+    for spec in sorted(chart.states, key=lambda s: s.name):
+        usr = chart.qual(spec.name)
+        model.names[usr] = usr
+        state = State(
+            usr=usr,
+            name=usr,
+            machine=machine_usr,
+            parent=chart.qual(spec.parent) if spec.parent else machine_usr,
+            location=nowhere,
+            region=spec.region,
+            declared_region=spec.region if spec.orthogonal_context else None,
+            initial=[chart.qual(i) for i in spec.initial],
+            history=spec.history,
+            has_reactions_typedef=bool(spec.reactions),
+            base="state" if spec.base == "state" and spec.wrapper is None else "simple_state",
+        )
+        for index, reaction in enumerate(spec.reactions):
+            state.reactions.append(_expected_reaction(chart, usr, reaction, index, nowhere))
+            if reaction.kind == "custom":
+                state.react_methods.append(ReactMethod(_event_usr(chart, reaction.event), nowhere, True))
+        machine.states[usr] = state
+
+
+def _expected_reaction(chart: Chart, state: str, reaction: ReactionSpec, index: int, where: Location) -> Reaction:
+    built = Reaction(state, reaction.kind, _event_usr(chart, reaction.event), where, index)
+    if reaction.kind == "transition":
+        built.targets = (chart.qual(reaction.target),)
+        built.history = reaction.history
+    if reaction.action_class:
+        owner = reaction.action_class
+        built.action = f"{chart.qual(owner)}::{_action_name(reaction.event)}"
+    if reaction.kind == "custom":
+        built.targets = tuple(sorted({chart.qual(r.target) for r in reaction.results if r.target}))
+        built.results = frozenset(r.kind for r in reaction.results)
+    return built
+
+
+def describe(model: Model, machines: list[str] | None = None) -> dict:
+    """What the round trip compares, by name: every machine's states and reactions."""
+    name = model.name
+    described = {}
+    for machine in model.machines.values():
+        if machines is not None and machine.name not in machines:
+            continue
+        described[machine.name] = {
+            "kind": machine.kind,
+            "initial": [name(u) for u in machine.initial],
+            "states": {
+                s.name: {
+                    "parent": name(s.parent),
+                    "region": s.region,
+                    "declared_region": s.declared_region,
+                    "initial": [name(u) for u in s.initial],
+                    "history": s.history,
+                    "base": s.base,
+                    "crtp_argument": s.crtp_argument,
+                    "has_reactions_typedef": s.has_reactions_typedef,
+                    "unresolved": s.unresolved,
+                    "misnamed_reactions": [m.member for m in s.misnamed_reactions],
+                    "react_methods": sorted((name(m.event), m.defined) for m in s.react_methods),
+                    "reactions": [
+                        {
+                            "index": r.index,
+                            "kind": r.kind,
+                            "event": name(r.event),
+                            "targets": sorted(name(u) for u in r.targets),
+                            "history": r.history,
+                            "action": r.action,
+                            "results": sorted(r.results),
+                        }
+                        for r in s.reactions
+                    ],
+                }
+                for s in machine.states.values()
+            },
+        }
+    return described

@@ -1,0 +1,89 @@
+"""Round trip: random valid charts -> C++ -> sclint's analyzer -> the same charts.
+
+Each Hypothesis example is a batch of charts in one set of 1 to 3 files (analysis
+costs ~0.5 s a translation unit, so one run checks many machines).  The extracted
+model must equal the generated one exactly: machines, states, parents, regions,
+initial states, history modes, and every reaction's kind, event, targets, history,
+action and results.  The first batches are also compiled by g++ (with a driver that
+runs every machine, so that Boost's templates and static assertions are instantiated),
+which proves that the generator writes only charts Boost accepts.
+
+``SCLINT_SOAK=1`` (``make soak``) checks ten times as many charts.
+"""
+
+from __future__ import annotations
+
+import os
+import shutil
+import subprocess
+
+import pytest
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
+
+from charts import Batch, batches, describe, emit, emit_driver, expected_model
+from sclint.analyzer import Request, analyze
+
+SOAK = os.environ.get("SCLINT_SOAK") == "1"
+CHARTS_PER_BATCH = 25
+MIN_CHARTS = 2000 if SOAK else 200
+BATCHES = -(-MIN_CHARTS // CHARTS_PER_BATCH)
+COMPILED_BATCHES = 2  # 50 charts through g++ (~4 s each)
+
+
+def differences(expected: dict, got: dict) -> list[str]:
+    """Readable lines: which machine, state and key differ."""
+    lines = []
+    for machine, want in expected.items():
+        have = got.get(machine)
+        if have is None:
+            lines.append(f"{machine}: not extracted")
+            continue
+        lines += [f"{machine}: {key}: {want[key]!r} != {have[key]!r}" for key in ("kind", "initial") if want[key] != have[key]]
+        for state in sorted(want["states"].keys() | have["states"].keys()):
+            a, b = want["states"].get(state), have["states"].get(state)
+            if a is None or b is None:
+                lines.append(f"{machine}: state {state}: {'extra' if a is None else 'missing'}")
+                continue
+            lines += [f"{state}: {key}: expected {a[key]!r}, extracted {b[key]!r}" for key in a if a[key] != b[key]]
+    lines += [f"{machine}: extracted, never generated" for machine in got.keys() - expected.keys()]
+    return lines
+
+
+def compile_with_gxx(batch: Batch, folder) -> None:
+    driver = emit_driver(batch, folder)
+    done = subprocess.run(
+        ["g++", "-fsyntax-only", "-std=c++17", "-w", str(driver)], cwd=folder, capture_output=True, text=True
+    )
+    assert done.returncode == 0, f"g++ rejects the generated charts in {folder}:\n{done.stderr[-3000:]}"
+
+
+@pytest.mark.skipif(shutil.which("g++") is None, reason="g++ is needed to prove the emitted C++ valid")
+def test_extracted_model_equals_generated_chart(tmp_path_factory):
+    checked: list[int] = []  # charts per batch, to count and report
+
+    @settings(
+        max_examples=BATCHES,
+        deadline=None,
+        database=None,
+        suppress_health_check=[HealthCheck.too_slow, HealthCheck.data_too_large, HealthCheck.large_base_example],
+    )
+    @given(batch=batches(CHARTS_PER_BATCH), jobs=st.sampled_from([1, 2]))
+    def round_trip(batch: Batch, jobs: int):
+        folder = tmp_path_factory.mktemp("charts")
+        units = emit(batch, folder)
+        model = analyze(Request(paths=[str(u) for u in units], jobs=jobs, use_database=False))
+        assert model.failures == []
+        errors = [d for d in model.diagnostics if d.severity in ("error", "fatal")]
+        assert errors == [], f"clang rejects {folder}: {errors[:3]}"
+        expected = expected_model(batch.charts)
+        mismatches = differences(describe(expected), describe(model))
+        assert not mismatches, f"{folder} ({batch.files} files):\n" + "\n".join(mismatches[:40])
+        assert {e.name for e in model.events.values()} == {e.name for e in expected.events.values()}
+        if len(checked) < COMPILED_BATCHES:
+            compile_with_gxx(batch, folder)
+        checked.append(len(batch.charts))
+
+    round_trip()
+    print(f"round trip: {sum(checked)} charts in {len(checked)} analysis runs")
+    assert sum(checked) >= MIN_CHARTS

@@ -57,6 +57,8 @@ def test_a_commit_adding_an_unreachable_state_is_refused(tmp_path):
     STORE.mkdir(parents=True, exist_ok=True)
     env = {**os.environ, **GIT_IDENTITY, "PRE_COMMIT_HOME": str(STORE / "home")}
     repo, rev = hooks_repository(env)
+    # each code change is a new rev with its own environment: drop those no config on disk uses
+    subprocess.run([sys.executable, "-m", "pre_commit", "gc"], env=env, check=True, capture_output=True)
 
     project = tmp_path / "door"
     shutil.copytree(FIXTURES / "projects" / "door", project)

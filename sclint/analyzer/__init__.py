@@ -83,7 +83,7 @@ def plan(request: Request) -> list[CompileCommand]:
     known = {entry.file for entry in entries}
     commands = list(entries)
     for path in collect_sources(request.paths):
-        if path in known or database and path.endswith(HEADER_SUFFIXES):
+        if path in known or (database and path.endswith(HEADER_SUFFIXES)):
             continue
         flags = HEADER_FLAGS if path.endswith(HEADER_SUFFIXES) else DEFAULT_FLAGS
         commands.append(CompileCommand(path, os.path.dirname(path), tuple(flags)))

@@ -3,12 +3,13 @@
 from __future__ import annotations
 
 import argparse
+import contextlib
 import importlib
 import json
 import os
+import secrets
 import signal
 import sys
-import tempfile
 from pathlib import Path
 
 from sclint import __version__
@@ -33,6 +34,10 @@ EXIT_FAILURE = 2
 
 class UsageError(Exception):
     """Bad command-line use: reported in one line, exit 2."""
+
+
+class OutputError(Exception):
+    """An output file that cannot be written (a full disk, a folder in the way): one line, exit 2."""
 
 
 class Terminated(BaseException):
@@ -61,16 +66,19 @@ def write_output(path: str, text: str | bytes) -> None:
             sys.stdout.write(text)
         return
     folder = os.path.dirname(os.path.abspath(path))
-    os.makedirs(folder, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(dir=folder, prefix=f".{os.path.basename(path)}.", suffix=".tmp")
+    # named before it exists (not mkstemp), so that an interrupt at any point knows what to remove
+    tmp = os.path.join(folder, f".{os.path.basename(path)}.{secrets.token_hex(6)}.tmp")
     try:
-        with os.fdopen(fd, "wb") as out:
+        os.makedirs(folder, exist_ok=True)
+        with open(tmp, "xb") as out:
             out.write(text.encode("utf-8") if isinstance(text, str) else text)
-        # mkstemp makes the file 0600; give it the mode an ordinary open() would have
-        os.chmod(tmp, existing_mode(path))
+        os.chmod(tmp, existing_mode(path))  # a replaced file keeps its mode
         os.replace(tmp, path)
-    except BaseException:
-        os.unlink(tmp)
+    except BaseException as err:  # a full disk, or SIGINT/SIGTERM (after the rename, nothing to remove)
+        with contextlib.suppress(OSError):  # not there: renamed already, or never made
+            os.unlink(tmp)
+        if isinstance(err, OSError):
+            raise OutputError(f"cannot write {path}: {err.strerror or err}") from None
         raise
 
 
@@ -389,7 +397,7 @@ def main(argv: list[str] | None = None) -> int:
         if args.command is None:
             raise UsageError("missing command (try 'sclint --help')")
         return COMMANDS[args.command](args, extra)
-    except (UsageError, ConfigError, AnalysisError, DatabaseError, BaselineError) as err:
+    except (UsageError, ConfigError, AnalysisError, DatabaseError, BaselineError, OutputError) as err:
         print(f"sclint: error: {err}", file=sys.stderr)
         return EXIT_FAILURE
     except KeyboardInterrupt:

@@ -84,3 +84,14 @@ def results(log: dict) -> list[tuple[str, str, int]]:
         physical = result["locations"][0]["physicalLocation"]
         found.append((result["ruleId"], physical["artifactLocation"]["uri"], physical.get("region", {}).get("startLine", 0)))
     return found
+
+
+def children(pid: int) -> list[int]:
+    """The processes ``pid`` has forked and not yet reaped (sclint's workers)."""
+    found = []
+    for task in Path(f"/proc/{pid}/task").iterdir():
+        try:
+            found += [int(child) for child in (task / "children").read_text().split()]
+        except OSError:  # the thread ended meanwhile
+            pass
+    return found

@@ -11,13 +11,14 @@ recently used entries go first.
 
 from __future__ import annotations
 
+import contextlib
 import hashlib
 import os
 import pickle
-import tempfile
-from stat import S_ISREG
+import secrets
 from dataclasses import dataclass, field
 from pathlib import Path
+from stat import S_ISREG
 
 from sclint import __version__
 from sclint.analyzer.compdb import CompileCommand
@@ -130,19 +131,18 @@ class FactsCache:
         if any(s is None for s in stamps):
             return  # an included file vanished meanwhile: nothing trustworthy to store
         path = self._path(key)
+        # named before it exists (not mkstemp), so that an interrupt at any point knows what to remove
+        tmp = path.parent / f".{secrets.token_hex(6)}.tmp"
         try:
             path.parent.mkdir(parents=True, exist_ok=True)
-            fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=".", suffix=".tmp")
-        except OSError:
-            return  # a read-only or full disk costs speed, never a result
-        try:
-            with os.fdopen(fd, "wb") as f:
+            with open(tmp, "xb") as f:
                 pickle.dump(Entry(facts, stamps), f, protocol=pickle.HIGHEST_PROTOCOL)
             os.replace(tmp, path)
         except BaseException as err:  # interrupted too: no half-written entry left behind
-            os.unlink(tmp)
+            with contextlib.suppress(OSError):
+                os.unlink(tmp)
             if not isinstance(err, OSError):
-                raise
+                raise  # a read-only or full disk costs speed, never a result; anything else is a bug
 
     def evict(self) -> None:
         """Remove least recently used entries until the folder is under its limit."""

@@ -8,7 +8,7 @@ from __future__ import annotations
 
 import pytest
 
-from conftest import BOOST_EXAMPLES, model_of
+from conftest import BOOST_EXAMPLES, ROOT, model_of
 
 pytestmark = pytest.mark.skipif(not BOOST_EXAMPLES.is_dir(), reason="libboost1.74-doc is not installed")
 
@@ -148,3 +148,25 @@ def test_metaprogrammed_reactions_are_marked_unresolved(name):
 
 def test_handcrafted_has_no_statechart():
     assert program("Handcrafted").machines == {}
+
+
+def test_two_programs_in_one_folder_stay_two_machines():
+    """StopWatch.cpp and StopWatch2.cpp define the same global classes: one USR, two
+    definitions. Merged, StopWatch2's custom reactions would look like dead react()s."""
+    from sclint.rules import run_all
+
+    model = model_of(BOOST_EXAMPLES / "StopWatch")
+    machines = sorted(model.machines.values(), key=lambda m: len(m.reactions()))
+    assert [m.name for m in machines] == ["StopWatch", "StopWatch"]
+    assert [len(m.reactions()) for m in machines] == [3, 5]
+    assert [f for f in run_all(model) if f.severity != "note"] == []
+
+
+def test_a_machine_sclint_cannot_see_into_does_not_silence_the_others():
+    """BitMachine's reactions are metaprogrammed; the old motion machine's redundant
+    events are still found when both are analysed in one run."""
+    from sclint.rules import run_all
+
+    model = model_of(BOOST_EXAMPLES / "BitMachine", ROOT / "fixtures" / "document" / "motion_old.cpp")
+    notes = [f.subject for f in run_all(model) if f.rule == "SC303"]
+    assert notes == ["evTrajectoryDone", "evObstacle"]

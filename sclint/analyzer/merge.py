@@ -9,7 +9,7 @@ from __future__ import annotations
 import os
 from dataclasses import replace
 
-from sclint.analyzer.facts import ReactBody, StateFact, TUFacts
+from sclint.analyzer.facts import ReactBody, ReactionsTypedef, StateFact, TUFacts
 from sclint.model import (
     Diagnostic,
     Event,
@@ -43,9 +43,13 @@ class Merger:
         self.posts: dict[str, set[Location]] = {}
         self.diagnostics: set[Diagnostic] = set()
         self.files: list[str] = []
+        self.definitions: dict[str, Location] = {}  # USR -> where its class is defined
 
     def add(self, facts: TUFacts) -> None:
         self.files.append(facts.file)
+        renamed = self.distinct_definitions(facts)
+        if renamed:
+            facts = rename_usrs(facts, renamed)
         self.names.update(facts.names)
         for machine in facts.machines:
             self.machines.setdefault(machine.usr, machine)
@@ -60,6 +64,21 @@ class Merger:
         for post in facts.posts:
             self.posts.setdefault(post.event, set()).add(post.location)
         self.diagnostics.update(facts.diagnostics)
+
+    def distinct_definitions(self, facts: TUFacts) -> dict[str, str]:
+        """USRs this TU defines elsewhere than an earlier TU did, each with a new identity.
+
+        One USR, two definitions: two programs of one project (the StopWatch and
+        StopWatch2 examples, unit tests that each define ``struct Machine``). A class
+        defined in a header that several TUs include is defined at one place: one class.
+        """
+        renamed = {}
+        for fact in (*facts.machines, *facts.states, *facts.events):
+            known = self.definitions.setdefault(fact.usr, fact.location)
+            if known != fact.location:
+                renamed[fact.usr] = f"{fact.usr}@{fact.location.file}:{fact.location.line}"
+                self.definitions.setdefault(renamed[fact.usr], fact.location)
+        return renamed
 
     # -- building the model -----------------------------------------------------------
 
@@ -163,3 +182,43 @@ class Merger:
         built.targets = tuple(sorted({t.target for b in bodies for t in b.transits if t.target}))
         unresolved += [b.unresolved for b in bodies if b.unresolved]
         return built
+
+
+def rename_usrs(facts: TUFacts, renamed: dict[str, str]) -> TUFacts:
+    """A TU's facts with the given USRs replaced wherever they are named."""
+
+    def new(usr):
+        return renamed.get(usr, usr)
+
+    def typedef(t: ReactionsTypedef) -> ReactionsTypedef:
+        reactions = [replace(r, event=new(r.event), target=new(r.target)) for r in t.reactions]
+        return replace(t, reactions=reactions)
+
+    return replace(
+        facts,
+        machines=[replace(m, usr=new(m.usr), initial=new(m.initial)) for m in facts.machines],
+        states=[
+            replace(
+                s,
+                usr=new(s.usr),
+                most_derived=new(s.most_derived),
+                context=new(s.context),
+                inner_initial=[new(u) for u in s.inner_initial],
+                reactions_typedefs=[typedef(t) for t in s.reactions_typedefs],
+                react_decls=[replace(d, event=new(d.event)) for d in s.react_decls],
+            )
+            for s in facts.states
+        ],
+        events=[replace(e, usr=new(e.usr)) for e in facts.events],
+        react_bodies=[
+            replace(
+                b,
+                state=new(b.state),
+                event=new(b.event),
+                transits=[replace(t, target=new(t.target)) for t in b.transits],
+            )
+            for b in facts.react_bodies
+        ],
+        posts=[replace(p, event=new(p.event)) for p in facts.posts],
+        names={**facts.names, **{alias: facts.names.get(usr, usr) for usr, alias in renamed.items()}},
+    )

@@ -14,9 +14,9 @@ def check(model):
     takes there (kind, targets, history, action) and reports each group of events whose
     handling is the same in all of them, once. Unreachable states are left out, since
     their reactions never fire. A custom reaction runs a `react()` of its own for each
-    event, so events handled by one are never called equivalent. When a machine's
-    initial state is unknown or a reachable state has unresolved facts, the rule says
-    nothing.
+    event, so events handled by one are never called equivalent. A machine whose
+    initial state is unknown or whose reachable states have unresolved facts is left
+    out, and so are the events its reactions name.
 
     ## Why is this bad?
     The machine cannot tell the events apart, so one of them is redundant: keeping both
@@ -44,10 +44,13 @@ def check(model):
     ```
     """
     handling: dict[str, set[tuple]] = {}
+    unknown: set[str] = set()  # events named in machines sclint cannot see into
     for machine in model.machines.values():
         reachable = reachable_states(machine)
         if not reachability_is_known(machine, reachable):
-            return  # a state sclint cannot see into may tell any two events apart
+            # a state sclint cannot see into may tell this machine's events apart
+            unknown.update(r.event for r in machine.reactions())
+            continue
         for usr in reachable:
             for reaction in effective_reactions(machine.states[usr]):
                 if reaction.event == EVENT_BASE_USR:
@@ -57,7 +60,7 @@ def check(model):
                 handling.setdefault(reaction.event, set()).add(how)
     groups: dict[frozenset, list] = {}
     for event in model.events.values():
-        if event.usr in handling:
+        if event.usr in handling and event.usr not in unknown:
             groups.setdefault(frozenset(handling[event.usr]), []).append(event)
     for events in groups.values():
         if len(events) < 2:

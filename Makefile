@@ -22,6 +22,12 @@ test: PACKAGES = $(TEST_PACKAGES)
 test: debian-packages $(INSTALLED)
 	$(BIN)/pytest -n $(JOBS) -q
 
+# make soak: the property tests at ten times their size (2,000 round-trip charts, 5,000
+# oracle charts); -rP prints the count each of them checked.
+soak: PACKAGES = $(TEST_PACKAGES)
+soak: debian-packages $(INSTALLED)
+	SCLINT_SOAK=1 $(BIN)/pytest -n $(JOBS) -q -rP tests/test_round_trip.py tests/test_reachability_oracle.py
+
 # Installs the missing Debian packages when root, else says exactly what to install.
 debian-packages:
 	@missing=""; for p in $(PACKAGES); do dpkg -s $$p >/dev/null 2>&1 || missing="$$missing $$p"; done; \

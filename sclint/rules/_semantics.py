@@ -45,16 +45,21 @@ def initial_graph(machine: Machine) -> nx.DiGraph:
     )
 
 
-def entered_by(machine: Machine, target: str, initials: nx.DiGraph) -> set[str]:
-    """Every state that can become active when a transition enters ``target``.
+def entered_by(machine: Machine, target: str, initials: nx.DiGraph, source: str | None = None) -> set[str]:
+    """Every state that can become active when a transition of ``source`` (None: the
+    machine's initiate()) enters ``target``.
 
-    That is the target, its outer states, the initial inner states of each of its regions
-    (recursively), and the initial states of the other regions of each outer state,
-    which Boost enters when the transition comes from outside that outer state.
+    That is the target, the initial inner states of each of its regions (recursively),
+    and each outer state of the target inside the common context with the initial
+    states of its other regions.  The common context and its outer states are active
+    already: Boost leaves their other regions as they are.
     """
+    context = machine.usr if source is None else common_context(machine, source, target)
     entered = {target} | _initial_closure(initials, target)
     child = target
     for outer in machine.ancestors(target):
+        if outer == context:
+            break
         entered.add(outer)
         region = machine.states[child].region
         for index, initial in enumerate(machine.states[outer].initial):
@@ -87,7 +92,7 @@ def entry_graph(machine: Machine) -> nx.DiGraph:
             for target in reaction.targets:
                 if target not in machine.states:
                     continue  # another machine's state or no state: transition-to-foreign-state
-                for usr in entered_by(machine, target, initials):
+                for usr in entered_by(machine, target, initials, state.usr):
                     if not graph.has_edge(state.usr, usr):
                         graph.add_edge(state.usr, usr, reactions=[])
                     graph.edges[state.usr, usr]["reactions"].append(reaction)

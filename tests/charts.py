@@ -40,7 +40,7 @@ HISTORY_FLAGS = {
 }
 #: History modes that let a transition target shallow_history<> / deep_history<> of an inner state.
 ENABLES = {"shallow": ("shallow", "full"), "deep": ("deep", "full")}
-CATCH_ALL = "sc::event_base"  # how the C++ names a catch-all reaction's event
+CATCH_ALL = "sc::event_base"  # a catch-all reaction's event, spelled as the C++ names it
 
 
 @dataclass(frozen=True)
@@ -369,10 +369,6 @@ def _chart_part(chart: Chart, file: int) -> str:
     return _namespace(chart, body)
 
 
-def _event_type(event: str) -> str:
-    return event  # CATCH_ALL is spelled as C++ already
-
-
 def _action_name(event: str) -> str:
     return "on_" + (event if event != CATCH_ALL else "event_base")
 
@@ -387,7 +383,7 @@ def _actions_of(chart: Chart, cls: str) -> list[str]:
             if cls == chart.machine and any(r.with_action for r in reaction.results):
                 events.append(reaction.event)
     return [
-        f"  void {_action_name(e)}( const {_event_type(e)} & ) {{}}" for e in dict.fromkeys(events)
+        f"  void {_action_name(e)}( const {e} & ) {{}}" for e in dict.fromkeys(events)
     ]
 
 
@@ -418,7 +414,7 @@ def _base(chart: Chart, state: StateSpec) -> str:
 
 
 def _reaction(chart: Chart, state: StateSpec, reaction: ReactionSpec) -> str:
-    event = _event_type(reaction.event)
+    event = reaction.event
     if reaction.kind == "transition":
         target = reaction.target
         if reaction.history:
@@ -459,7 +455,7 @@ def _state(chart: Chart, state: StateSpec) -> str:
         if reaction.kind != "custom":
             continue
         if reaction.out_of_line:
-            lines.append(f"  sc::result react( const {_event_type(reaction.event)} & );")
+            lines.append(f"  sc::result react( const {reaction.event} & );")
         else:
             lines.append(_react_body(chart, state, reaction, qualified=False))
     lines.append("};")
@@ -477,7 +473,7 @@ def _result(chart: Chart, result: Result) -> str:
 def _react_body(chart: Chart, state: StateSpec, reaction: ReactionSpec, qualified: bool) -> str:
     name = f"{state.name}::react" if qualified else "react"
     indent = "" if qualified else "  "
-    lines = [f"{indent}sc::result {name}( const {_event_type(reaction.event)} & evt )", f"{indent}{{"]
+    lines = [f"{indent}sc::result {name}( const {reaction.event} & evt )", f"{indent}{{"]
     returns = [_result(chart, r).replace("{action}", _action_name(reaction.event)) for r in reaction.results]
     for number, returned in enumerate(returns[:-1]):
         lines.append(f"{indent}  if ( support::pick() == {number} ) return {returned};")
@@ -526,7 +522,7 @@ def _add_chart(model: Model, chart: Chart) -> None:
             initial=[chart.qual(i) for i in spec.initial],
             history=spec.history,
             has_reactions_typedef=bool(spec.reactions),
-            base="state" if spec.base == "state" and spec.wrapper is None else "simple_state",
+            base=spec.base,  # the wrappers derive from simple_state
         )
         for index, reaction in enumerate(spec.reactions):
             state.reactions.append(_expected_reaction(chart, usr, reaction, index, nowhere))

@@ -97,8 +97,7 @@ class Step:
         )
 
     def parent(self, usr: str) -> str | None:
-        parent = self.states[usr].parent
-        return parent if parent in self.states else None
+        return outer_state(self.machine, usr)
 
     # -- entering ---------------------------------------------------------------------
 
@@ -199,6 +198,12 @@ class Step:
         return True
 
 
+def outer_state(machine: Machine, usr: str) -> str | None:
+    """The state around ``usr``; None for an outermost state (its context is the machine)."""
+    parent = machine.states[usr].parent
+    return parent if parent in machine.states else None
+
+
 def first_reaction(machine: Machine, usr: str, event: str) -> Reaction | None:
     for reaction in sorted(machine.states[usr].reactions, key=lambda r: r.index):
         if reaction.event in (event, EVENT_BASE_USR):
@@ -228,11 +233,10 @@ def successors(
                 done()  # nobody consumed it: discarded
             return
         reaction = first_reaction(machine, usr, event)
-        outer = machine.states[usr].parent if machine.states[usr].parent in machine.states else None
         if reaction is None:
-            offer(leaf, outer)
+            offer(leaf, outer_state(machine, usr))
         else:
-            react(usr, reaction, lambda: offer(leaf, outer))
+            react(usr, reaction, lambda: offer(leaf, outer_state(machine, usr)))
 
     def react(usr: str, reaction: Reaction, forward) -> None:
         kind = reaction.kind
@@ -265,8 +269,7 @@ def successors(
         for usr in sorted(config.active):
             reaction = first_reaction(machine, usr, event)
             if reaction is not None:
-                react(usr, reaction, lambda: None)
-        done()  # and every state may let it pass
+                react(usr, reaction, lambda: None)  # the outer states get their turn anyway
     elif config.leaves:
         offer(0, config.leaves[0])
     return outcomes

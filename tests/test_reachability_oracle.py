@@ -179,3 +179,20 @@ def test_a_custom_reaction_takes_every_result_its_react_may_return():
     outcomes = successors(machine, initial_configuration(machine), "t::Ev0")
     assert sorted(sorted(names(c.active)) for c, _ in outcomes) == [[], ["Busy"], ["Idle"]]
 
+
+
+def test_a_transition_inside_one_region_enters_no_other_region():
+    """Found by this oracle: unreachable-state took a transition inside region 1 of Outer
+    for one that enters Outer, and so Idle, region 0's initial state, for reachable."""
+    chart = chart_of(
+        "Start",
+        state("Start", reactions=[ReactionSpec("transition", "Ev0", target="Busy")]),
+        state("Outer", initial=["Idle", "Watch"]),
+        state("Idle", parent="Outer", region=0),
+        state("Busy", parent="Outer", region=0),
+        state("Watch", parent="Outer", region=1, reactions=[ReactionSpec("transition", "Ev1", target="Alert")]),
+        state("Alert", parent="Outer", region=1),
+    )
+    machine = machine_of(chart)
+    assert names(never_entered(machine, explore(machine))) == {"Idle"}
+    assert names(reported(expected_model([chart]), "SC101")) == {"Idle"}

@@ -98,6 +98,12 @@ class Chart:
             chain.append(name)
         return chain
 
+    def common_context(self, source: str, target: str) -> str | None:
+        """Boost's innermost common context: the innermost outer state of both (None:
+        the machine); a state is not its own outer state."""
+        outers = self.chain(target)[1:]
+        return next(c for c in self.chain(source)[1:] if c in outers)
+
     def qual(self, name: str) -> str:
         return f"{self.namespace}::{name}"
 
@@ -116,7 +122,7 @@ def transition_is_valid(chart: Chart, source: str, target: str) -> bool:
     side (which is exited) and the one on the target's side (which is entered) must be
     in the same region of that context."""
     source_chain, target_chain = chart.chain(source), chart.chain(target)
-    common = next(c for c in source_chain[1:] if c in target_chain[1:])
+    common = chart.common_context(source, target)
     exited = source_chain[source_chain.index(common) - 1]
     entered = target_chain[target_chain.index(common) - 1]
     return chart.state(exited).region == chart.state(entered).region
@@ -186,10 +192,13 @@ def _draw_class(draw, chart: Chart, state: StateSpec) -> None:
 
 
 def _draw_reactions(draw, chart: Chart, state: StateSpec, files: int) -> None:
-    events = draw(st.lists(st.sampled_from(chart.events + [CATCH_ALL]), max_size=3, unique=True))
+    # An event may be listed twice (Boost takes the first); a custom reaction only once,
+    # as its react( const E & ) can be defined only once.
+    events = draw(st.lists(st.sampled_from(chart.events + [CATCH_ALL]), max_size=3))
     kinds = ["transition", "transition", "custom", "custom", "deferral", "in_state", "termination"]
     for event in events:
-        kind = draw(st.sampled_from(kinds))
+        custom_listed = any(r.kind == "custom" and r.event == event for r in state.reactions)
+        kind = draw(st.sampled_from([k for k in kinds if not (custom_listed and k == "custom")]))
         if kind == "transition":
             state.reactions.append(_draw_transition(draw, chart, state, event))
         elif kind == "custom":
@@ -220,8 +229,7 @@ def _draw_transition(draw, chart: Chart, state: StateSpec, event: str) -> Reacti
     if draw(st.booleans()):
         # The action runs on the innermost common context (or an outer one): Boost calls
         # it through context< TransitionContext >() of that state.
-        source_chain, target_chain = chart.chain(state.name), chart.chain(target)
-        common = next(c for c in source_chain[1:] if c in target_chain[1:])
+        common = chart.common_context(state.name, target)
         action_class = draw(st.sampled_from([c or chart.machine for c in chart.chain(common)]))
     return ReactionSpec("transition", event, target=target, history=history, action_class=action_class)
 

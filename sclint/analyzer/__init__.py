@@ -118,8 +118,56 @@ def in_scope(path: str, scope: list[str] | None) -> bool:
     return any(absolute == item or absolute.startswith(item.rstrip(os.sep) + os.sep) for item in scope)
 
 
-def analyze_one(command: CompileCommand):
-    """Facts of one translation unit, or a Failure; never raises."""
+#: Declaration-only Boost.Statechart headers (boost_decls/README.md), parsed instead of
+#: Boost's when the machine has none: the same model, and no template instantiation.
+BUNDLED_BOOST = os.path.join(os.path.dirname(os.path.abspath(__file__)), "boost_decls")
+#: The header whose presence says that Boost.Statechart is installed.
+BOOST_PROBE = os.path.join("boost", "statechart", "state_machine.hpp")
+#: Where clang looks for <...> headers after the flags' folders (under the sysroot, if any).
+STANDARD_INCLUDE_DIRS = ("/usr/local/include", "/usr/include")
+#: Flags naming a folder searched for <...> includes (-iquote serves only "..." ones).
+ANGLE_INCLUDE_FLAGS = ("-isystem", "-idirafter", "-I")
+SYSROOT_FLAGS = ("--sysroot", "-isysroot")
+
+
+def boost_include_flags(args: tuple[str, ...], boost_headers: str = "auto") -> tuple[str, ...]:
+    """The flags to add so that the bundled Boost.Statechart headers are parsed:
+    always with ``"bundled"`` (tests compare it with real Boost), never with
+    ``"system"``, and with ``"auto"`` only when ``<boost/statechart/state_machine.hpp>``
+    is in none of the folders clang would search for it: the flags' -I, -isystem and
+    -idirafter folders, those of CPATH and CPLUS_INCLUDE_PATH, and the standard ones.
+    A few stat() calls a translation unit, so it is done in each worker, with its flags."""
+    if boost_headers == "system":
+        return ()
+    bundled = ("-isystem", BUNDLED_BOOST)
+    if boost_headers == "bundled":
+        return bundled
+    folders, sysroot = [], ""
+    values = iter(args)
+    for arg in values:
+        for flag in ANGLE_INCLUDE_FLAGS + SYSROOT_FLAGS:
+            if arg == flag:
+                value = next(values, "")
+            elif arg.startswith(flag):
+                value = arg[len(flag):].removeprefix("=")
+            else:
+                continue
+            if flag in SYSROOT_FLAGS:
+                sysroot = value
+            else:
+                folders.append(value)
+            break
+    for variable in ("CPATH", "CPLUS_INCLUDE_PATH"):
+        folders += [f for f in os.environ.get(variable, "").split(os.pathsep) if f]
+    folders += [sysroot + folder for folder in STANDARD_INCLUDE_DIRS]
+    if any(os.path.isfile(os.path.join(folder, BOOST_PROBE)) for folder in folders):
+        return ()
+    return bundled
+
+
+def analyze_one(command: CompileCommand, boost_headers: str = "auto"):
+    """Facts of one translation unit, or a Failure; never raises.  ``boost_headers``:
+    see ``boost_include_flags``."""
     import stat
 
     from sclint.analyzer import libclang
@@ -139,7 +187,7 @@ def analyze_one(command: CompileCommand):
     except OSError as err:
         return Failure(command.file, f"cannot read: {err.strerror or err}")
     try:
-        tu = libclang.parse(command.file, list(command.args))
+        tu = libclang.parse(command.file, [*command.args, *boost_include_flags(command.args, boost_headers)])
     except Exception as err:  # libclang reports a failed parse as a bare error
         return Failure(command.file, f"clang could not parse it ({err})")
     try:

@@ -1,0 +1,22 @@
+// sclint: declaration-only stand-in for Boost (see sclint/analyzer/boost_decls/README.md).
+#ifndef SCLINT_BOOST_STATECHART_CUSTOM_REACTION_HPP
+#define SCLINT_BOOST_STATECHART_CUSTOM_REACTION_HPP
+
+#include <boost/statechart/result.hpp>
+
+namespace boost
+{
+namespace statechart
+{
+class event_base;
+
+template< class Event >
+class custom_reaction;
+
+// Boost specializes it for event_base (any event).
+template<>
+class custom_reaction< event_base >;
+}
+}
+
+#endif

@@ -1,0 +1,20 @@
+// sclint: declaration-only stand-in for Boost (see sclint/analyzer/boost_decls/README.md).
+#ifndef SCLINT_BOOST_STATECHART_NULL_EXCEPTION_TRANSLATOR_HPP
+#define SCLINT_BOOST_STATECHART_NULL_EXCEPTION_TRANSLATOR_HPP
+
+#include <boost/statechart/result.hpp>
+
+namespace boost
+{
+namespace statechart
+{
+class null_exception_translator
+{
+  public:
+    template< class Action, class ExceptionEventHandler >
+    result operator()( Action action, ExceptionEventHandler );
+};
+}
+}
+
+#endif

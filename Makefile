@@ -5,18 +5,31 @@ VENV := .venv
 BIN := $(VENV)/bin
 INSTALLED := $(VENV)/.installed
 # Boost headers to parse against, Graphviz to render diagrams; the tests also read
-# the Boost.Statechart examples that Debian ships in libboost1.74-doc.
+# the Boost.Statechart examples that Debian ships in libboost1.74-doc, and configure
+# the CMake project of fixtures/projects with cmake.
 DEMO_PACKAGES := libboost-dev graphviz
-TEST_PACKAGES := $(DEMO_PACKAGES) libboost1.74-doc
+TEST_PACKAGES := $(DEMO_PACKAGES) libboost1.74-doc cmake
 JOBS ?= 2
 
 .PHONY: demo test soak debian-packages clean
 
+# The bundled examples: the machines of the document sclint succeeds (fixtures/document).
+DEMO_INPUT := fixtures/document
+
 demo: PACKAGES = $(DEMO_PACKAGES)
 demo: debian-packages $(INSTALLED)
 	@mkdir -p out
-	$(BIN)/sclint model fixtures/document > out/model.json
-	@echo "wrote out/model.json"
+	$(BIN)/sclint check --exit-zero $(DEMO_INPUT)
+	$(BIN)/sclint check --exit-zero --format sarif -o out/sclint.sarif $(DEMO_INPUT)
+	$(BIN)/sclint model $(DEMO_INPUT) > out/model.json
+	$(BIN)/sclint table $(DEMO_INPUT) -o out/table.txt
+	$(BIN)/sclint diagram $(DEMO_INPUT) -o 'out/{machine}.svg'
+	@echo
+	@echo "outputs under out/:"
+	@echo "  out/sclint.sarif   findings as SARIF 2.1.0 (for code scanning)"
+	@echo "  out/model.json     the statechart model"
+	@echo "  out/table.txt      transition table and statistics"
+	@ls out/*.svg | sed 's/^/  /;s/$$/   diagram/'
 
 test: PACKAGES = $(TEST_PACKAGES)
 test: debian-packages $(INSTALLED)

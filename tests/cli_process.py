@@ -82,7 +82,8 @@ def results(log: dict) -> list[tuple[str, str, int]]:
     found = []
     for result in log["runs"][0]["results"]:
         physical = result["locations"][0]["physicalLocation"]
-        found.append((result["ruleId"], physical["artifactLocation"]["uri"], physical.get("region", {}).get("startLine", 0)))
+        line = physical.get("region", {}).get("startLine", 0)
+        found.append((result["ruleId"], physical["artifactLocation"]["uri"], line))
     return found
 
 

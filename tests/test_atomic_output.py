@@ -45,6 +45,8 @@ def wide_chart(states: int) -> str:
     return head + "".join(f"struct S{n} : sc::simple_state< S{n}, Machine > {{}};\n" for n in range(states))
 
 
+#: Signals sclint handles: (signal, exit code, its one line on stderr).
+HANDLED = [(signal.SIGTERM, 143, "sclint: terminated"), (signal.SIGINT, 130, "sclint: interrupted")]
 OUTPUTS = {
     "sarif": ("check", "--format", "sarif", "-o"),
     "dot": ("diagram", "-o"),
@@ -131,11 +133,7 @@ def interrupt_mid_write(project: Path, output: str, sig: signal.Signals) -> tupl
 
 
 @pytest.mark.parametrize("output", OUTPUTS)
-@pytest.mark.parametrize(
-    "sig, code, line",
-    [(signal.SIGTERM, 143, "sclint: terminated"), (signal.SIGINT, 130, "sclint: interrupted"), (signal.SIGKILL, -9, None)],
-    ids=["SIGTERM", "SIGINT", "SIGKILL"],
-)
+@pytest.mark.parametrize("sig, code, line", [*HANDLED, (signal.SIGKILL, -9, None)], ids=["TERM", "INT", "KILL"])
 def test_a_run_killed_mid_write_leaves_the_old_file(project, output, sig, code, line):
     for _attempt in range(5):  # the write takes milliseconds: the stop may come after the rename
         interrupted = interrupt_mid_write(project, output, sig)
@@ -200,7 +198,7 @@ def test_an_interrupted_cache_write_leaves_the_old_entry(tmp_path, monkeypatch):
     assert cache.get(command) == old
 
 
-@pytest.mark.parametrize("sig, code, line", [(signal.SIGTERM, 143, "sclint: terminated"), (signal.SIGINT, 130, "sclint: interrupted")])
+@pytest.mark.parametrize("sig, code, line", HANDLED, ids=["TERM", "INT"])
 def test_a_run_interrupted_while_parsing_stops_its_workers_and_writes_nothing(tmp_path, sig, code, line):
     (tmp_path / "slow.cpp").write_text("".join(f"int value_{n}(int x) {{ return x * {n}; }}\n" for n in range(60_000)))
     target = tmp_path / "out.txt"

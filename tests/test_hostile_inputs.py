@@ -260,7 +260,10 @@ def test_unknown_sclint_option_is_a_usage_error(workspace):
 @pytest.mark.parametrize(
     "content, why",
     [
-        ('[{"directory": ".", "file": "good.cpp", ', "is not valid JSON: Expecting property name enclosed in double quotes at line 1"),
+        (
+            '[{"directory": ".", "file": "good.cpp", ',
+            "is not valid JSON: Expecting property name enclosed in double quotes at line 1",
+        ),
         ("", "is not valid JSON: Expecting value at line 1"),
         ("[]", "has no entries"),
         ('{"directory": "."}', "must hold a JSON list of entries"),

@@ -154,10 +154,13 @@ def request_from(args, extra: list[str]) -> Request:
 
 
 def run_model(args, extra) -> int:
+    """Files that gave no facts are in the model's failures, each also one line: exit 2."""
     model = analyze_showing_progress(request_from(args, extra))
     json.dump(model.to_json(), sys.stdout, indent=2)
     sys.stdout.write("\n")
-    return EXIT_CLEAN
+    for failure in model.failures:
+        print(f"sclint: error: {failure.file}: {failure.message}", file=sys.stderr)
+    return EXIT_FAILURE if model.failures else EXIT_CLEAN
 
 
 def add_table_parser(commands) -> None:

@@ -240,6 +240,18 @@ def test_unreadable_file(workspace, case, make, why, named):
     assert_not_analysed(done, log, path, why)
 
 
+def test_model_and_table_report_an_unreadable_file_the_same_way(workspace, case):
+    os.mkfifo(case / "unreadable.cpp")
+    line = f"sclint: error: {case.name}/unreadable.cpp: cannot read: not a regular file"
+    model = run_sclint("model", "--cache-dir", ".cache", "good.cpp", case.name, cwd=workspace)
+    assert (model.returncode, model.stderr.splitlines()) == (2, [line])
+    failures = json.loads(model.stdout)["failures"]
+    assert [f["file"] for f in failures] == [f"{case.name}/unreadable.cpp"]
+    table = run_sclint("table", "--cache-dir", ".cache", "good.cpp", case.name, cwd=workspace)
+    assert (table.returncode, table.stderr.splitlines()) == (2, [line])
+    assert "Orphan" in table.stdout
+
+
 def test_file_name_that_is_not_utf8(workspace, case):
     (case / os.fsdecode(b"caf\xe9.cpp")).write_text(GOOD_CHART.replace("Orphan", "Stray"))
     done, log = check(workspace, os.fsdecode(f"{case.name}/caf".encode() + b"\xe9.cpp"))

@@ -62,6 +62,7 @@ class ReactionSpec:
     results: tuple[Result, ...] = ()  # custom
     body_file: int = 0  # custom: the file holding react()'s body
     out_of_line: bool = False  # custom: react() declared in the class, defined after it
+    via_helper: bool = False  # custom: react() returns what a member decide_<event>() returns
 
 
 @dataclass
@@ -245,7 +246,9 @@ def _draw_custom(draw, chart: Chart, state: StateSpec, event: str, files: int) -
         st.sampled_from([Result("discard"), Result("forward"), Result("defer"), Result("terminate")]),
     )
     results = tuple(draw(st.lists(alternatives, min_size=1, max_size=4)))
-    return ReactionSpec("custom", event, results=results, body_file=body_file, out_of_line=out_of_line)
+    return ReactionSpec(
+        "custom", event, results=results, body_file=body_file, out_of_line=out_of_line, via_helper=draw(st.booleans())
+    )
 
 
 @st.composite
@@ -378,7 +381,11 @@ def _chart_part(chart: Chart, file: int) -> str:
 
 
 def _action_name(event: str) -> str:
-    return "on_" + (event if event != CATCH_ALL else "event_base")
+    return "on_" + _member_suffix(event)
+
+
+def _member_suffix(event: str) -> str:
+    return event if event != CATCH_ALL else "event_base"
 
 
 def _actions_of(chart: Chart, cls: str) -> list[str]:
@@ -464,6 +471,8 @@ def _state(chart: Chart, state: StateSpec) -> str:
             continue
         if reaction.out_of_line:
             lines.append(f"  sc::result react( const {reaction.event} & );")
+            if reaction.via_helper:
+                lines.append(f"  sc::result decide_{_member_suffix(reaction.event)}( const {reaction.event} & );")
         else:
             lines.append(_react_body(chart, state, reaction, qualified=False))
     lines.append("};")
@@ -479,15 +488,22 @@ def _result(chart: Chart, result: Result) -> str:
 
 
 def _react_body(chart: Chart, state: StateSpec, reaction: ReactionSpec, qualified: bool) -> str:
-    name = f"{state.name}::react" if qualified else "react"
+    """react() and, when it returns through one, its helper (as PingPong's DestroyMyself)."""
+    scope = f"{state.name}::" if qualified else ""
     indent = "" if qualified else "  "
-    lines = [f"{indent}sc::result {name}( const {reaction.event} & evt )", f"{indent}{{"]
     returns = [_result(chart, r).replace("{action}", _action_name(reaction.event)) for r in reaction.results]
-    for number, returned in enumerate(returns[:-1]):
-        lines.append(f"{indent}  if ( support::pick() == {number} ) return {returned};")
-    lines.append(f"{indent}  (void) evt;")
-    lines.append(f"{indent}  return {returns[-1]};")
-    lines.append(f"{indent}}}")
+    functions = []
+    if reaction.via_helper:
+        helper = f"decide_{_member_suffix(reaction.event)}"
+        functions.append((helper, returns))
+        functions.append(("react", [f"{helper}( evt )"]))
+    else:
+        functions.append(("react", returns))
+    lines = []
+    for name, returned in functions:
+        lines += [f"{indent}sc::result {scope}{name}( const {reaction.event} & evt )", f"{indent}{{"]
+        lines += [f"{indent}  if ( support::pick() == {n} ) return {r};" for n, r in enumerate(returned[:-1])]
+        lines += [f"{indent}  (void) evt;", f"{indent}  return {returned[-1]};", f"{indent}}}"]
     return "\n".join(lines)
 
 

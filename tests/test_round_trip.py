@@ -4,7 +4,7 @@ Each Hypothesis example is a batch of charts in one set of 1 to 3 files (analysi
 costs ~0.5 s a translation unit, so one run checks many machines).  The extracted
 model must equal the generated one exactly: machines, states, parents, regions,
 initial states, history modes, and every reaction's kind, event, targets, history,
-action and results.  The first batches are also compiled by g++ (with a driver that
+action and results.  A sample of batches is also compiled by g++ (with a driver that
 runs every machine, so that Boost's templates and static assertions are instantiated),
 which proves that the generator writes only charts Boost accepts.
 
@@ -28,7 +28,12 @@ SOAK = os.environ.get("SCLINT_SOAK") == "1"
 CHARTS_PER_BATCH = 25
 MIN_CHARTS = 2000 if SOAK else 200
 BATCHES = -(-MIN_CHARTS // CHARTS_PER_BATCH)
-COMPILED_BATCHES = 2  # 50 charts through g++ (~4 s each)
+COMPILED_BATCHES = 3  # 75 charts through g++ (~5 s a batch; the first batch Hypothesis draws is its simplest)
+SETTINGS = dict(
+    deadline=None,
+    database=None,
+    suppress_health_check=[HealthCheck.too_slow, HealthCheck.data_too_large, HealthCheck.large_base_example],
+)
 
 
 def differences(expected: dict, got: dict) -> list[str]:
@@ -50,24 +55,10 @@ def differences(expected: dict, got: dict) -> list[str]:
     return lines
 
 
-def compile_with_gxx(batch: Batch, folder) -> None:
-    driver = emit_driver(batch, folder)
-    done = subprocess.run(
-        ["g++", "-fsyntax-only", "-std=c++17", "-w", str(driver)], cwd=folder, capture_output=True, text=True
-    )
-    assert done.returncode == 0, f"g++ rejects the generated charts in {folder}:\n{done.stderr[-3000:]}"
-
-
-@pytest.mark.skipif(shutil.which("g++") is None, reason="g++ is needed to prove the emitted C++ valid")
 def test_extracted_model_equals_generated_chart(tmp_path_factory):
     checked: list[int] = []  # charts per batch, to count and report
 
-    @settings(
-        max_examples=BATCHES,
-        deadline=None,
-        database=None,
-        suppress_health_check=[HealthCheck.too_slow, HealthCheck.data_too_large, HealthCheck.large_base_example],
-    )
+    @settings(max_examples=BATCHES, **SETTINGS)
     @given(batch=batches(CHARTS_PER_BATCH), jobs=st.sampled_from([1, 2]))
     def round_trip(batch: Batch, jobs: int):
         folder = tmp_path_factory.mktemp("charts")
@@ -80,10 +71,29 @@ def test_extracted_model_equals_generated_chart(tmp_path_factory):
         mismatches = differences(describe(expected), describe(model))
         assert not mismatches, f"{folder} ({batch.files} files):\n" + "\n".join(mismatches[:40])
         assert {e.name for e in model.events.values()} == {e.name for e in expected.events.values()}
-        if len(checked) < COMPILED_BATCHES:
-            compile_with_gxx(batch, folder)
         checked.append(len(batch.charts))
 
     round_trip()
     print(f"round trip: {sum(checked)} charts in {len(checked)} analysis runs")
     assert sum(checked) >= MIN_CHARTS
+
+
+@pytest.mark.skipif(shutil.which("g++") is None, reason="g++ is needed to prove the emitted C++ valid")
+def test_generated_charts_are_valid_boost_statechart_code(tmp_path_factory):
+    compiled: list[int] = []
+
+    @settings(max_examples=COMPILED_BATCHES, **SETTINGS)
+    @given(batch=batches(CHARTS_PER_BATCH))
+    def compile_with_gxx(batch: Batch):
+        folder = tmp_path_factory.mktemp("compiled")
+        emit(batch, folder)
+        driver = emit_driver(batch, folder)
+        done = subprocess.run(
+            ["g++", "-fsyntax-only", "-std=c++17", "-w", str(driver)], cwd=folder, capture_output=True, text=True
+        )
+        assert done.returncode == 0, f"g++ rejects the generated charts in {folder}:\n{done.stderr[-3000:]}"
+        compiled.append(len(batch.charts))
+
+    compile_with_gxx()
+    print(f"g++: {sum(compiled)} generated charts compiled")
+    assert sum(compiled) >= COMPILED_BATCHES * CHARTS_PER_BATCH

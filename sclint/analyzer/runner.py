@@ -16,6 +16,7 @@ import pickle
 import signal
 import time
 from collections.abc import Callable, Iterator
+from contextlib import contextmanager
 from multiprocessing.connection import Connection, wait
 
 from sclint.analyzer.compdb import CompileCommand
@@ -28,11 +29,28 @@ Result = TUFacts | Failure
 _CONTEXT = multiprocessing.get_context("fork")
 
 
+INTERRUPTS = {signal.SIGINT, signal.SIGTERM}
+
+
+@contextmanager
+def interrupts_held():
+    """SIGINT and SIGTERM wait until a worker is forked and known.  Their handlers raise;
+    raised inside Python's at-fork hooks, the exception would be swallowed (printed as
+    "Exception ignored") and the run go on; raised before the worker is listed, it would
+    leave that worker unstopped."""
+    held = signal.pthread_sigmask(signal.SIG_BLOCK, INTERRUPTS)
+    try:
+        yield
+    finally:
+        signal.pthread_sigmask(signal.SIG_SETMASK, held)
+
+
 def _child(command: CompileCommand, analyze_one: Callable, conn: Connection) -> None:
     # Ctrl-C is the parent's to handle: it stops the children itself; and a crash is
     # the parent's to report, as a Failure, without a dump from an inherited faulthandler.
     signal.signal(signal.SIGINT, signal.SIG_IGN)
     signal.signal(signal.SIGTERM, signal.SIG_DFL)  # not the parent's handler: a TERM ends a worker
+    signal.pthread_sigmask(signal.SIG_UNBLOCK, INTERRUPTS)  # held by the parent while it forked
     faulthandler.disable()
     try:
         result = analyze_one(command)
@@ -91,7 +109,8 @@ def run_parallel(
     try:
         while pending or running:
             while pending and len(running) < max(jobs, 1):
-                running.append(_Running(pending.pop(), analyze_one))
+                with interrupts_held():
+                    running.append(_Running(pending.pop(), analyze_one))
             wait_for = None
             if timeout is not None:
                 soonest = min(r.started for r in running) + timeout

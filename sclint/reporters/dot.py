@@ -19,6 +19,7 @@ import string
 from dataclasses import dataclass, field
 
 from sclint.model import EVENT_BASE_USR, Location, Machine, Model, Reaction, State
+from sclint.reporters import listed_reactions
 from sclint.rules import Finding
 
 #: Rule ids drawn on states, and how (the legend spells the same out).
@@ -208,24 +209,10 @@ class MachineDrawing:
             if region_count > 1:
                 self.emit(depth, "}")
 
-    def reaction_lines(self, state: State) -> list[str]:
-        """The reactions listed in the state's label rather than drawn as edges."""
-        lines = []
-        for reaction in state.reactions:
-            event = self.display(reaction.event)
-            if reaction.kind == "deferral":
-                lines.append(f"{event} / defer")
-            elif reaction.kind == "in_state":
-                lines.append(f"{event} / in state" + (f": {self.display(reaction.action)}" if reaction.action else ""))
-            elif reaction.kind == "custom" and not self.custom_edges(reaction):
-                results = ", ".join(sorted(reaction.results)) or "react()"
-                lines.append(f"{event} / {results}")
-        return lines
-
     def label(self, state: State) -> str:
         rules = self.finding_rules(state)
         rows = [f"<B>{html.escape(self.display(state.usr))}</B>"]
-        rows += [f'<FONT POINT-SIZE="{SMALL}">{html.escape(line)}</FONT>' for line in self.reaction_lines(state)]
+        rows += [f'<FONT POINT-SIZE="{SMALL}">{html.escape(line)}</FONT>' for line in listed_reactions(state, self.display, self.custom_edges)]
         if DEAD_END in rules:
             rows.append(f'<FONT POINT-SIZE="{SMALL}"><I>dead end</I></FONT>')
         return "<" + "<BR/>".join(rows) + ">"

@@ -13,7 +13,15 @@ from __future__ import annotations
 import string
 
 from sclint.model import EVENT_BASE_USR, Machine, Model, Reaction, State
-from sclint.reporters.dot import DEAD_END, NO_REACTIONS, UNREACHABLE, StateMarks, marks_by_state, short_name
+from sclint.reporters import listed_reactions
+from sclint.reporters.dot import (
+    DEAD_END,
+    NO_REACTIONS,
+    UNREACHABLE,
+    StateMarks,
+    marks_by_state,
+    short_name,
+)
 from sclint.rules import Finding
 
 _ID_CHARS = frozenset(string.ascii_letters + string.digits)
@@ -115,18 +123,6 @@ class MachineDiagram:
         event = self.display(reaction.event)
         return event + (f" / {self.display(reaction.action)}" if reaction.action else "")
 
-    def internal_lines(self, state: State) -> list[str]:
-        lines = []
-        for reaction in state.reactions:
-            event = self.display(reaction.event)
-            if reaction.kind == "deferral":
-                lines.append(f"{event} / defer")
-            elif reaction.kind == "in_state":
-                lines.append(f"{event} / in state" + (f": {self.display(reaction.action)}" if reaction.action else ""))
-            elif reaction.kind == "custom" and not self.drawn_targets(reaction):
-                lines.append(f"{event} / {', '.join(sorted(reaction.results)) or 'react()'}")
-        return lines
-
     def emit(self, depth: int, line: str) -> None:
         self.lines.append(INDENT * depth + line)
 
@@ -153,13 +149,13 @@ class MachineDiagram:
                 self.emit(depth, f"%% {message}")
         if not state.is_composite:
             self.emit(depth, f'state "{name}" as {ident}')
-            for line in self.internal_lines(state):
+            for line in listed_reactions(state, self.display, self.drawn_targets):
                 self.emit(depth, f"{ident} : {text(line)}")
             return
         self.emit(depth, f'state "{name}" as {ident} {{')
         self.draw_block(state.usr, state.initial, depth + 1)
         self.emit(depth, "}")
-        lines = self.internal_lines(state)
+        lines = listed_reactions(state, self.display, self.drawn_targets)
         if lines:  # Mermaid shows no description on a composite: a note instead
             self.emit(depth, f"note right of {ident}")
             for line in lines:

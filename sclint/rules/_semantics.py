@@ -8,11 +8,11 @@ them never reports something Boost could do as impossible.
 
 from __future__ import annotations
 
-from collections.abc import Iterable
+from collections.abc import Iterable, Iterator
 
 import networkx as nx
 
-from sclint.model import EVENT_BASE_USR, Machine, Reaction, State
+from sclint.model import EVENT_BASE_USR, Machine, Model, Reaction, State
 
 
 def effective_reactions(state: State) -> list[Reaction]:
@@ -119,6 +119,16 @@ def reachability_is_known(machine: Machine, reachable: Iterable[str]) -> bool:
     how it leaves, so the graph rules say nothing about the machine rather than guess."""
     starts_known = any(usr in machine.states for usr in machine.initial)
     return starts_known and not any(machine.states[usr].unresolved for usr in reachable)
+
+
+def known_machines(model: Model) -> Iterator[tuple[Machine, nx.DiGraph, set[str]]]:
+    """(machine, entry graph, reachable states) of every machine whose reachability is
+    known; the graph rules say nothing about the others."""
+    for machine in model.machines.values():
+        graph = entry_graph(machine)
+        reachable = reachable_states(machine, graph)
+        if reachability_is_known(machine, reachable):
+            yield machine, graph, reachable
 
 
 def may_be_active_together(machine: Machine, a: str, b: str) -> bool:

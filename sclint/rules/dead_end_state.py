@@ -2,11 +2,10 @@ from __future__ import annotations
 
 from sclint.rules import Finding, Related, rule
 from sclint.rules._semantics import (
+    known_machines,
     effective_reactions,
     may_be_active_together,
     may_leave,
-    reachability_is_known,
-    reachable_states,
 )
 
 
@@ -52,10 +51,7 @@ def check(model):
     };
     ```
     """
-    for machine in model.machines.values():
-        reachable = reachable_states(machine)
-        if not reachability_is_known(machine, reachable):
-            continue
+    for machine, _, reachable in known_machines(model):
         for state in machine.states.values():
             if state.usr not in reachable or state.is_composite:
                 continue

@@ -3,16 +3,14 @@ from __future__ import annotations
 from sclint.model import EVENT_BASE_USR
 from sclint.rules import Finding, rule
 from sclint.rules._semantics import (
+    known_machines,
     effective_reactions,
     entered_by,
-    entry_graph,
     handler,
     initial_graph,
     may_be_active_together,
     may_exit,
-    reachability_is_known,
     reachable_from,
-    reachable_states,
 )
 
 
@@ -59,11 +57,7 @@ def check(model):
     };
     ```
     """
-    for machine in model.machines.values():
-        graph = entry_graph(machine)
-        reachable = reachable_states(machine, graph)
-        if not reachability_is_known(machine, reachable):
-            continue
+    for machine, graph, reachable in known_machines(model):
         firing = [reaction for usr in reachable for reaction in effective_reactions(machine.states[usr])]
         for deferring in machine.states.values():
             if deferring.usr not in reachable:

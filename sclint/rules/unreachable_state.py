@@ -1,7 +1,7 @@
 from __future__ import annotations
 
 from sclint.rules import Finding, Related, rule
-from sclint.rules._semantics import entry_graph, reachability_is_known, reachable_states
+from sclint.rules._semantics import known_machines
 
 
 @rule("SC101", "unreachable-state", "warning")
@@ -51,11 +51,7 @@ def check(model):
     };
     ```
     """
-    for machine in model.machines.values():
-        graph = entry_graph(machine)
-        reachable = reachable_states(machine, graph)
-        if not reachability_is_known(machine, reachable):
-            continue
+    for machine, graph, reachable in known_machines(model):
         for state in machine.states.values():
             if state.usr in reachable or state.unresolved:
                 continue

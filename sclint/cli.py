@@ -409,6 +409,10 @@ def main(argv: list[str] | None = None) -> int:
     except Terminated:
         print("sclint: terminated", file=sys.stderr)
         return 128 + signal.SIGTERM
+    except BrokenPipeError:  # `sclint model | head`: the reader has all it wanted
+        # stdout is gone: point it at /dev/null so that Python's exit flush stays quiet
+        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
+        return 128 + signal.SIGPIPE
     finally:
         signal.signal(signal.SIGTERM, previous)
 

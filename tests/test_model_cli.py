@@ -87,3 +87,16 @@ def test_flags_after_double_dash_reach_clang(tmp_path, capsys, monkeypatch):
     assert "WANTED not defined" in capsys.readouterr().out
     main(["model", "m.cpp", "--", "-DWANTED"])
     assert "WANTED not defined" not in capsys.readouterr().out
+
+
+def test_a_reader_that_stops_early_gets_no_traceback():
+    """`sclint model | head`: the pipe closes under us; exit as a SIGPIPE'd tool would."""
+    process = subprocess.Popen(
+        [sys.executable, "-m", "sclint", "model", "fixtures/document"],
+        cwd=ROOT, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+    )
+    process.stdout.read(10)
+    process.stdout.close()
+    stderr = process.stderr.read().decode()
+    assert process.wait() == 141
+    assert stderr == ""

@@ -186,14 +186,19 @@ def analyze_one(command: CompileCommand, boost_headers: str = "auto"):
             pass
     except OSError as err:
         return Failure(command.file, f"cannot read: {err.strerror or err}")
+    args = [*command.args, *boost_include_flags(command.args, boost_headers)]
     try:
-        tu = libclang.parse(command.file, [*command.args, *boost_include_flags(command.args, boost_headers)])
+        # First without the preamble's function bodies; again in full when a project
+        # header's body was among them (see libclang.SKIP_PREAMBLE_BODIES).
+        for skip in (True, False):
+            tu = libclang.parse(command.file, args, skip_preamble_bodies=skip)
+            extractor = Extractor(tu, bodies_skipped_in_preamble=skip)
+            facts = extractor.run()
+            del tu
+            if not extractor.missed_project_bodies:
+                return facts
     except Exception as err:  # libclang reports a failed parse as a bare error
         return Failure(command.file, f"clang could not parse it ({err})")
-    try:
-        return Extractor(tu).run()
-    finally:
-        del tu
 
 
 def analyze(request: Request, progress: Callable[[int, int], None] | None = None) -> Model:

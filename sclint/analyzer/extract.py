@@ -144,12 +144,16 @@ def strip_sugar(t: ci.Type) -> tuple[ci.Type, ci.Cursor | None]:
 
 
 class Extractor:
-    def __init__(self, tu: ci.TranslationUnit, project_file=None):
+    def __init__(self, tu: ci.TranslationUnit, project_file=None, bodies_skipped_in_preamble: bool = False):
         self.tu = tu
         self.facts = TUFacts(file=os.path.abspath(tu.spelling))
         self._project_cache: dict[str, bool] = {}
         self._qualnames: dict[str, str] = {}
         self._is_project_path = project_file or (lambda path: True)
+        self._bodies_skipped_in_preamble = bodies_skipped_in_preamble
+        self._sources: dict[str, bytes] = {}
+        #: A function body in a project header was skipped: these facts are incomplete.
+        self.missed_project_bodies = False
 
     # -- where ------------------------------------------------------------------------
 
@@ -215,6 +219,30 @@ class Extractor:
                     self.walk(cursor)
             elif kind in FUNCTION_KINDS and cursor.is_definition():
                 self.visit_function(cursor)
+            elif kind in FUNCTION_KINDS and self._bodies_skipped_in_preamble and not self.missed_project_bodies:
+                self.missed_project_bodies = self.had_body(cursor)
+
+    def had_body(self, function: ci.Cursor) -> bool:
+        """Whether a function that clang gives no body had one in the source.
+
+        A skipped body leaves the declaration's extent ending at its ``)``: the body is
+        there when a ``{`` follows before any ``;`` (qualifiers, a trailing return type
+        or a constructor's initializers may come between).  A ``{`` in a comment there
+        only costs a second parse."""
+        end = function.extent.end
+        path = end.file.name if end.file else ""
+        if os.path.abspath(path) == self.facts.file:
+            return False  # the main file is not the preamble: its bodies are all parsed
+        source = self._sources.get(path)
+        if source is None:
+            try:
+                with open(path, "rb") as f:
+                    source = self._sources[path] = f.read()
+            except OSError:
+                return True
+        rest = source[end.offset :]
+        brace, semicolon = rest.find(b"{"), rest.find(b";")
+        return brace != -1 and (semicolon == -1 or brace < semicolon)
 
     def diagnostic(self, diag: ci.Diagnostic) -> Diagnostic:
         loc = diag.location

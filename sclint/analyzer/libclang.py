@@ -17,6 +17,13 @@ cindex.Config.libcxx_dir = None
 #: not stop the parse, so the rest of the file is still analysed.
 KEEP_GOING = 0x200
 PARSE_OPTIONS = KEEP_GOING
+#: Skip the function bodies of the preamble (the #includes heading the main file):
+#: SkipFunctionBodies | LimitSkipFunctionBodiesToPreamble, which needs the preamble
+#: (PrecompiledPreamble | CreatePreambleOnFirstParse). Boost's bodies are then never
+#: parsed nor instantiated; bench/RESULTS.md has what it saves.  The bodies of project
+#: headers are skipped too, so the extractor says when it met one (and the TU is parsed
+#: again in full): react() bodies and posted events live there.
+SKIP_PREAMBLE_BODIES = 0x40 | 0x800 | 0x04 | 0x100
 
 _index = None
 
@@ -34,5 +41,6 @@ def version() -> str:
     return metadata.version("libclang-ng")
 
 
-def parse(path: str, args: list[str]) -> cindex.TranslationUnit:
-    return index().parse(path, args, options=PARSE_OPTIONS)
+def parse(path: str, args: list[str], skip_preamble_bodies: bool = False) -> cindex.TranslationUnit:
+    options = PARSE_OPTIONS | (SKIP_PREAMBLE_BODIES if skip_preamble_bodies else 0)
+    return index().parse(path, args, options=options)

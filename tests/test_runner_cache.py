@@ -139,3 +139,46 @@ def test_other_flags_are_another_entry(project, tmp_path):
     run_cached(project, cache)
     again = analyze(Request(paths=[str(project)], jobs=2, cache_dir=cache, extra_args=["-DOTHER"]))
     assert again.from_cache == []
+
+
+def test_only_quoted_headers_with_bodies_predict_a_full_parse(tmp_path):
+    """The prediction only spares a parse; either way the facts are whole (the
+    extractor re-parses when a skipped body turns out to be a project's)."""
+    from sclint.analyzer import quoted_headers_have_bodies
+
+    (tmp_path / "inc").mkdir()
+    (tmp_path / "decls.hpp").write_text('#include "more.hpp"\nstruct S { void f(); };\n')
+    (tmp_path / "inc" / "more.hpp").write_text("struct T { int g() const { return 1; } };\n")
+    (tmp_path / "main.cpp").write_text('#include "decls.hpp"\nint main() { return 0; }\n')
+    main = str(tmp_path / "main.cpp")
+    assert quoted_headers_have_bodies(CompileCommand(main, str(tmp_path), (f"-I{tmp_path / 'inc'}",)))
+    (tmp_path / "inc" / "more.hpp").write_text("struct T { int g() const; };\n")
+    assert not quoted_headers_have_bodies(CompileCommand(main, str(tmp_path), (f"-I{tmp_path / 'inc'}",)))
+
+
+HEADER_WITH_REACT_BODY = """
+#include <boost/statechart/state_machine.hpp>
+#include <boost/statechart/simple_state.hpp>
+#include <boost/statechart/custom_reaction.hpp>
+#include <boost/statechart/event.hpp>
+namespace sc = boost::statechart;
+struct EvGo : sc::event< EvGo > {};
+struct A;
+struct B;
+struct M : sc::state_machine< M, A > {};
+struct B : sc::simple_state< B, M > {};
+struct A : sc::simple_state< A, M > {
+  typedef sc::custom_reaction< EvGo > reactions;
+  sc::result react( const EvGo & ) { return transit< B >(); }
+};
+"""
+
+
+def test_a_project_header_body_is_never_lost_to_skipping(tmp_path):
+    """A react() body in a header reached through <...>, which the prediction does not
+    follow: the first parse skips it, the extractor notices, the full parse reads it."""
+    (tmp_path / "machine.hpp").write_text(HEADER_WITH_REACT_BODY)
+    (tmp_path / "main.cpp").write_text("#include <machine.hpp>\nvoid run() { M m; m.initiate(); m.process_event( EvGo() ); }\n")
+    model = analyze(Request(paths=[str(tmp_path / "main.cpp")], jobs=1, extra_args=[f"-I{tmp_path}"]))
+    (reaction,) = model.reactions()
+    assert (reaction.kind, [model.name(t) for t in reaction.targets], reaction.results) == ("custom", ["B"], {"transit"})

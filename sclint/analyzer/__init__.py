@@ -7,6 +7,7 @@ object leaves this package.
 from __future__ import annotations
 
 import os
+import re
 from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -165,6 +166,47 @@ def boost_include_flags(args: tuple[str, ...], boost_headers: str = "auto") -> t
     return bundled
 
 
+_QUOTED_INCLUDE = re.compile(rb'^\s*#\s*include\s*"([^"]+)"', re.M)
+#: A ``)`` then a ``{`` with no ``;`` between: a function body, give or take a false
+#: alarm (which only costs the speed-up; the extractor still finds real misses).
+_BODY = re.compile(rb"\)[^;{}()]*\{")
+
+
+def quoted_headers_have_bodies(command: CompileCommand, limit: int = 200) -> bool:
+    """Whether a header the TU includes with ``"..."`` (followed through the headers it
+    so includes) holds a function body.  This only predicts whether skipping the
+    preamble's bodies would miss a project body, to spare a parse that would be
+    repeated: the extractor's check after the parse is what keeps the facts whole."""
+    folders = [os.path.dirname(command.file)]
+    values = iter(command.args)
+    for arg in values:
+        for flag in ("-I", "-iquote"):
+            if arg == flag:
+                folders.append(next(values, ""))
+            elif arg.startswith(flag):
+                folders.append(arg[len(flag):])
+    pending, seen = [command.file], set()
+    while pending and len(seen) < limit:
+        path = pending.pop()
+        try:
+            with open(path, "rb") as f:
+                text = f.read()
+        except OSError:
+            continue
+        if path != command.file and _BODY.search(text):
+            return True
+        for name in _QUOTED_INCLUDE.findall(text):
+            name = os.fsdecode(name)
+            for folder in [os.path.dirname(path), *folders]:
+                candidate = os.path.normpath(os.path.join(folder, name))
+                if os.path.isfile(candidate):
+                    if candidate not in seen:
+                        seen.add(candidate)
+                        pending.append(candidate)
+                    break
+    return False
+
+
 def analyze_one(command: CompileCommand, boost_headers: str = "auto"):
     """Facts of one translation unit, or a Failure; never raises.  ``boost_headers``:
     see ``boost_include_flags``."""
@@ -188,9 +230,10 @@ def analyze_one(command: CompileCommand, boost_headers: str = "auto"):
         return Failure(command.file, f"cannot read: {err.strerror or err}")
     args = [*command.args, *boost_include_flags(command.args, boost_headers)]
     try:
-        # First without the preamble's function bodies; again in full when a project
-        # header's body was among them (see libclang.SKIP_PREAMBLE_BODIES).
-        for skip in (True, False):
+        # Without the preamble's function bodies when no project header seems to have
+        # one; again in full when one had (see libclang.SKIP_PREAMBLE_BODIES).
+        attempts = (False,) if quoted_headers_have_bodies(command) else (True, False)
+        for skip in attempts:
             tu = libclang.parse(command.file, args, skip_preamble_bodies=skip)
             extractor = Extractor(tu, bodies_skipped_in_preamble=skip)
             facts = extractor.run()

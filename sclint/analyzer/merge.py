@@ -44,6 +44,7 @@ class Merger:
         self.diagnostics: set[Diagnostic] = set()
         self.files: list[str] = []
         self.definitions: dict[str, Location] = {}  # USR -> where its class is defined
+        self._bodies_by_state: dict[str, list] | None = None
 
     def add(self, facts: TUFacts) -> None:
         self.files.append(facts.file)
@@ -119,6 +120,14 @@ class Merger:
         model.files = sorted(self.display(f) for f in self.files)
         return model
 
+    def bodies_of(self, state: str) -> list[tuple[str | None, list[ReactBody]]]:
+        """(event, react() bodies) of one state, in a stable order."""
+        if self._bodies_by_state is None:  # indexed once: a scan per state was quadratic
+            self._bodies_by_state = {}
+            for (owner, event), bodies in sorted(self.bodies.items(), key=lambda item: str(item[0])):
+                self._bodies_by_state.setdefault(owner, []).append((event, bodies))
+        return self._bodies_by_state.get(state, [])
+
     def state(self, fact: StateFact, machine: str) -> State:
         unresolved = list(fact.unresolved)
         if None in fact.inner_initial:
@@ -145,8 +154,8 @@ class Merger:
         for decl in fact.react_decls:
             defined = bool(self.bodies.get((fact.usr, decl.event)))
             state.react_methods.append(ReactMethod(decl.event, self.loc(decl.location), defined))
-        for (owner, event), bodies in sorted(self.bodies.items(), key=lambda item: str(item[0])):
-            if owner == fact.usr and event not in declared_events:  # defined, never declared in class
+        for event, bodies in self.bodies_of(fact.usr):
+            if event not in declared_events:  # defined, never declared in class
                 state.react_methods.append(ReactMethod(event, self.loc(bodies[0].location), True))
         for typedef in fact.reactions_typedefs:
             if typedef.member != "reactions":

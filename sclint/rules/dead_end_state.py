@@ -52,11 +52,17 @@ def check(model):
     ```
     """
     for machine, _, reachable in known_machines(model):
+        leavers = {
+            usr for usr in reachable if any(may_leave(r) for r in effective_reactions(machine.states[usr]))
+        }
         for state in machine.states.values():
             if state.usr not in reachable or state.is_composite:
                 continue
-            alongside = [usr for usr in reachable if may_be_active_together(machine, usr, state.usr)]
-            if any(may_leave(r) for usr in alongside for r in effective_reactions(machine.states[usr])):
+            # the state or an outer state can leave: the usual case, and a cheap test
+            # (both are always active with it) before the scan over every other state
+            if state.usr in leavers or leavers.intersection(machine.ancestors(state.usr)):
+                continue
+            if any(may_be_active_together(machine, usr, state.usr) for usr in leavers):
                 continue
             kept = [
                 reaction

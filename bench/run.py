@@ -1,0 +1,129 @@
+"""Time sclint against ``clang++ -fsyntax-only`` on the same files and flags, in one run.
+
+    python bench/run.py PROJECT [--repeat 3]
+
+PROJECT holds a compile_commands.json (bench/generate.py writes one; for the Boost
+examples, pass --sources FOLDER to write one into a scratch folder).  Each figure is
+the median of --repeat runs; ratios are to clang's sequential total over all TUs:
+
+    clang        clang++ -fsyntax-only, one TU after the other
+    cold -j1     sclint check --jobs 1 --no-cache
+    cold -j2     sclint check --jobs 2 --no-cache
+    warm         sclint check with a filled cache, nothing changed
+    touched      sclint check after appending a comment to one source file
+                 (and how many TUs that run parsed: cache entries it added)
+    peak RSS     the largest resident set of any process of a cold -j2 run
+
+Benchmarks are not tests: nothing here asserts a time.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import shutil
+import statistics
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(ROOT))
+
+from sclint.analyzer.compdb import load_database  # noqa: E402
+
+
+def timed(argv: list[str], cwd: Path) -> tuple[float, int]:
+    """(seconds, peak RSS in KiB of the process tree's largest process)."""
+    start = time.perf_counter()
+    process = subprocess.Popen(argv, cwd=cwd, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    _, status, usage = os.wait4(process.pid, 0)
+    elapsed = time.perf_counter() - start
+    code = os.waitstatus_to_exitcode(status)
+    if code not in (0, 1):
+        raise SystemExit(f"{' '.join(argv)} exited {code}")
+    return elapsed, usage.ru_maxrss
+
+
+def median_time(argv: list[str], cwd: Path, repeat: int, before=None) -> float:
+    times = []
+    for _ in range(repeat):
+        if before:
+            before()
+        times.append(timed(argv, cwd)[0])
+    return statistics.median(times)
+
+
+def clang_total(project: Path, clang: str) -> float:
+    total = 0.0
+    for command in load_database(project / "compile_commands.json"):
+        total += timed([clang, "-fsyntax-only", *command.args, command.file], Path(command.directory))[0]
+    return total
+
+
+def database_for_sources(sources: Path, scratch: Path) -> Path:
+    """A compile_commands.json over every .cpp below ``sources`` (the Boost examples)."""
+    scratch.mkdir(parents=True, exist_ok=True)
+    entries = [
+        {"directory": str(cpp.parent), "file": str(cpp), "arguments": ["c++", "-std=c++17", "-c", str(cpp)]}
+        for cpp in sorted(sources.rglob("*.cpp"))
+    ]
+    (scratch / "compile_commands.json").write_text(json.dumps(entries, indent=1))
+    return scratch
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("project", type=Path, nargs="?")
+    parser.add_argument("--sources", type=Path, help="make a database over these sources instead")
+    parser.add_argument("--repeat", type=int, default=3)
+    parser.add_argument("--clang", default=shutil.which("clang++") or "clang++")
+    parser.add_argument("--sclint", default=str(Path(sys.executable).with_name("sclint")))
+    args = parser.parse_args()
+
+    scratch = Path(tempfile.mkdtemp(prefix="sclint-bench-"))
+    project = database_for_sources(args.sources, scratch / "db") if args.sources else args.project.resolve()
+    commands = load_database(project / "compile_commands.json")
+    check = [args.sclint, "check", "-p", str(project), "--exit-zero"]
+    cache = scratch / "cache"
+    rows = []
+
+    clang_times = [clang_total(project, args.clang) for _ in range(args.repeat)]
+    base = statistics.median(clang_times)
+    rows.append(("clang", base))
+    rows.append(("cold -j1", median_time(check + ["--jobs", "1", "--no-cache"], project, args.repeat)))
+    rows.append(("cold -j2", median_time(check + ["--jobs", "2", "--no-cache"], project, args.repeat)))
+    _, peak = timed(check + ["--jobs", "2", "--no-cache"], project)
+
+    warm = check + ["--jobs", "2", "--cache-dir", str(cache)]
+    timed(warm, project)  # fill the cache
+    rows.append(("warm", median_time(warm, project, args.repeat)))
+
+    victim = Path(commands[0].file)
+    original = victim.read_bytes()
+    entries_before = len(list(cache.glob("*/*.pickle")))
+    touches = iter(range(10**6))
+
+    def touch():
+        victim.write_bytes(original + f"\n// bench touch {next(touches)}\n".encode())
+
+    try:
+        rows.append(("touched", median_time(warm, project, args.repeat, before=touch)))
+    finally:
+        victim.write_bytes(original)
+    reparsed = (len(list(cache.glob("*/*.pickle"))) - entries_before) / args.repeat
+
+    print(f"{len(commands)} translation units in {project}; medians of {args.repeat} runs")
+    print(f"{'':10} {'seconds':>9} {'ratio':>7}")
+    for name, seconds in rows:
+        print(f"{name:10} {seconds:9.2f} {seconds / base:7.3f}")
+    print(f"touched run parsed {reparsed:g} translation unit(s)")
+    print(f"peak RSS {peak / 1024:.0f} MiB (cold -j2, largest process)")
+    shutil.rmtree(scratch, ignore_errors=True)
+
+
+if __name__ == "__main__":
+    main()

@@ -9,7 +9,7 @@ from __future__ import annotations
 import os
 import re
 from collections.abc import Callable
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 
 from sclint.analyzer.compdb import (
@@ -238,8 +238,12 @@ def analyze_one(command: CompileCommand, boost_headers: str = "auto"):
             extractor = Extractor(tu, bodies_skipped_in_preamble=skip)
             facts = extractor.run()
             del tu
-            if not extractor.missed_project_bodies:
-                return facts
+            if extractor.missed_project_bodies:
+                continue
+            if skip:  # the preamble dropped clang's word on the flags: ask it without one
+                flags = Extractor(libclang.parse_flags_alone(args)).run().diagnostics
+                facts.diagnostics += [replace(d, file=facts.file) for d in flags]
+            return facts
     except Exception as err:  # libclang reports a failed parse as a bare error
         return Failure(command.file, f"clang could not parse it ({err})")
 

@@ -44,3 +44,13 @@ def version() -> str:
 def parse(path: str, args: list[str], skip_preamble_bodies: bool = False) -> cindex.TranslationUnit:
     options = PARSE_OPTIONS | (SKIP_PREAMBLE_BODIES if skip_preamble_bodies else 0)
     return index().parse(path, args, options=options)
+
+
+#: The name of the empty file that ``parse_flags_alone`` parses.
+FLAGS_PROBE = "sclint-flags-probe.cpp"
+
+
+def parse_flags_alone(args: list[str]) -> cindex.TranslationUnit:
+    """An empty file parsed with ``args``: what clang says of the flags themselves.
+    A parse that builds a preamble drops those diagnostics (an unknown argument)."""
+    return index().parse(FLAGS_PROBE, args, unsaved_files=[(FLAGS_PROBE, "")], options=PARSE_OPTIONS)

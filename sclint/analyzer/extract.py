@@ -199,9 +199,9 @@ class Extractor:
         self.facts.diagnostics = [self.diagnostic(d) for d in self.tu.diagnostics if d.severity >= 2]
         # realpath, not abspath: clang names GCC's headers "/../lib/gcc/.../../../../include",
         # which only resolves right through the /lib -> /usr/lib symlink.
-        self.facts.includes = sorted(
-            {os.path.realpath(inc.include.name) for inc in self.tu.get_includes()}
-        )
+        # (one realpath per distinct name: a header is listed once per #include of it)
+        names = {inc.include.name for inc in self.tu.get_includes()}
+        self.facts.includes = sorted({os.path.realpath(name) for name in names})
         return self.facts
 
     def walk(self, parent: ci.Cursor) -> None:

@@ -8,7 +8,7 @@ from __future__ import annotations
 
 import os
 import re
-from collections.abc import Callable
+from collections.abc import Callable, Iterator
 from dataclasses import dataclass, field, replace
 from pathlib import Path
 
@@ -131,6 +131,21 @@ ANGLE_INCLUDE_FLAGS = ("-isystem", "-idirafter", "-I")
 SYSROOT_FLAGS = ("--sysroot", "-isysroot")
 
 
+def flag_values(args: tuple[str, ...], flags: tuple[str, ...]) -> Iterator[tuple[str, str]]:
+    """(flag, value) of each of ``flags`` in ``args``, given as ``-I dir``, ``-Idir`` or
+    ``--sysroot=dir``; ``flags`` are tried in order, so put a flag before its prefixes."""
+    values = iter(args)
+    for arg in values:
+        for flag in flags:
+            if arg == flag:
+                yield flag, next(values, "")
+            elif arg.startswith(flag):
+                yield flag, arg[len(flag):].removeprefix("=")
+            else:
+                continue
+            break
+
+
 def boost_include_flags(args: tuple[str, ...], boost_headers: str = "auto") -> tuple[str, ...]:
     """The flags to add so that the bundled Boost.Statechart headers are parsed:
     always with ``"bundled"`` (tests compare it with real Boost), never with
@@ -144,20 +159,11 @@ def boost_include_flags(args: tuple[str, ...], boost_headers: str = "auto") -> t
     if boost_headers == "bundled":
         return bundled
     folders, sysroot = [], ""
-    values = iter(args)
-    for arg in values:
-        for flag in ANGLE_INCLUDE_FLAGS + SYSROOT_FLAGS:
-            if arg == flag:
-                value = next(values, "")
-            elif arg.startswith(flag):
-                value = arg[len(flag):].removeprefix("=")
-            else:
-                continue
-            if flag in SYSROOT_FLAGS:
-                sysroot = value
-            else:
-                folders.append(value)
-            break
+    for flag, value in flag_values(args, ANGLE_INCLUDE_FLAGS + SYSROOT_FLAGS):
+        if flag in SYSROOT_FLAGS:
+            sysroot = value
+        else:
+            folders.append(value)
     for variable in ("CPATH", "CPLUS_INCLUDE_PATH"):
         folders += [f for f in os.environ.get(variable, "").split(os.pathsep) if f]
     folders += [sysroot + folder for folder in STANDARD_INCLUDE_DIRS]
@@ -178,13 +184,7 @@ def quoted_headers_have_bodies(command: CompileCommand, limit: int = 200) -> boo
     preamble's bodies would miss a project body, to spare a parse that would be
     repeated: the extractor's check after the parse is what keeps the facts whole."""
     folders = [os.path.dirname(command.file)]
-    values = iter(command.args)
-    for arg in values:
-        for flag in ("-I", "-iquote"):
-            if arg == flag:
-                folders.append(next(values, ""))
-            elif arg.startswith(flag):
-                folders.append(arg[len(flag):])
+    folders += [value for _, value in flag_values(command.args, ("-I", "-iquote"))]
     pending, seen = [command.file], set()
     while pending and len(seen) < limit:
         path = pending.pop()

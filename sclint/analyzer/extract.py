@@ -144,12 +144,11 @@ def strip_sugar(t: ci.Type) -> tuple[ci.Type, ci.Cursor | None]:
 
 
 class Extractor:
-    def __init__(self, tu: ci.TranslationUnit, project_file=None, bodies_skipped_in_preamble: bool = False):
+    def __init__(self, tu: ci.TranslationUnit, bodies_skipped_in_preamble: bool = False):
         self.tu = tu
         self.facts = TUFacts(file=os.path.abspath(tu.spelling))
         self._project_cache: dict[str, bool] = {}
         self._qualnames: dict[str, str] = {}
-        self._is_project_path = project_file or (lambda path: True)
         self._bodies_skipped_in_preamble = bodies_skipped_in_preamble
         self._sources: dict[str, bytes] = {}
         #: A function body in a project header was skipped: these facts are incomplete.
@@ -164,11 +163,7 @@ class Extractor:
         name = loc.file.name
         known = self._project_cache.get(name)
         if known is None:
-            known = (
-                not loc.is_in_system_header
-                and f"{os.sep}boost{os.sep}" not in name
-                and self._is_project_path(os.path.abspath(name))
-            )
+            known = not loc.is_in_system_header and f"{os.sep}boost{os.sep}" not in name
             self._project_cache[name] = known
         return known
 

@@ -12,6 +12,7 @@ from collections import deque
 
 from clang import cindex as ci
 
+from sclint.analyzer import libclang
 from sclint.analyzer.facts import (
     EventFact,
     MachineFact,
@@ -147,24 +148,24 @@ class Extractor:
     def __init__(self, tu: ci.TranslationUnit, bodies_skipped_in_preamble: bool = False):
         self.tu = tu
         self.facts = TUFacts(file=os.path.abspath(tu.spelling))
-        self._project_cache: dict[str, bool] = {}
+        self._project_cache: dict[int, bool] = {}  # by file handle
         self._qualnames: dict[str, str] = {}
         self._bodies_skipped_in_preamble = bodies_skipped_in_preamble
         self._sources: dict[str, bytes] = {}
+        self._real_folders: dict[str, str] = {}
         #: A function body in a project header was skipped: these facts are incomplete.
         self.missed_project_bodies = False
 
     # -- where ------------------------------------------------------------------------
 
     def is_project(self, located: ci.Cursor | ci.Diagnostic) -> bool:
-        loc = located.location
-        if loc.file is None:
-            return False
-        name = loc.file.name
-        known = self._project_cache.get(name)
+        loc = libclang.location_of(located) if isinstance(located, ci.Cursor) else located.location
+        handle = libclang.file_of(loc)
+        known = self._project_cache.get(handle)
         if known is None:
-            known = not loc.is_in_system_header and f"{os.sep}boost{os.sep}" not in name
-            self._project_cache[name] = known
+            name = libclang.file_name(handle) if handle else ""
+            known = bool(name) and not loc.is_in_system_header and f"{os.sep}boost{os.sep}" not in name
+            self._project_cache[handle] = known
         return known
 
     @staticmethod
@@ -192,16 +193,23 @@ class Extractor:
     def run(self) -> TUFacts:
         self.walk(self.tu.cursor)
         self.facts.diagnostics = [self.diagnostic(d) for d in self.tu.diagnostics if d.severity >= 2]
-        # realpath, not abspath: clang names GCC's headers "/../lib/gcc/.../../../../include",
-        # which only resolves right through the /lib -> /usr/lib symlink.
-        # (one realpath per distinct name: a header is listed once per #include of it)
-        names = {inc.include.name for inc in self.tu.get_includes()}
-        self.facts.includes = sorted({os.path.realpath(name) for name in names})
+        self.facts.includes = sorted({self.real_path(name) for name in libclang.included_files(self.tu)})
         return self.facts
 
+    def real_path(self, name: str) -> str:
+        """realpath, not abspath: clang names GCC's headers "/../lib/gcc/.../../../../include",
+        which only resolves right through the /lib -> /usr/lib symlink.  A TU includes
+        ~700 files from a few dozen folders, so each folder's realpath is taken once."""
+        folder = os.path.dirname(name)
+        real = self._real_folders.get(folder)
+        if real is None:
+            real = self._real_folders[folder] = os.path.realpath(folder)
+        path = os.path.join(real, os.path.basename(name))
+        return os.path.realpath(path) if os.path.islink(path) else path
+
     def walk(self, parent: ci.Cursor) -> None:
-        for cursor in parent.get_children():
-            kind = cursor.kind
+        for cursor in libclang.children(parent):
+            kind = libclang.kind_of(cursor)
             if kind in SCOPE_KINDS:
                 if self.is_project(cursor) or kind != K.NAMESPACE:
                     self.walk(cursor)

@@ -7,6 +7,7 @@ breaks parsing against the libstdc++ that Debian's Boost is built for: we turn t
 
 from __future__ import annotations
 
+import ctypes
 from importlib import metadata
 
 from clang import cindex
@@ -54,3 +55,83 @@ def parse_flags_alone(args: list[str]) -> cindex.TranslationUnit:
     """An empty file parsed with ``args``: what clang says of the flags themselves.
     A parse that builds a preamble drops those diagnostics (an unknown argument)."""
     return index().parse(FLAGS_PROBE, args, unsaved_files=[(FLAGS_PROBE, "")], options=PARSE_OPTIONS)
+
+
+# -- lean calls for the extractor's hot loops ----------------------------------------
+# The walk asks the kind and the file of ~2,000 top-level cursors per TU to keep the
+# project's few, and a TU lists ~1,000 #includes.  cindex guards every Cursor property
+# with a second libclang call (is the cursor null?), answers ``location.file`` with
+# four out-parameters and a File object, and ``get_includes()`` with a FileInclusion
+# (two more locations) per #include.  These ask libclang for what is needed alone;
+# the bindings never hand out a null cursor, so the guard has nothing to catch here.
+
+
+def _prototype(name: str, restype, *argtypes):
+    function = cindex.conf.lib._FuncPtr((name, cindex.conf.lib))
+    function.restype, function.argtypes = restype, list(argtypes)
+    return function
+
+
+_file_address = _prototype(
+    "clang_getInstantiationLocation",
+    None,
+    cindex.SourceLocation,
+    ctypes.POINTER(ctypes.c_void_p),
+    ctypes.c_void_p,
+    ctypes.c_void_p,
+    ctypes.c_void_p,
+)
+_file_name = _prototype("clang_getFileName", cindex._CXString, ctypes.c_void_p)
+_inclusions = _prototype(
+    "clang_getInclusions",
+    None,
+    cindex.TranslationUnit,
+    ctypes.CFUNCTYPE(None, ctypes.c_void_p, ctypes.c_void_p, ctypes.c_uint, ctypes.py_object),
+    ctypes.py_object,
+)
+
+
+def children(cursor: cindex.Cursor) -> list[cindex.Cursor]:
+    """``cursor.get_children()``, unguarded."""
+    found: list[cindex.Cursor] = []
+
+    def visit(child, _parent, _data):
+        child._tu = cursor._tu  # the TU must outlive its cursors
+        found.append(child)
+        return 1  # CXChildVisit_Continue
+
+    cindex.conf.lib.clang_visitChildren(cursor, cindex.cursor_visit_callback(visit), None)
+    return found
+
+
+def kind_of(cursor: cindex.Cursor) -> cindex.CursorKind:
+    """``cursor.kind``, unguarded."""
+    return cindex.CursorKind.from_id(cursor._kind_id)
+
+
+def location_of(cursor: cindex.Cursor) -> cindex.SourceLocation:
+    """``cursor.location``, unguarded."""
+    return cindex.conf.lib.clang_getCursorLocation(cursor)
+
+
+def file_of(location: cindex.SourceLocation) -> int:
+    """The file a location is in, as libclang's handle (stable within its TU); 0: none."""
+    address = ctypes.c_void_p()
+    _file_address(location, ctypes.byref(address), None, None, None)
+    return address.value or 0
+
+
+def file_name(handle: int) -> str:
+    return cindex._CXString.from_result(_file_name(handle))
+
+
+def included_files(tu: cindex.TranslationUnit) -> set[str]:
+    """The names of the files the TU includes (not the main file), each once."""
+    handles: set[int] = set()
+
+    def visit(handle, _stack, depth, _data):
+        if depth:
+            handles.add(handle)
+
+    _inclusions(tu, _inclusions.argtypes[1](visit), None)
+    return {file_name(handle) for handle in handles}

@@ -10,10 +10,11 @@ import time
 import pytest
 
 from conftest import FIXTURES
-from sclint.analyzer import Request, analyze, analyze_one
+from sclint.analyzer import Request, analyze, analyze_one, plan
 from sclint.analyzer.cache import FactsCache
 from sclint.analyzer.compdb import CompileCommand
 from sclint.analyzer.facts import TUFacts
+from sclint.analyzer.merge import Merger
 from sclint.analyzer.runner import run_parallel
 from sclint.model import Failure
 
@@ -141,19 +142,26 @@ def test_other_flags_are_another_entry(project, tmp_path):
     assert again.from_cache == []
 
 
-def test_only_quoted_headers_with_bodies_predict_a_full_parse(tmp_path):
+def test_skipping_is_tried_only_without_quoted_header_bodies_and_with_enough_to_instantiate(tmp_path):
     """The prediction only spares a parse; either way the facts are whole (the
     extractor re-parses when a skipped body turns out to be a project's)."""
-    from sclint.analyzer import quoted_headers_have_bodies
+    from sclint.analyzer import SKIPPING_PAYS_FROM, skipping_preamble_bodies_pays
 
     (tmp_path / "inc").mkdir()
     (tmp_path / "decls.hpp").write_text('#include "more.hpp"\nstruct S { void f(); };\n')
     (tmp_path / "inc" / "more.hpp").write_text("struct T { int g() const { return 1; } };\n")
-    (tmp_path / "main.cpp").write_text('#include "decls.hpp"\nint main() { return 0; }\n')
-    main = str(tmp_path / "main.cpp")
-    assert quoted_headers_have_bodies(CompileCommand(main, str(tmp_path), (f"-I{tmp_path / 'inc'}",)))
+    main = tmp_path / "main.cpp"
+    command = CompileCommand(str(main), str(tmp_path), (f"-I{tmp_path / 'inc'}",))
+
+    def feeding(events: int) -> str:
+        return '#include "decls.hpp"\nvoid run( M & m ) {\n' + "  m.process_event( Ev() );\n" * events + "}\n"
+
+    main.write_text(feeding(SKIPPING_PAYS_FROM))
+    assert not skipping_preamble_bodies_pays(command)  # more.hpp has a body
     (tmp_path / "inc" / "more.hpp").write_text("struct T { int g() const; };\n")
-    assert not quoted_headers_have_bodies(CompileCommand(main, str(tmp_path), (f"-I{tmp_path / 'inc'}",)))
+    assert skipping_preamble_bodies_pays(command)
+    main.write_text(feeding(SKIPPING_PAYS_FROM - 1))
+    assert not skipping_preamble_bodies_pays(command)  # too little to instantiate
 
 
 HEADER_WITH_REACT_BODY = """
@@ -174,11 +182,27 @@ struct A : sc::simple_state< A, M > {
 """
 
 
-def test_a_project_header_body_is_never_lost_to_skipping(tmp_path):
+def test_a_project_header_body_is_never_lost_to_skipping(tmp_path, monkeypatch):
     """A react() body in a header reached through <...>, which the prediction does not
     follow: the first parse skips it, the extractor notices, the full parse reads it."""
+    from sclint.analyzer import SKIPPING_PAYS_FROM, libclang
+
     (tmp_path / "machine.hpp").write_text(HEADER_WITH_REACT_BODY)
-    (tmp_path / "main.cpp").write_text("#include <machine.hpp>\nvoid run() { M m; m.initiate(); m.process_event( EvGo() ); }\n")
-    model = analyze(Request(paths=[str(tmp_path / "main.cpp")], jobs=1, extra_args=[f"-I{tmp_path}"]))
+    events = "m.process_event( EvGo() ); " * SKIPPING_PAYS_FROM
+    (tmp_path / "main.cpp").write_text(f"#include <machine.hpp>\nvoid run() {{ M m; m.initiate(); {events}}}\n")
+    skipped = []
+    parse = libclang.parse
+
+    def parse_noting_skips(path, args, skip_preamble_bodies=False):
+        skipped.append(skip_preamble_bodies)
+        return parse(path, args, skip_preamble_bodies)
+
+    monkeypatch.setattr(libclang, "parse", parse_noting_skips)
+    (command,) = plan(Request(paths=[str(tmp_path / "main.cpp")], extra_args=[f"-I{tmp_path}"]))
+    facts = analyze_one(command)
+    assert skipped == [True, False]
+    merger = Merger()
+    merger.add(facts)
+    model = merger.build()
     (reaction,) = model.reactions()
     assert (reaction.kind, [model.name(t) for t in reaction.targets], reaction.results) == ("custom", ["B"], {"transit"})

@@ -176,40 +176,64 @@ _QUOTED_INCLUDE = re.compile(rb'^\s*#\s*include\s*"([^"]+)"', re.M)
 #: A ``)`` then a ``{`` with no ``;`` between: a function body, give or take a false
 #: alarm (which only costs the speed-up; the extractor still finds real misses).
 _BODY = re.compile(rb"\)[^;{}()]*\{")
+#: What makes clang instantiate Boost's function templates: a state class, a transit<>,
+#: an explicit instantiation, starting a machine or feeding it an event.
+_INSTANTIATES = re.compile(
+    rb"\b(?:simple_state|state|transit)\s*<|\btemplate\s+(?:struct|class)\b|\b(?:process_event|initiate|post_event)\s*\("
+)
+#: Skipping the preamble's bodies spares their parse and every instantiation of them,
+#: but builds and then reads back a precompiled preamble, which costs about as much
+#: as a TU of a few states saves.  Measured (bench/RESULTS.md), parse and extraction
+#: in full against skipping: StopWatch (6 of these marks) 0.76 against 0.91 s,
+#: Keyboard (20) 0.99 against 1.02 s, Performance (38) 1.36 against 0.99 s, a
+#: synthetic unit of 20 states (43) 0.99 against 0.77 s.
+SKIPPING_PAYS_FROM = 20
 
 
-def quoted_headers_have_bodies(command: CompileCommand, limit: int = 200) -> bool:
-    """Whether a header the TU includes with ``"..."`` (followed through the headers it
-    so includes) holds a function body.  This only predicts whether skipping the
-    preamble's bodies would miss a project body, to spare a parse that would be
-    repeated: the extractor's check after the parse is what keeps the facts whole."""
+def project_sources(command: CompileCommand, limit: int = 200) -> Iterator[tuple[str, bytes]]:
+    """(path, text) of the TU's main file and of the headers it includes with ``"..."``,
+    followed through the headers they so include (each once, at most ``limit``)."""
     folders = [os.path.dirname(command.file)]
     folders += [value for _, value in flag_values(command.args, ("-I", "-iquote"))]
-    pending, seen = [command.file], set()
-    while pending and len(seen) < limit:
+    pending, seen = [command.file], {command.file}
+    while pending:
         path = pending.pop()
         try:
             with open(path, "rb") as f:
                 text = f.read()
         except OSError:
             continue
-        if path != command.file and _BODY.search(text):
-            return True
+        yield path, text
         for name in _QUOTED_INCLUDE.findall(text):
             name = os.fsdecode(name)
             for folder in [os.path.dirname(path), *folders]:
                 candidate = os.path.normpath(os.path.join(folder, name))
                 if os.path.isfile(candidate):
-                    if candidate not in seen:
+                    if candidate not in seen and len(seen) < limit:
                         seen.add(candidate)
                         pending.append(candidate)
                     break
-    return False
 
 
-def analyze_one(command: CompileCommand, boost_headers: str = "auto"):
+def skipping_preamble_bodies_pays(command: CompileCommand) -> bool:
+    """Whether to parse first without the preamble's function bodies: when no header
+    the TU includes with ``"..."`` holds a function body (a project body would be
+    skipped, and the TU parsed twice) and the project's code gives clang enough to
+    instantiate.  Only a prediction of speed: the extractor's check after the parse is
+    what keeps the facts whole."""
+    instantiations = 0
+    for path, text in project_sources(command):
+        if path != command.file and _BODY.search(text):
+            return False
+        instantiations += len(_INSTANTIATES.findall(text))
+    return instantiations >= SKIPPING_PAYS_FROM
+
+
+def analyze_one(command: CompileCommand, boost_headers: str = "auto", skip_preamble_bodies: bool | None = None):
     """Facts of one translation unit, or a Failure; never raises.  ``boost_headers``:
-    see ``boost_include_flags``."""
+    see ``boost_include_flags``; ``skip_preamble_bodies``: whether to try skipping the
+    preamble's bodies first (None: when ``skipping_preamble_bodies_pays``; tests
+    compare both ways)."""
     import stat
 
     from sclint.analyzer import libclang
@@ -230,9 +254,11 @@ def analyze_one(command: CompileCommand, boost_headers: str = "auto"):
         return Failure(command.file, f"cannot read: {err.strerror or err}")
     args = [*command.args, *boost_include_flags(command.args, boost_headers)]
     try:
-        # Without the preamble's function bodies when no project header seems to have
-        # one; again in full when one had (see libclang.SKIP_PREAMBLE_BODIES).
-        attempts = (False,) if quoted_headers_have_bodies(command) else (True, False)
+        # Without the preamble's function bodies when that pays; again in full when a
+        # project body was among them (see libclang.SKIP_PREAMBLE_BODIES).
+        if skip_preamble_bodies is None:
+            skip_preamble_bodies = skipping_preamble_bodies_pays(command)
+        attempts = (True, False) if skip_preamble_bodies else (False,)
         for skip in attempts:
             tu = libclang.parse(command.file, args, skip_preamble_bodies=skip)
             extractor = Extractor(tu, bodies_skipped_in_preamble=skip)
@@ -265,6 +291,10 @@ def analyze(request: Request, progress: Callable[[int, int], None] | None = None
     by_command = {id(commands[n]): n for n in todo}
     if progress:
         progress(len(results), len(commands))
+    if todo:
+        # Load the bindings and libclang.so here, once: every worker is forked from this
+        # process and inherits them, instead of each paying the import (30-40 ms a TU).
+        import sclint.analyzer.extract  # noqa: F401
     for command, result in run_parallel([commands[n] for n in todo], analyze_one, request.jobs, request.tu_timeout):
         results[by_command[id(command)]] = result
         if cache and isinstance(result, TUFacts):

@@ -38,7 +38,7 @@ def main() -> None:
 
     tu = timed("parse", lambda: libclang.parse(command.file, list(command.args)))
     facts = timed("extract", lambda: Extractor(tu).run())
-    del tu
+    tu = None  # free the TU before the model is built, as the analyzer does
     merger = Merger()
     model = timed("model", lambda: (merger.add(facts), merger.build())[1])
     findings = timed("rules", lambda: run_all(model))

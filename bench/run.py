@@ -91,11 +91,15 @@ def main() -> None:
     cache = scratch / "cache"
     rows = []
 
-    clang_times = [clang_total(project, args.clang) for _ in range(args.repeat)]
-    base = statistics.median(clang_times)
-    rows.append(("clang", base))
-    rows.append(("cold -j1", median_time(check + ["--jobs", "1", "--no-cache"], project, args.repeat)))
-    rows.append(("cold -j2", median_time(check + ["--jobs", "2", "--no-cache"], project, args.repeat)))
+    # Round robin: this machine's speed drifts by more than the gaps to measure, so
+    # each repeat times clang and both cold runs back to back, and the medians are taken.
+    cold = {"clang": [], "cold -j1": [], "cold -j2": []}
+    for _ in range(args.repeat):
+        cold["clang"].append(clang_total(project, args.clang))
+        for jobs in (1, 2):
+            cold[f"cold -j{jobs}"].append(timed(check + ["--jobs", str(jobs), "--no-cache"], project)[0])
+    base = statistics.median(cold["clang"])
+    rows += [(name, statistics.median(times)) for name, times in cold.items()]
     _, peak = timed(check + ["--jobs", "2", "--no-cache"], project)
 
     warm = check + ["--jobs", "2", "--cache-dir", str(cache)]
@@ -117,6 +121,8 @@ def main() -> None:
     reparsed = (len(list(cache.glob("*/*.pickle"))) - entries_before) / args.repeat
 
     print(f"{len(commands)} translation units in {project}; medians of {args.repeat} runs")
+    for name, times in cold.items():
+        print(f"{name:10} each run: {' '.join(f'{t:.2f}' for t in times)}")
     print(f"{'':10} {'seconds':>9} {'ratio':>7}")
     for name, seconds in rows:
         print(f"{name:10} {seconds:9.2f} {seconds / base:7.3f}")

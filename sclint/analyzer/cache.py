@@ -19,6 +19,7 @@ import secrets
 from dataclasses import dataclass, field
 from pathlib import Path
 from stat import S_ISREG
+from typing import NamedTuple
 
 from sclint import __version__
 from sclint.analyzer.compdb import CompileCommand
@@ -29,8 +30,10 @@ DEFAULT_DIR = ".sclint_cache"
 DEFAULT_LIMIT = 256 * 1024 * 1024
 
 
-@dataclass(frozen=True)
-class FileStamp:
+class FileStamp(NamedTuple):
+    """A file as an entry saw it (a tuple, not a dataclass: a warm run loads ~650 of
+    them per TU, and tuples unpickle in half the time)."""
+
     path: str
     size: int
     mtime_ns: int
@@ -64,6 +67,7 @@ class FactsCache:
         self.limit = limit
         self._salt = f"{__version__}\0{analyzer_digest()}\0{version()}".encode()
         self._digests: dict[tuple[str, int, int], str] = {}  # one hash per file per run
+        self._checked: dict[FileStamp, bool] = {}  # one stat per file per run: TUs share headers
 
     def _file_digest(self, path: str, stat: os.stat_result) -> str:
         key = (path, stat.st_size, stat.st_mtime_ns)
@@ -84,6 +88,12 @@ class FactsCache:
             return None
 
     def _still_valid(self, stamp: FileStamp) -> bool:
+        valid = self._checked.get(stamp)
+        if valid is None:
+            valid = self._checked[stamp] = self._matches(stamp)
+        return valid
+
+    def _matches(self, stamp: FileStamp) -> bool:
         try:
             stat = os.stat(stamp.path)
         except OSError:

@@ -20,6 +20,7 @@ Benchmarks are not tests: nothing here asserts a time.
 from __future__ import annotations
 
 import argparse
+import compileall
 import json
 import os
 import shutil
@@ -84,6 +85,10 @@ def main() -> None:
     parser.add_argument("--sclint", default=str(Path(sys.executable).with_name("sclint")))
     args = parser.parse_args()
 
+    # As pip leaves an installed sclint: byte-compiled.  A checkout run under
+    # PYTHONDONTWRITEBYTECODE (as on this project's machines) would otherwise compile its
+    # 40 modules on every run, 40 ms that are a sixth of a warm run.
+    compileall.compile_dir(ROOT / "sclint", quiet=1)
     scratch = Path(tempfile.mkdtemp(prefix="sclint-bench-"))
     project = database_for_sources(args.sources, scratch / "db") if args.sources else args.project.resolve()
     commands = load_database(project / "compile_commands.json")

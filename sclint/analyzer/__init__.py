@@ -184,8 +184,8 @@ _INSTANTIATES = re.compile(
 #: Skipping the preamble's bodies spares their parse and every instantiation of them,
 #: but builds and then reads back a precompiled preamble, which costs about as much
 #: as a TU of a few states saves.  Measured (bench/RESULTS.md), parse and extraction
-#: in full against skipping: StopWatch (6 of these marks) 0.76 against 0.91 s,
-#: Keyboard (20) 0.99 against 1.02 s, Performance (38) 1.36 against 0.99 s, a
+#: in full against skipping: StopWatch (6 of these marks) 0.58 against 0.90 s,
+#: Keyboard (20) 0.92 against 0.89 s, Performance (38) 1.10 against 0.75 s, a
 #: synthetic unit of 20 states (43) 0.99 against 0.77 s.
 SKIPPING_PAYS_FROM = 20
 

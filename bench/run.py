@@ -14,7 +14,8 @@ the median of --repeat runs; ratios are to clang's sequential total over all TUs
                  (and how many TUs that run parsed: cache entries it added)
     peak RSS     the largest resident set of any process of a cold -j2 run
 
-Benchmarks are not tests: nothing here asserts a time.
+The baseline needs a clang++ (``--clang``; Debian: ``apt-get install clang``), which
+sclint itself does not.  Benchmarks are not tests: nothing here asserts a time.
 """
 
 from __future__ import annotations

@@ -149,6 +149,8 @@ def build_parser() -> ArgumentParser:
     add_check_parsers(commands)
     add_diagram_parser(commands)
     add_diff_parser(commands)
+    lsp = commands.add_parser("lsp", help="serve the editor as a language server over stdio (docs/editors.md)")
+    lsp.add_argument("--stdio", action="store_true", help="accepted for the clients that pass it: stdio is the default")
     return parser
 
 
@@ -626,6 +628,16 @@ def read_bytes(path: str) -> bytes | None:
         return None
 
 
+def run_lsp(args, extra) -> int:
+    """Until the client says exit; its settings come in initializationOptions, not argv."""
+    if extra:
+        raise UsageError("sclint lsp takes no clang flags: give them in initializationOptions' \"flags\"")
+    from sclint.lsp import serve  # pygls loads only for the editor
+
+    serve()
+    return EXIT_CLEAN
+
+
 COMMANDS = {
     "model": run_model,
     "table": run_table,
@@ -634,6 +646,7 @@ COMMANDS = {
     "rule": run_rule,
     "diagram": run_diagram,
     "diff": run_diff,
+    "lsp": run_lsp,
 }
 
 

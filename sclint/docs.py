@@ -6,9 +6,14 @@ writes the whole reference (a test fails when the committed file is stale).
 
 from __future__ import annotations
 
-from sclint.rules import Rule
+from typing import TYPE_CHECKING
+
+if TYPE_CHECKING:  # only named: the reporters that link to a rule's page load no rule module
+    from sclint.rules import Rule
 
 REFERENCE_COMMAND = "sclint rules --markdown -o docs/rules.md"
+#: Where the rules reference is published (the project's home, pyproject.toml's Homepage).
+REFERENCE_URI = "https://github.com/sclint/sclint/blob/main/docs/rules.md"
 
 
 def rule_markdown(rule: Rule, depth: int = 1) -> str:
@@ -42,3 +47,9 @@ def reference_markdown(rules: list[Rule]) -> str:
 def anchor(rule: Rule) -> str:
     """GitHub's anchor for the rule's heading ("SC101 unreachable-state")."""
     return f"{rule.id.lower()}-{rule.name}"
+
+
+def help_uri(rule: Rule) -> str:
+    """The rule's section of the published rules reference (SARIF's ``helpUri``, the
+    editor's link from a diagnostic)."""
+    return f"{REFERENCE_URI}#{anchor(rule)}"

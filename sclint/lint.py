@@ -31,12 +31,14 @@ def lint(
     *,
     in_scope: Callable[[str], bool] | None = None,
     baseline: set[Fingerprint] | None = None,
+    read_source: Callable[[str], str] = suppress.read_source,
 ) -> list[Finding]:
-    """The findings to show, sorted by location."""
+    """The findings to show, sorted by location.  ``read_source(path)`` gives the text
+    whose ``NOSCLINT`` comments count (an editor's unsaved text, for ``sclint lsp``)."""
     enabled = config.enabled_rules()
     findings = config.apply(run_all(model, enabled))
     files = sorted(suppress.project_files(model) | {finding.location.file for finding in findings})
-    comments = [c for path in files for c in suppress.parse(path, suppress.read_source(path))]
+    comments = [c for path in files for c in suppress.parse(path, read_source(path))]
     kept = suppress.apply(findings, comments, {r.id for r in enabled})
     for current in enabled:
         if current.phase == "suppressions":

@@ -10,6 +10,7 @@ import os
 import re
 from collections.abc import Callable, Iterator
 from dataclasses import dataclass, field, replace
+from functools import partial
 from pathlib import Path
 
 from sclint.analyzer.compdb import (
@@ -67,6 +68,10 @@ class Request:
     prefilter: bool = True
     #: The checkout the inputs are in, for a cache shared by checkouts (``sclint diff``).
     root: str | None = None
+    #: Unsaved files: an editor's text of files (by absolute path) that differs from the
+    #: file on disk (``sclint lsp``).  A TU that is one of them or includes one is parsed
+    #: with their text, neither read from nor written to the cache.
+    unsaved: dict[str, str] = field(default_factory=dict)
 
 
 def collect_sources(paths: list[str], language_given: bool = False) -> list[str]:
@@ -301,11 +306,18 @@ def ignored_flag_note(file: str, flag: str) -> Diagnostic:
     return Diagnostic(file, 0, 0, "note", f"ignored '{flag}', a flag this clang does not know", True)
 
 
-def analyze_one(command: CompileCommand, boost_headers: str = "auto", skip_preamble_bodies: bool | None = None):
+def analyze_one(
+    command: CompileCommand,
+    boost_headers: str = "auto",
+    skip_preamble_bodies: bool | None = None,
+    unsaved: dict[str, str] | None = None,
+):
     """Facts of one translation unit, or a Failure; never raises.  ``boost_headers``:
     see ``boost_include_flags``; ``skip_preamble_bodies``: whether to try skipping the
     preamble's bodies first (None: when ``skipping_preamble_bodies_pays``; tests
-    compare both ways)."""
+    compare both ways); ``unsaved``: see ``Request.unsaved``.  With unsaved files the
+    preamble's bodies are never skipped: whether that pays, and whether a skipped body
+    was the project's, is read from the files on disk."""
     import stat
 
     from sclint.analyzer import libclang
@@ -317,8 +329,10 @@ def analyze_one(command: CompileCommand, boost_headers: str = "auto", skip_pream
         shown = os.fsencode(command.file).decode("utf-8", "backslashreplace")  # text every output can hold
         return Failure(shown, "cannot analyse: its name is not UTF-8, which libclang requires")
     try:
+        if unsaved and command.file in unsaved:
+            pass  # clang reads the editor's text: the file need not be on disk yet
         # opening a FIFO or a device would block or never end: only regular files are read
-        if not stat.S_ISREG(os.stat(command.file).st_mode):
+        elif not stat.S_ISREG(os.stat(command.file).st_mode):
             return Failure(command.file, "cannot read: not a regular file")
         with open(command.file, "rb"):
             pass
@@ -328,7 +342,9 @@ def analyze_one(command: CompileCommand, boost_headers: str = "auto", skip_pream
     try:
         # Without the preamble's function bodies when that pays; again in full when a
         # project body was among them (see libclang.SKIP_PREAMBLE_BODIES).
-        if skip_preamble_bodies is None:
+        if unsaved:
+            skip_preamble_bodies = False
+        elif skip_preamble_bodies is None:
             skip_preamble_bodies = skipping_preamble_bodies_pays(command)
         # A parse that builds a preamble drops clang's word on the flags, so it is asked
         # then anyway; else only when some flag may be one clang does not know.
@@ -339,7 +355,7 @@ def analyze_one(command: CompileCommand, boost_headers: str = "auto", skip_pream
             args = [arg for arg in args if arg not in ignored]
         attempts = (True, False) if skip_preamble_bodies else (False,)
         for skip in attempts:
-            tu = libclang.parse(command.file, args, skip_preamble_bodies=skip)
+            tu = libclang.parse(command.file, args, skip_preamble_bodies=skip, unsaved=unsaved)
             extractor = Extractor(tu, bodies_skipped_in_preamble=skip)
             facts = extractor.run()
             del tu
@@ -364,10 +380,15 @@ def analyze(request: Request, progress: Callable[[int, int], None] | None = None
 
     commands = plan(request)
     cache = FactsCache(request.cache_dir, root=request.root) if request.cache_dir is not None else None
+    unsaved = request.unsaved
+
+    def reads_unsaved(facts: TUFacts) -> bool:
+        return facts.file in unsaved or not unsaved.keys().isdisjoint(facts.includes)
+
     results: dict[int, TUFacts | Failure] = {}
     for number, command in enumerate(commands):
-        cached = cache.get(command) if cache else None
-        if cached is not None:
+        cached = cache.get(command) if cache and command.file not in unsaved else None
+        if cached is not None and not reads_unsaved(cached):
             results[number] = cached
     from_cache = [commands[n].file for n in results]
     todo = [n for n in range(len(commands)) if n not in results]
@@ -381,15 +402,17 @@ def analyze(request: Request, progress: Callable[[int, int], None] | None = None
             import sclint.analyzer.extract  # noqa: F401
         by_command = {id(commands[n]): n for n in numbers}
         to_parse = [commands[n] for n in numbers]
-        for command, result in run_parallel(to_parse, analyze_one, request.jobs, request.tu_timeout):
+        analyse = partial(analyze_one, unsaved=unsaved) if unsaved else analyze_one
+        for command, result in run_parallel(to_parse, analyse, request.jobs, request.tu_timeout):
             results[by_command[id(command)]] = result
-            if cache and isinstance(result, TUFacts):
+            if cache and isinstance(result, TUFacts) and not reads_unsaved(result):
                 cache.put(command, result)
             if progress:
                 progress(len(results), len(commands))
 
-    screening = Screening(commands, todo) if request.prefilter else None
-    parse(screening.to_parse if screening else todo)
+    # an unsaved TU is always parsed: the pre-filter reads the file on disk
+    screening = Screening(commands, [n for n in todo if commands[n].file not in unsaved]) if request.prefilter else None
+    parse([n for n in todo if commands[n].file in unsaved] + screening.to_parse if screening else todo)
     if screening:
         # a TU with no Statechart may still name a class of those just parsed (post its event)
         parse(screening.also_to_parse(results.values()))

@@ -46,9 +46,13 @@ def version() -> str:
     return metadata.version("libclang-ng")
 
 
-def parse(path: str, args: list[str], skip_preamble_bodies: bool = False) -> cindex.TranslationUnit:
+def parse(
+    path: str, args: list[str], skip_preamble_bodies: bool = False, unsaved: dict[str, str] | None = None
+) -> cindex.TranslationUnit:
+    """``unsaved``: the text of files as an editor holds them (by absolute path), read
+    by clang instead of the files on disk."""
     options = PARSE_OPTIONS | (SKIP_PREAMBLE_BODIES if skip_preamble_bodies else 0)
-    return index().parse(path, args, options=options)
+    return index().parse(path, args, unsaved_files=list((unsaved or {}).items()), options=options)
 
 
 #: The name of the empty file that ``parse_flags_alone`` parses.

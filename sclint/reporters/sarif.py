@@ -17,6 +17,7 @@ from pathlib import Path
 from typing import TYPE_CHECKING
 
 from sclint import __version__
+from sclint.docs import help_uri
 from sclint.findings import SEVERITIES, Finding
 from sclint.fingerprint import Sources, file_uri, line_hashes
 from sclint.model import Location, Model
@@ -53,6 +54,7 @@ def rule_descriptor(rule: Rule) -> dict:
         "shortDescription": {"text": truncate(rule.summary)},
         "fullDescription": {"text": truncate(doc_section(rule.doc, "What it does") or rule.summary)},
         "help": {"text": rule.doc, "markdown": rule.doc},
+        "helpUri": help_uri(rule),
         "defaultConfiguration": {"level": rule.severity},
         "properties": {"tags": list(rule.tags), "precision": PRECISION[rule.severity]},
     }

@@ -574,7 +574,7 @@ def code_lens(ls: SclintServer, params: types.CodeLensParams) -> list[types.Code
             lenses.append(
                 types.CodeLens(
                     range=range_of(machine.location, ls.analysis.text_of(path)),
-                    command=types.Command("Show diagram", DIAGRAM_COMMAND, [argument]),
+                    command=types.Command(title="Show diagram", command=DIAGRAM_COMMAND, arguments=[argument]),
                 )
             )
     return lenses

@@ -62,9 +62,13 @@ IDENTIFIER = re.compile(r"[A-Za-z_]\w*")
 STATECHART_ALIAS = re.compile(r"\bnamespace\s+(\w+)\s*=\s*(?:::)?\s*boost\s*::\s*statechart\s*;")
 
 
+#: The keys of ``initializationOptions`` the server reads (docs/editors.md says what each is).
+OPTIONS = ("compileCommandsDir", "flags", "debounceMs")
+
+
 @dataclass
 class Settings:
-    """What the client says in ``initializationOptions`` (all optional)."""
+    """What the client says in ``initializationOptions`` (all optional; OPTIONS)."""
 
     compile_commands_dir: str | None = None  # as -p
     flags: list[str] = field(default_factory=list)  # as after --

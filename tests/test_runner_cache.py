@@ -90,6 +90,24 @@ def run_cached(project, cache):
     return analyze(Request(paths=[str(project)], jobs=2, cache_dir=cache))
 
 
+def test_unsaved_text_is_parsed_and_kept_out_of_the_cache(project, tmp_path):
+    """An editor's unsaved header (sclint lsp): every TU that includes it is parsed with
+    that text, none of them read from the cache or written to it."""
+    cache = tmp_path / "cache"
+    run_cached(project, cache)
+    header = str(project / "machine.hpp")
+    text = (project / "machine.hpp").read_text()
+    declared = "  struct Offline;\n"
+    spare = text.replace(declared, declared + "  struct Spare : sc::simple_state< Spare, Link > {};\n")
+    assert spare != text
+    edited = analyze(Request(paths=[str(project)], jobs=2, cache_dir=cache, unsaved={header: spare}))
+    assert edited.from_cache == []
+    assert "ool::Spare" in {s.name for s in edited.states()}
+    again = run_cached(project, cache)
+    assert sorted(os.path.basename(f) for f in again.from_cache) == ["a.cpp", "b.cpp"]
+    assert "ool::Spare" not in {s.name for s in again.states()}
+
+
 def test_touching_one_source_parses_only_that_translation_unit(project, tmp_path):
     cache = tmp_path / "cache"
     run_cached(project, cache)

@@ -1,0 +1,180 @@
+"""The language server's latency after a save, and its memory over many edits.
+
+    python bench/lsp.py [--saves 7] [--edits 200]
+
+On a copy of the door project (fixtures/projects/door, two TUs, a compile database,
+the system's Boost), with ``sclint lsp`` driven over stdio by pytest-lsp's client:
+
+(a) save latency: each round writes src/closed.cpp with one more comment line, sends
+    didChange and didSave, and times from the didSave until that file's diagnostics
+    arrive; the other TU comes from the facts cache, warm after the first open.  In the
+    same round, one libclang parse of that TU by the analyzer itself (``analyze_one``,
+    parse and extraction, in this process) and ``clang++ -fsyntax-only`` with the
+    database's flags.  Medians, and the ratio of the save latency to the analyzer's parse.
+(b) memory: ``--edits`` didChange edits of src/closed.cpp, unsaved, each waited for
+    (its diagnostics published) so that every edit is analysed; the server's RSS
+    (VmRSS of the server process; the parses run in forked workers that exit) before,
+    at the largest, and after.
+
+Benchmarks are not tests: nothing here asserts a time.
+"""
+
+from __future__ import annotations
+
+import argparse
+import asyncio
+import json
+import os
+import shutil
+import statistics
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+from lsprotocol import types
+from pytest_lsp import client_capabilities, make_test_lsp_client
+
+from sclint.analyzer import Request, analyze_one, plan
+from sclint.analyzer.facts import TUFacts
+
+ROOT = Path(__file__).resolve().parents[1]
+DOOR = ROOT / "fixtures" / "projects" / "door"
+FLAGS = ["-x", "c++", "-std=c++17", "-Iinclude"]
+
+
+def rss_mb(pid: int) -> float:
+    with open(f"/proc/{pid}/status") as status:
+        for line in status:
+            if line.startswith("VmRSS:"):
+                return int(line.split()[1]) / 1024
+    return 0.0
+
+
+def make_project(folder: Path) -> Path:
+    project = folder / "door"
+    shutil.copytree(DOOR, project)
+    sources = [project / "src" / name for name in ("main.cpp", "closed.cpp")]
+    entries = [{"directory": str(project), "file": str(p), "arguments": ["c++", *FLAGS, "-c", str(p)]} for p in sources]
+    (project / "compile_commands.json").write_text(json.dumps(entries))
+    return project
+
+
+async def diagnostics_after(client, uri: str, send) -> float:
+    """Seconds from ``send()`` until the server publishes ``uri``'s diagnostics."""
+    waiting = asyncio.ensure_future(wait_for_uri(client, uri))
+    await asyncio.sleep(0)
+    started = time.perf_counter()
+    send()
+    await asyncio.wait_for(waiting, 300)
+    return time.perf_counter() - started
+
+
+async def wait_for_uri(client, uri: str) -> None:
+    while True:
+        params = await client.wait_for_notification(types.TEXT_DOCUMENT_PUBLISH_DIAGNOSTICS)
+        if params.uri == uri:
+            return
+
+
+async def start_server(project: Path, env: dict, debounce_ms: int):
+    client = make_test_lsp_client()
+    await client.start_io(sys.executable, "-m", "sclint", "lsp", env=env, cwd=project)
+    await client.initialize_session(
+        types.InitializeParams(
+            capabilities=client_capabilities("visual-studio-code"),
+            root_uri=project.as_uri(),
+            initialization_options={"debounceMs": debounce_ms},
+        )
+    )
+    return client
+
+
+def opened(client, uri: str, text: str):
+    return lambda: client.text_document_did_open(
+        types.DidOpenTextDocumentParams(types.TextDocumentItem(uri, "cpp", 1, text))
+    )
+
+
+def changed(client, uri: str, version: int, text: str, save: bool):
+    def send():
+        identifier = types.VersionedTextDocumentIdentifier(version, uri)
+        change = types.TextDocumentContentChangeWholeDocument(text)
+        client.text_document_did_change(types.DidChangeTextDocumentParams(identifier, [change]))
+        if save:
+            client.text_document_did_save(types.DidSaveTextDocumentParams(types.TextDocumentIdentifier(uri)))
+
+    return send
+
+
+async def save_latency(project: Path, env: dict, saves: int) -> None:
+    closed = project / "src" / "closed.cpp"
+    uri, text = closed.as_uri(), closed.read_text()
+    client = await start_server(project, env, 600_000)  # only the save starts an analysis
+    cold = await diagnostics_after(client, uri, opened(client, uri, text))
+    print(f"first open (both TUs parsed, cache cold): {cold:.2f} s", flush=True)
+    [command] = [c for c in plan(Request(build_dir=str(project))) if c.file == str(closed)]  # as the server has it
+    clang = ["clang++", "-fsyntax-only", *FLAGS, str(closed)]
+    latencies, parses, syntax = [], [], []
+    for round_ in range(saves):
+        text += f"// round {round_}\n"
+        closed.write_text(text)  # the editor writes the file, then says so
+        latencies.append(await diagnostics_after(client, uri, changed(client, uri, round_ + 2, text, save=True)))
+        started = time.perf_counter()
+        facts = analyze_one(command)
+        assert isinstance(facts, TUFacts) and facts.states, facts  # a real parse, not a failure
+        parses.append(time.perf_counter() - started)
+        started = time.perf_counter()
+        subprocess.run(clang, cwd=project, check=True, capture_output=True)
+        syntax.append(time.perf_counter() - started)
+    await client.shutdown_session()
+    await client.stop()
+    save_s, parse_s, clang_s = (statistics.median(x) for x in (latencies, parses, syntax))
+    print(
+        f"(a) {saves} saves, medians: didSave -> diagnostics {save_s:.3f} s; one analyzer parse of the TU "
+        f"{parse_s:.3f} s; clang++ -fsyntax-only {clang_s:.3f} s\n"
+        f"    ratio to the analyzer's parse: {save_s / parse_s:.2f}x (target <= 1.3x); "
+        f"to clang++ -fsyntax-only: {save_s / clang_s:.2f}x",
+        flush=True,
+    )
+
+
+async def memory_over_edits(project: Path, env: dict, edits: int) -> None:
+    closed = project / "src" / "closed.cpp"
+    uri, text = closed.as_uri(), closed.read_text()
+    client = await start_server(project, env, 0)  # every edit analysed
+    pid = client._server.pid
+    await diagnostics_after(client, uri, opened(client, uri, text))
+    before = largest = rss_mb(pid)
+    started = time.perf_counter()
+    for edit in range(edits):
+        edited = text + f"// unsaved edit {edit}\n"
+        await diagnostics_after(client, uri, changed(client, uri, edit + 2, edited, save=False))
+        largest = max(largest, rss_mb(pid))
+    after = rss_mb(pid)
+    await client.shutdown_session()
+    await client.stop()
+    print(
+        f"(b) {edits} unsaved edits, each analysed, in {time.perf_counter() - started:.0f} s; server RSS "
+        f"{before:.0f} MB before, {largest:.0f} MB at most, {after:.0f} MB after (target < 300 MB)"
+    )
+
+
+async def run(args) -> None:
+    with tempfile.TemporaryDirectory() as folder:
+        project = make_project(Path(folder))
+        env = {**os.environ, "SCLINT_CACHE_DIR": str(Path(folder) / "cache")}
+        await save_latency(project, env, args.saves)
+        await memory_over_edits(project, env, args.edits)
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--saves", type=int, default=7)
+    parser.add_argument("--edits", type=int, default=200)
+    asyncio.run(run(parser.parse_args()))
+
+
+if __name__ == "__main__":
+    main()

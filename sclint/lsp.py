@@ -244,10 +244,11 @@ def short_name(name: str) -> str:
     return re.sub(r"<.*>", "", name).rsplit("::", 1)[-1]
 
 
-def thing_at(analysis: Analysis, path: str, position: types.Position) -> Machine | State | Event | None:
-    """The machine, state or event whose name is under the cursor: among those of that name
-    in the model, the one defined right there, else one defined in this file, else the first."""
-    found = word_at(analysis.text_of(path), position)
+def thing_at(analysis: Analysis, path: str, text: str, position: types.Position) -> Machine | State | Event | None:
+    """The machine, state or event whose name is under the cursor (in ``text``, the
+    document's): among those of that name in the model, the one defined right there, else
+    one defined in this file, else the first."""
+    found = word_at(text, position)
     if found is None:
         return None
     word, column = found
@@ -269,7 +270,7 @@ def thing_at(analysis: Analysis, path: str, position: types.Position) -> Machine
 def machine_at(analysis: Analysis, path: str, position: types.Position) -> Machine | None:
     """The machine of the name under the cursor, else the last one defined above it in this
     file, else the file's first."""
-    thing = thing_at(analysis, path, position)
+    thing = thing_at(analysis, path, analysis.text_of(path), position)
     machines = analysis.model.machines
     if isinstance(thing, Machine):
         return thing
@@ -478,8 +479,12 @@ class SclintServer(LanguageServer):
                 texts[path] = document.source
         return texts
 
-    def schedule(self, delay: float) -> None:
-        """Analyse after ``delay`` seconds, unless asked again meanwhile (the debounce)."""
+    def schedule(self, delay: float, files_changed: bool = False) -> None:
+        """Analyse after ``delay`` seconds, unless asked again meanwhile (the debounce).
+        ``files_changed``: files on disk may have changed (a save), so even the same
+        open texts are analysed again."""
+        if files_changed:
+            self.analysed = None
         if self.timer is not None:
             self.timer.cancel()
         self.timer = asyncio.get_running_loop().call_later(delay, self.start_refresh)
@@ -533,12 +538,12 @@ def initialize(ls: SclintServer, params: types.InitializeParams) -> None:
 
 @server.feature(types.TEXT_DOCUMENT_DID_OPEN)
 def did_open(ls: SclintServer, params: types.DidOpenTextDocumentParams) -> None:
-    ls.schedule(0)
+    ls.schedule(0, files_changed=True)
 
 
 @server.feature(types.TEXT_DOCUMENT_DID_SAVE)
 def did_save(ls: SclintServer, params: types.DidSaveTextDocumentParams) -> None:
-    ls.schedule(0)
+    ls.schedule(0, files_changed=True)
 
 
 @server.feature(types.TEXT_DOCUMENT_DID_CHANGE)
@@ -548,13 +553,16 @@ def did_change(ls: SclintServer, params: types.DidChangeTextDocumentParams) -> N
 
 @server.feature(types.TEXT_DOCUMENT_DID_CLOSE)
 def did_close(ls: SclintServer, params: types.DidCloseTextDocumentParams) -> None:
+    """Its diagnostics go; the others are found again with the file on disk's text."""
     ls.text_document_publish_diagnostics(types.PublishDiagnosticsParams(uri=params.text_document.uri, diagnostics=[]))
+    ls.schedule(0)
 
 
 @server.feature(types.TEXT_DOCUMENT_HOVER)
 def hover(ls: SclintServer, params: types.HoverParams) -> types.Hover | None:
     path = path_of(params.text_document.uri)
-    thing = thing_at(ls.analysis, path, params.position) if path else None
+    text = ls.workspace.get_text_document(params.text_document.uri).source
+    thing = thing_at(ls.analysis, path, text, params.position) if path else None
     if thing is None:
         return None
     return types.Hover(types.MarkupContent(types.MarkupKind.Markdown, hover_markdown(ls.analysis, thing)))
@@ -564,8 +572,13 @@ def hover(ls: SclintServer, params: types.HoverParams) -> types.Hover | None:
     types.TEXT_DOCUMENT_CODE_ACTION, types.CodeActionOptions(code_action_kinds=[types.CodeActionKind.QuickFix])
 )
 def code_action(ls: SclintServer, params: types.CodeActionParams) -> list:
-    path = path_of(params.text_document.uri)
-    return code_actions(ls.analysis, params.text_document.uri, path, params.context.diagnostics) if path else []
+    """None while the document has changed since it was analysed: the edits would be
+    made against text that is no longer there (the next analysis brings them back)."""
+    uri = params.text_document.uri
+    path = path_of(uri)
+    if path is None or ls.analysis.texts.get(path) != ls.workspace.get_text_document(uri).source:
+        return []
+    return code_actions(ls.analysis, uri, path, params.context.diagnostics)
 
 
 @server.feature(types.TEXT_DOCUMENT_CODE_LENS)

@@ -217,32 +217,29 @@ async def test_hover_on_a_state_shows_its_place_reactions_and_findings(client: L
     assert nothing is None
 
 
-async def code_actions_for(client: LanguageClient, uri: str, diagnostic: types.Diagnostic):
-    return await client.text_document_code_action_async(
+async def edited_by_action(client: LanguageClient, lamp: Path, title: str) -> tuple[str, str, types.Diagnostic]:
+    """(uri, the lamp's text after the code action ``title`` offered on its SC204, that diagnostic)."""
+    uri = open_file(client, lamp)
+    (diagnostic,) = await published(client, uri, lambda found: codes(found) == ["SC204"])
+    actions = await client.text_document_code_action_async(
         types.CodeActionParams(
             types.TextDocumentIdentifier(uri), diagnostic.range, types.CodeActionContext([diagnostic])
         )
     )
+    action = next(a for a in actions if a.title == title)
+    return uri, apply(client.texts[uri], action.edit.changes[uri]), diagnostic
 
 
 async def test_the_suppression_action_silences_the_finding(client: LanguageClient, lamp):
-    uri = open_file(client, lamp)
-    (diagnostic,) = await published(client, uri, lambda found: codes(found) == ["SC204"])
-    actions = await code_actions_for(client, uri, diagnostic)
-    suppress = next(a for a in actions if a.title == "Suppress with // NOSCLINT(SC204)")
-    edited = apply(client.texts[uri], suppress.edit.changes[uri])
+    uri, edited, diagnostic = await edited_by_action(client, lamp, "Suppress with // NOSCLINT(SC204)")
     line = edited.splitlines()[diagnostic.range.start.line]
     assert line.startswith("      sc::custom_reaction< EvCheck > //") and line.endswith("  // NOSCLINT(SC204)")
-    change_file(client, uri, edited)
+    change_file(client, uri, edited)  # analysed again: the comment silences it, and is used
     await published(client, uri, lambda found: not found)
 
 
 async def test_the_react_action_declares_the_missing_react(client: LanguageClient, lamp):
-    uri = open_file(client, lamp)
-    (diagnostic,) = await published(client, uri, lambda found: codes(found) == ["SC204"])
-    actions = await code_actions_for(client, uri, diagnostic)
-    add = next(a for a in actions if a.title == "Add the missing react()")
-    edited = apply(client.texts[uri], add.edit.changes[uri])
+    uri, edited, _ = await edited_by_action(client, lamp, "Add the missing react()")
     # in On's body, with the file's alias for boost::statechart
     assert "    > reactions;\n    sc::result react( const EvCheck & );\n  };\n}\n" in edited
     change_file(client, uri, edited)

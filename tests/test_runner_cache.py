@@ -212,9 +212,9 @@ def test_a_project_header_body_is_never_lost_to_skipping(tmp_path, monkeypatch):
     skipped = []
     parse = libclang.parse
 
-    def parse_noting_skips(path, args, skip_preamble_bodies=False):
+    def parse_noting_skips(path, args, skip_preamble_bodies=False, unsaved=None):
         skipped.append(skip_preamble_bodies)
-        return parse(path, args, skip_preamble_bodies)
+        return parse(path, args, skip_preamble_bodies, unsaved)
 
     monkeypatch.setattr(libclang, "parse", parse_noting_skips)
     (command,) = plan(Request(paths=[str(tmp_path / "main.cpp")], extra_args=[f"-I{tmp_path}"]))

@@ -501,7 +501,13 @@ class SclintServer(LanguageServer):
             if texts == self.analysed or not texts:
                 return
             started = time.monotonic()
-            analysis = await asyncio.to_thread(run_analysis, texts, self.settings)
+            try:
+                analysis = await asyncio.to_thread(run_analysis, texts, self.settings)
+            except Exception:  # a bug in sclint: said in one sentence, the details in the log, the server kept
+                logging.exception("the analysis failed")
+                message = "sclint: the analysis failed on an internal error (the server's log has the details)"
+                self.window_show_message(types.ShowMessageParams(types.MessageType.Error, message))
+                return
             self.analysis, self.analysed = analysis, texts
             if analysis.problem:
                 message = types.ShowMessageParams(types.MessageType.Error, f"sclint: {analysis.problem}")

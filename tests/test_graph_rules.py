@@ -307,6 +307,31 @@ def test_events_sent_by_main_entry_actions_and_react(in_root):
     assert findings(event_never_posted, model_of(RULES / "event-never-posted/clean.cpp")) == []
 
 
+def posted_lines(model) -> dict[str, list[int]]:
+    return {e.name: [loc.line for loc in e.posted_at] for e in model.events.values()}
+
+
+def test_an_event_handed_to_a_call_that_does_not_send_it_is_not_posted(in_root):
+    """transit<>( &M::action, e ) and a function that keeps nothing send nothing; a
+    function template that hands its argument to post_event() does; each sending
+    call is one place in posted_at, however its event is wrapped."""
+    model = model_of(RULES / "event-never-posted/passed_as_argument.cpp")
+    assert posted_lines(model) == {
+        "argued::EvProbe": [],
+        "argued::EvRetry": [77],
+        "argued::EvStart": [],
+        "argued::EvStop": [67],
+    }
+    assert [f.subject.name for f in findings(event_never_posted, model)] == ["argued::EvProbe", "argued::EvStart"]
+
+
+def test_an_event_handed_to_the_thesis_timer_is_posted():
+    """runTimer( timer, ms, event ) of the 2013 thesis's timer states posts the event when
+    the timer expires: the call counts, besides main()'s process_event()."""
+    model = model_of(FIXTURES / "constructs/timer_wrapper.cpp")
+    assert posted_lines(model) == {"timed::EvArm": [102, 103], "timed::EvDisarm": [105], "timed::EvTimeout": [87, 104]}
+
+
 def test_an_event_only_a_catch_all_takes_needs_no_sender():
     model = build(state("A", MACHINE, reaction("custom", EVENT_BASE_USR, results={"discard"})), posted=False)
     assert findings(event_never_posted, model) == []

@@ -1,4 +1,4 @@
-"""Facts of function bodies: what react() may return, and the classes handed to calls."""
+"""Facts of function bodies: what react() may return, and the events calls send."""
 
 from __future__ import annotations
 
@@ -6,14 +6,60 @@ from collections.abc import Callable
 
 from clang import cindex as ci
 
+from sclint.analyzer import libclang
 from sclint.analyzer.facts import PostFact, ReactBody, Transit, TUFacts, TypeArg
 from sclint.analyzer.libclang import location
 from sclint.analyzer.recover import Recovery
-from sclint.analyzer.statechart import HISTORY_TEMPLATES, RESULT_CALLS
+from sclint.analyzer.statechart import HISTORY_TEMPLATES, POSTING_CALLS, RESULT_CALLS, TIMER_CALLS
 from sclint.analyzer.templates import CLASS_KINDS, Names, TemplateResolver, primary, qualname, refs_in
 
 K = ci.CursorKind
 T = ci.TypeKind
+
+SENDING_CALLS = POSTING_CALLS | TIMER_CALLS
+#: Callees whose definition sclint reads for what they send of their arguments.
+SENDING_FUNCTION_KINDS = {K.FUNCTION_DECL, K.CXX_METHOD, K.FUNCTION_TEMPLATE}
+#: What an argument of a sending call may be wrapped in around the event it carries.
+PASSED_THROUGH = {
+    K.UNEXPOSED_EXPR,
+    K.PAREN_EXPR,
+    K.CXX_FUNCTIONAL_CAST_EXPR,
+    K.CSTYLE_CAST_EXPR,
+    K.CXX_STATIC_CAST_EXPR,
+    K.CXX_NEW_EXPR,
+}
+NAME_REFS = {K.TYPE_REF, K.TEMPLATE_REF, K.NAMESPACE_REF}
+
+
+def names_a_sending_call(argument: ci.Cursor) -> bool:
+    """Whether an argument is a pointer to a sending member function (``&S::post_event``)."""
+    if argument.kind == K.UNEXPOSED_EXPR:
+        argument = next(iter(argument.get_children()), argument)
+    if argument.kind != K.UNARY_OPERATOR:
+        return False
+    return any(
+        node.kind in (K.DECL_REF_EXPR, K.OVERLOADED_DECL_REF) and node.spelling in SENDING_CALLS
+        for node in argument.walk_preorder()
+    )
+
+
+def callee_name(call: ci.Cursor) -> str:
+    """The name a call is made by; for a call clang could not resolve (in a template,
+    ``this->post_event( e )``), the last name written before its arguments."""
+    if call.spelling:
+        return call.spelling
+    callee = next(iter(call.get_children()), None)
+    if callee is None:
+        return ""
+    name, depth = "", 0
+    for token in callee.get_tokens():
+        if token.spelling == "<":
+            depth += 1
+        elif token.spelling in (">", ">>"):
+            depth -= len(token.spelling)
+        elif depth == 0 and token.kind == ci.TokenKind.IDENTIFIER:
+            name = token.spelling
+    return name
 
 
 class BodyVisitor:
@@ -30,6 +76,8 @@ class BodyVisitor:
         self.resolver = resolver
         self.is_project = is_project
         self.recovery = recovery  # see ClassVisitor.recovery
+        #: USR of a project function's definition -> sending_parameters() of it.
+        self.sending: dict[str, tuple[frozenset[int], int]] = {}
 
     def visit_function(self, function: ci.Cursor) -> None:
         if function.spelling == "react":
@@ -99,23 +147,78 @@ class BodyVisitor:
         return Transit(target.usr if target else None, history, action, location(call))
 
     def visit_call(self, call: ci.Cursor) -> None:
-        """Record every class handed to a call (post_event, process_event, queue_event, a
-        timer's runTimer, ...), also inside smart pointers, also to a constructor such as
-        ``intrusive_ptr< E >( new E )``; merge.py keeps the events."""
-        for argument in call.get_arguments():
-            seen: set[str] = set()
-            # The argument and the implicit conversions it is wrapped in (EvX() handed to
-            # a `const event_base &` is a temporary inside a derived-to-base cast); calls
-            # nested deeper are CALL_EXPRs of their own and visited as such.
-            node = argument
-            for _ in range(8):
-                self.classes_in(node.type, seen)
-                inner = list(node.get_children()) if node.kind in (K.UNEXPOSED_EXPR, K.PAREN_EXPR) else []
-                if len(inner) != 1:
-                    break
-                node = inner[0]
-            where = location(argument)
-            self.facts.posts += [PostFact(usr, where) for usr in sorted(seen)]
+        """Record the classes a call sends: every class handed to post_event,
+        process_event, queue_event or a timer (also inside smart pointers,
+        ``intrusive_ptr< E >( new E )``), and the arguments a project function hands on
+        to one of those (``template< class E > void send( const E & e ) { post_event( e );
+        }``).  A class handed to any other call (``transit< S >( &M::log, e )``) is not
+        sent.  One fact per class and call; merge.py keeps the events."""
+        seen: set[str] = set()
+        for argument in self.sent_arguments(call):
+            self.sent_classes(argument, seen)
+        where = location(call)
+        self.facts.posts += [PostFact(usr, where) for usr in sorted(seen)]
+
+    def sent_arguments(self, call: ci.Cursor) -> list[ci.Cursor]:
+        arguments = list(call.get_arguments())
+        if callee_name(call) in SENDING_CALLS:
+            return arguments
+        bound = [a for a in arguments if names_a_sending_call(a)]
+        if bound:  # boost::bind( &Scheduler::queue_event, &scheduler, handle, event )
+            return [a for a in arguments if a not in bound]
+        sending, count = self.sending_parameters(call.referenced)
+        return [a for n, a in enumerate(arguments) if min(n, count - 1) in sending]
+
+    def sending_parameters(self, callee: ci.Cursor | None) -> tuple[frozenset[int], int]:
+        """(the positions of the parameters a project function sends, its number of
+        parameters): those its definition, as written, hands to a sending call or to a
+        project function that sends them in turn.  A parameter pack is the last
+        position, whatever the number of arguments it takes."""
+        if callee is None or callee.kind not in SENDING_FUNCTION_KINDS:
+            return frozenset(), 0
+        definition = (libclang.specialized_template(callee) or callee).get_definition()
+        if definition is None or not self.is_project(definition):
+            return frozenset(), 0
+        usr = definition.get_usr()
+        if usr in self.sending:
+            return self.sending[usr]
+        parameters = [c.get_usr() for c in definition.get_children() if c.kind == K.PARM_DECL]
+        self.sending[usr] = frozenset(), len(parameters)  # a recursive call sends nothing more
+        position = {p: n for n, p in enumerate(parameters) if p}
+        sent = set()
+        if position:
+            for node in definition.walk_preorder():
+                if node.kind == K.CALL_EXPR:
+                    for argument in self.sent_arguments(node):
+                        sent.update(
+                            position[ref.referenced.get_usr()]
+                            for ref in argument.walk_preorder()
+                            if ref.kind == K.DECL_REF_EXPR
+                            and ref.referenced is not None
+                            and ref.referenced.get_usr() in position
+                        )
+        self.sending[usr] = frozenset(sent), len(parameters)
+        return self.sending[usr]
+
+    def sent_classes(self, node: ci.Cursor, seen: set[str]) -> None:
+        """The classes an argument of a sending call carries: its type's, through the
+        implicit conversions and casts it is wrapped in (EvX() handed to a ``const
+        event_base &``) and the smart pointers built around a ``new E``; never the
+        arguments of an event's own constructor (``EvX( other )`` sends EvX only)."""
+        for _ in range(16):
+            self.classes_in(node.type, seen)
+            if node.kind == K.CALL_EXPR:
+                constructor = node.referenced
+                if constructor is None or constructor.kind != K.CONSTRUCTOR or self.is_project(constructor):
+                    return
+                inner = list(node.get_arguments())[:1]  # the pointer a smart pointer takes
+            elif node.kind in PASSED_THROUGH:
+                inner = [c for c in node.get_children() if c.kind not in NAME_REFS]
+            else:
+                return
+            if len(inner) != 1:
+                return
+            node = inner[0]
 
     def classes_in(self, t: ci.Type, seen: set[str], depth: int = 0) -> None:
         """USRs of the class a type names and of its template arguments (intrusive_ptr<E>)."""

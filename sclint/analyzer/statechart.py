@@ -33,6 +33,16 @@ RESULT_CALLS = {
 }
 
 
+#: The calls that send an event to a machine: simple_state's and state_machine's
+#: post_event and process_event, and fifo_scheduler's queue_event (a processor_handle,
+#: then the event).  A call by any other name sends nothing, whatever it is handed.
+POSTING_CALLS = frozenset({"post_event", "process_event", "queue_event"})
+#: The timer states of the 2013 thesis on timers for Boost.Statechart and the Boost
+#: Statechart viewer: ``runTimer( timer, ms, event )`` keeps the event and posts it when
+#: the timer expires, through a scheduler whose body sclint need not see.
+TIMER_CALLS = frozenset({"runTimer"})
+
+
 def is_list_template(name: str) -> bool:
     # mpl::list, mpl::vector and their numbered forms (list3, vector5, ...)
     return name.rstrip("0123456789") in ("boost::mpl::list", "boost::mpl::vector")

@@ -11,7 +11,12 @@ def check(model):
     ## What it does
     Reports an event defined in the project that some reaction names (a catch-all for
     `sc::event_base` does not count) but that no analysed code posts, processes, queues
-    or hands to a timer. The notes point at the reactions waiting for it.
+    or hands to a timer (`post_event`, `process_event`, `queue_event`, and `runTimer` of
+    the timer states of the 2013 thesis on timers for Boost.Statechart and the Boost
+    Statechart viewer), either directly or through a project function that hands its
+    argument on to one of those. An event handed to any other call, such as the event
+    a `react()` passes to `transit< S >( &M::log, e )`, is not sent by it. The notes
+    point at the reactions waiting for it.
 
     It is a note: the event may come from code that was not analysed (another library,
     a test), or be constructed where sclint cannot see which event it is. When some

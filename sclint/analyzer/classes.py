@@ -62,6 +62,12 @@ class ClassVisitor:
                 self.recovery.reactions(cls, recovered)
             return
         template, args, base = found
+        if args and (args[0].unresolved or "").startswith("template parameter"):
+            # A wrapper template's own pattern, whose MostDerived is its own parameter
+            # (the 2013 thesis's TimedSimpleState, a project's StateMachine< MostDerived,
+            # Initial > or Event< MostDerived >): a base for machines, states or events,
+            # none itself; the classes deriving from it with their own name are.
+            return
         usr, name = self.names.name_of(primary(cls))
         where = location(cls)
         if template == EVENT_TEMPLATE:
@@ -71,7 +77,7 @@ class ClassVisitor:
             self.facts.machines.append(MachineFact(usr, name, where, MACHINE_BASES[template], initial.usr))
         else:
             state = self.visit_state(cls, usr, name, where, STATE_BASES[template], args)
-            if state is not None and self.recovery is not None:
+            if self.recovery is not None:
                 self.recovery.reactions(cls, state)
 
     def rejected_state_base(self, cls: ci.Cursor):
@@ -121,10 +127,8 @@ class ClassVisitor:
                 return by_name[candidate]
         return None
 
-    def visit_state(self, cls, usr, name, where, base, args) -> StateFact | None:
+    def visit_state(self, cls, usr, name, where, base, args) -> StateFact:
         most_derived = args[0] if args else TypeArg(unresolved="no arguments")
-        if most_derived.unresolved and most_derived.unresolved.startswith("template parameter"):
-            return None  # a wrapper template's own pattern, not a state
         context = args[1] if len(args) > 1 else TypeArg(unresolved="no context")
         # a state templated on its machine: bound to the machine that enters it, in merge.py
         parameter = context.name if (context.unresolved or "").startswith("template parameter") else None

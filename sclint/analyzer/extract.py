@@ -99,6 +99,8 @@ class Extractor:
                 continue
             if kind in CLASS_KINDS and self.recovery is not None:
                 self.recovery.saw(cursor, kind)
+            elif kind == K.NAMESPACE_ALIAS and self.recovery is not None:
+                self.recovery.saw_alias(cursor)
             if kind in CLASS_KINDS:
                 if cursor.is_definition():
                     self.classes.visit_class(cursor)

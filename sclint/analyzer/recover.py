@@ -31,6 +31,7 @@ from sclint.analyzer.facts import (
 from sclint.analyzer.libclang import location
 from sclint.analyzer.statechart import (
     ACTION_ARITY,
+    BOOST_EVENT_CLASSES,
     HISTORY_TEMPLATES,
     MACHINE_BASES,
     REACTION_TEMPLATES,
@@ -140,6 +141,7 @@ class Recovery:
         self.names = names
         self.known: dict[str, str] = {}  # qualified name -> USR of every project class seen
         self.namespaces: set[str] = set()
+        self.aliases: dict[str, str] = {}  # ``namespace sc = boost::statechart;``: "sc" -> its namespace
         self.wrappers: dict[str, ci.Cursor] = {}  # qualified name -> class template definition
         #: qualified name -> (arguments as written, tokens) of explicit specialisations
         self.specializations: dict[str, list[tuple[list[list[str]], list[str]]]] = {}
@@ -163,6 +165,34 @@ class Recovery:
         if "{" in tokens:
             self.macro_declared.setdefault(name, set()).update(declared_by_macros(tokens, tokens.index("{")))
             self.read_specializations(tokens, name)
+
+    def saw_alias(self, alias: ci.Cursor) -> None:
+        """A namespace alias of a project file, as clang resolved it (the namespaces
+        it names, in order); an alias of a namespace clang does not know is dropped."""
+        named = [c.referenced for c in alias.get_children() if c.kind == K.NAMESPACE_REF]
+        if named and named[-1] is not None:
+            scope = qualname(alias.semantic_parent)
+            self.aliases[f"{scope}::{alias.spelling}" if scope else alias.spelling] = qualname(named[-1])
+
+    def dealiased(self, written: str, scope: str) -> str:
+        """``written`` with a leading namespace alias replaced by its namespace, looked
+        up from ``scope`` outwards.  An alias sclint never saw (declared in a missing
+        header) that prefixes one of Boost.Statechart's own event classes
+        (``sc::exception_thrown``) stands for boost::statechart: no project names its
+        own namespace's classes so."""
+        head, _, rest = written.partition("::")
+        if not rest:
+            return written
+        parts = scope.split("::") if scope else []
+        for depth in range(len(parts), -1, -1):
+            inside = "::".join(parts[:depth] + [head])
+            if inside in self.aliases:
+                return f"{self.aliases[inside]}::{rest}"
+            if inside in self.namespaces or inside in self.known:
+                return written
+        if SC + rest in BOOST_EVENT_CLASSES:
+            return SC + rest
+        return written
 
     def read_specializations(self, tokens: list[str], scope: str) -> None:
         """``template<> struct H< A > { ... }`` directly in a scope's body, from tokens:
@@ -217,6 +247,11 @@ class Recovery:
 
     def class_usr(self, written: str, scope: str) -> str:
         """A class's USR, declared or not (events): see ``qualify``."""
+        written = self.dealiased(written, scope)
+        if written in BOOST_EVENT_CLASSES:  # as clang names it, to be one event in every TU
+            usr = BOOST_EVENT_CLASSES[written]
+            self.facts.names[usr] = written
+            return usr
         usr = self.lookup(written, scope)
         if usr is not None:
             self.facts.names[usr] = next(n for n, u in self.known.items() if u == usr)

@@ -6,11 +6,18 @@ import functools
 import os
 
 from sclint.analyzer import BOOST_PROBE
+from sclint.model import EVENT_BASE_USR
 
 SC = "boost::statechart::"
 STATE_BASES = {SC + "simple_state": "simple_state", SC + "state": "state"}
 MACHINE_BASES = {SC + "state_machine": "sync", SC + "asynchronous_state_machine": "async"}
 EVENT_TEMPLATE = SC + "event"
+#: Boost.Statechart's own event classes, by the USR clang gives them: the catch-all,
+#: and the event Boost posts when a reaction throws (exception_translator).
+BOOST_EVENT_CLASSES = {
+    SC + "event_base": EVENT_BASE_USR,
+    SC + "exception_thrown": "c:@N@boost@N@statechart@S@exception_thrown",
+}
 REACTION_TEMPLATES = {
     SC + "transition": "transition",
     SC + "custom_reaction": "custom",

@@ -10,7 +10,7 @@ from __future__ import annotations
 import pytest
 
 from conftest import FIXTURES, model_of
-from sclint.model import EVENT_BASE_USR, Event, Failure, Location, Machine, Model, Reaction, State
+from sclint.model import EVENT_BASE_USR, Event, Failure, Location, Machine, Model, Reaction, State, Unplaced
 from sclint.rules import (
     dead_end_state,
     deferred_never_handled,
@@ -286,6 +286,14 @@ def test_any_unresolved_state_may_name_the_event():
     assert findings(unused_event, model) == []
     resolved = build(state("A", MACHINE, reaction("transition", "EvX", "A")))
     assert [f.subject.name for f in findings(unused_event, resolved)] == ["EvY"]
+
+
+def test_a_state_in_no_machine_may_name_the_event():
+    """A state whose context sclint could not resolve is in no machine: its reactions
+    are not in the model, and it may be the one reacting to the event."""
+    model = build(state("A", MACHINE, reaction("transition", "EvX", "A")))
+    model.unplaced = [Unplaced(at(50), "B", "its context is unknown")]
+    assert findings(unused_event, model) == []
 
 
 def test_a_file_that_gave_no_facts_may_name_or_post_any_event():

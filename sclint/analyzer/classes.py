@@ -78,6 +78,8 @@ class ClassVisitor:
         else:
             state = self.visit_state(cls, usr, name, where, STATE_BASES[template], args)
             if self.recovery is not None:
+                if base is None:  # rejected_state_base() read it as far as its context
+                    self.recovery.rejected_base(cls, state)
                 self.recovery.reactions(cls, state)
 
     def rejected_state_base(self, cls: ci.Cursor):
@@ -113,7 +115,9 @@ class ClassVisitor:
         context_arg = TypeArg(usr=outer, name=self.facts.names[outer])
         if region is not None:
             context_arg = TypeArg(usr=outer, name=context_arg.name, template=ORTHOGONAL_TEMPLATE, value=region)
-        unread = [TypeArg(unresolved="an argument of a base clause clang rejected")] * (len(args) - 2)
+        # the arguments after the context: read from tokens by the recovery, if any
+        rest = 0 if self.recovery is not None else len(args) - 2
+        unread = [TypeArg(unresolved="an argument of a base clause clang rejected")] * rest
         template = SC + ("state" if tokens[starts[0]] == "state" else "simple_state")
         return template, [TypeArg(usr=usr, name=name), context_arg, *unread], None
 

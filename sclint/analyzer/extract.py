@@ -106,6 +106,8 @@ class Extractor:
                     self.classes.visit_class(cursor)
                     self.walk(cursor)
             elif kind in FUNCTION_KINDS and cursor.is_definition():
+                if self.recovery is not None:
+                    self.recovery.saw_function(cursor)
                 self.bodies.visit_function(cursor)
             elif kind in FUNCTION_KINDS and self._bodies_skipped_in_preamble and not self.missed_project_bodies:
                 self.missed_project_bodies = self.had_body(cursor)

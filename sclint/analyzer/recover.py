@@ -141,6 +141,7 @@ class Recovery:
         self.names = names
         self.known: dict[str, str] = {}  # qualified name -> USR of every project class seen
         self.namespaces: set[str] = set()
+        self.functions: dict[tuple[str, str], list[ci.Cursor]] = {}  # (scope, name) -> definitions
         self.aliases: dict[str, str] = {}  # ``namespace sc = boost::statechart;``: "sc" -> its namespace
         self.wrappers: dict[str, ci.Cursor] = {}  # qualified name -> class template definition
         #: qualified name -> (arguments as written, tokens) of explicit specialisations
@@ -161,10 +162,19 @@ class Recovery:
                 self.wrappers.setdefault(name, cursor)
         else:
             self.namespaces.add(name)
-        tokens = [t.spelling for t in cursor.get_tokens()]
+        located = list(cursor.get_tokens())
+        tokens = [t.spelling for t in located]
         if "{" in tokens:
             self.macro_declared.setdefault(name, set()).update(declared_by_macros(tokens, tokens.index("{")))
             self.read_specializations(tokens, name)
+            if kind not in CLASS_KINDS:
+                self.read_machines_of_unknown_classes(located, tokens, name)
+
+    def saw_function(self, definition: ci.Cursor) -> None:
+        """A function defined in a project file, by its scope and name: a react() may
+        return what it returns."""
+        owner = definition.semantic_parent
+        self.functions.setdefault((qualname(owner) if owner else "", definition.spelling), []).append(definition)
 
     def saw_alias(self, alias: ci.Cursor) -> None:
         """A namespace alias of a project file, as clang resolved it (the namespaces
@@ -215,6 +225,38 @@ class Recovery:
             name = f"{scope}::{body[n + 4][1]}" if scope else body[n + 4][1]
             args = split_template_args(tokens[body[n + 5][0] + 1 : opening])
             self.specializations.setdefault(name, []).append((args, tokens[start : end + 1]))
+
+    def read_machines_of_unknown_classes(self, located: list, tokens: list[str], scope: str) -> None:
+        """Machines defined in a namespace as a nested class of a class clang does not
+        know (``class Engine::Impl : public sc::state_machine< Engine::Impl, Idle >``,
+        Engine declared in a missing header): clang drops the whole definition, and no
+        cursor is left.  Read from the namespace's tokens; the states find the machine
+        by its name."""
+        body = top_level(tokens, tokens.index("{"))
+        for n, (at, token) in enumerate(body[:-1]):
+            if token not in ("class", "struct"):
+                continue
+            end = n + 1  # the class's name: words and ::, in a row
+            while end < len(body) and body[end][0] == at + end - n and (
+                is_identifier(body[end][1]) or body[end][1] == "::"
+            ):
+                end += 1
+            written = [t for _, t in body[n + 1 : end]]
+            if "::" not in written or end >= len(body) or body[end][1] != ":":
+                continue
+            colon = body[end][0]
+            opening = next((i for i in range(colon + 1, len(tokens)) if tokens[i] in ("{", ";")), None)
+            if opening is None or tokens[opening] != "{":
+                continue  # a declaration, not a definition
+            qualified = f"{scope}::{spelled_name(written)}" if scope else spelled_name(written)
+            found = self.base_in_clause(tokens[colon + 1 : opening], {}, qualified, 0)
+            if qualified in self.known or found is None or found[0] not in MACHINE_NAMES:
+                continue
+            usr = RECOVERED_USR + qualified
+            self.known[qualified] = usr
+            self.facts.names[usr] = qualified
+            self.facts.written_names[usr] = [scope, spelled_name(written)]
+            self.add_machine(usr, qualified, location(located[body[n + 1][0]]), MACHINE_NAMES[found[0]], found[1])
 
     def lookup(self, written: str, scope: str) -> str | None:
         """The USR of the class ``written`` names from inside ``scope`` (C++ lookup:
@@ -300,7 +342,12 @@ class Recovery:
         head = tokens[tokens.index(cls.spelling) + 1 :]
         if not head or head[0] != ":":
             return None
-        for base in split_template_args(head[1:] + [">"]):
+        return self.base_in_clause(head[1:], subst, scope, depth)
+
+    def base_in_clause(self, clause: list[str], subst: dict, scope: str, depth: int):
+        """(Boost template, arguments as token lists) of a base clause's tokens (those
+        after its ``:``), through the project's wrapper templates."""
+        for base in split_template_args(clause + [">"]):
             base = [t for t in base if t not in ("public", "protected", "private", "virtual")]
             use = template_use(base)
             if use is None:
@@ -325,11 +372,13 @@ class Recovery:
 
     def recover_machine(self, cls, kind, args) -> MachineFact:
         usr, name = self.names.name_of(primary(cls))
-        fact = MachineFact(usr, name, location(cls), kind, None, recovered=True)
-        scope = name
+        return self.add_machine(usr, name, location(cls), kind, args)
+
+    def add_machine(self, usr: str, name: str, where, kind: str, args: list[list[str]]) -> MachineFact:
+        fact = MachineFact(usr, name, where, kind, None, recovered=True)
 
         def resolve():
-            fact.initial = self.state_usr(class_written(args[1]), scope)
+            fact.initial = self.state_usr(class_written(args[1]), name)
 
         self.pending.append(resolve)
         self.facts.machines.append(fact)
@@ -342,6 +391,31 @@ class Recovery:
         if len(context) >= 4 and context[-4:-2] == ["orthogonal", "<"] and context[-2].isdigit():
             fact.declared_region = int(context[-2])
             context = context[: -5 if len(context) > 4 and context[-5] == "::" else -4]
+
+        def resolve():
+            written = class_written(context)
+            fact.context = self.state_usr(written, name)
+            if fact.context is None:
+                fact.unresolved.append(f"context: '{written}' names no class sclint knows")
+
+        self.pending.append(resolve)
+        self.inner_states(fact, args)
+        self.facts.states.append(fact)
+        return fact
+
+    def rejected_base(self, cls: ci.Cursor, fact: StateFact) -> None:
+        """The inner initial states and history mode of a state whose base clause clang
+        rejected (its context named through a class of a missing header) and that
+        classes.py read only as far as its context."""
+        found = self.statechart_base(cls, {}, fact.name, 0)
+        if found is not None:
+            self.inner_states(fact, found[1])
+        else:
+            fact.unresolved.append("inner initial state: an argument of a base clause clang rejected")
+
+    def inner_states(self, fact: StateFact, args: list[list[str]]) -> None:
+        """A state's inner initial states (resolved once every class is known) and
+        history mode, from its base's written arguments after the context."""
         inner = []
         if len(args) > 2:
             use = template_use(args[2])
@@ -351,20 +425,14 @@ class Recovery:
             fact.history = HISTORY_MODE_NAMES.get(use[0] if use else "", "none")
 
         def resolve():
-            written = class_written(context)
-            fact.context = self.state_usr(written, name)
-            if fact.context is None:
-                fact.unresolved.append(f"context: '{written}' names no class sclint knows")
             for member in inner:
                 use = template_use(member)
                 entered = HISTORY_NAMES.get(use[0]) if use is not None else None
                 written = class_written(use[1][0]) if entered and use[1] else class_written(member)
-                fact.inner_initial.append(self.state_usr(written, name))
+                fact.inner_initial.append(self.state_usr(written, fact.name))
                 fact.inner_initial_history.append(entered)
 
         self.pending.append(resolve)
-        self.facts.states.append(fact)
-        return fact
 
     # -- reactions lists and react() --------------------------------------------------
 
@@ -482,8 +550,20 @@ class Recovery:
             return  # clang read the body: only its event was unknown
         body.recovered = True
         body.unresolved = None
+        self.results(statements, body, scope, {"react"})
+
+    def results(self, statements: list[str], body: ReactBody, scope: str, followed: set[str]) -> None:
+        """What a body may return, from its tokens: Boost's result calls, and a member
+        function of the state it returns the result of (``return callAndTransit( ...
+        )``, whose body does ``return transit< X >()``), followed once every function
+        of the TU is known."""
         for i, token in enumerate(statements[:-1]):
             result = RESULT_CALLS.get(token)
+            if result is None and token == "return" and statements[i + 1 : i + 3][-1:] == ["("]:
+                helper = statements[i + 1]
+                if is_identifier(helper) and helper not in followed:
+                    self.pending.append(lambda h=helper: self.follow_helper(h, body, scope, followed | {h}))
+                continue
             if result is None or statements[i + 1] not in ("(", "<"):
                 continue
             body.results.add(result)
@@ -492,6 +572,16 @@ class Recovery:
                 transit = Transit(None, None, None, body.location)
                 body.transits.append(transit)
                 self.pending.append(lambda t=transit, a=args: self.transit(t, a, scope))
+
+    def follow_helper(self, name: str, body: ReactBody, scope: str, followed: set[str]) -> None:
+        parts = scope.split("::") if scope else []
+        scopes = ("::".join(parts[:depth]) for depth in range(len(parts), -1, -1))
+        definitions = next((found for outer in scopes if (found := self.functions.get((outer, name)))), [])
+        for definition in definitions:
+            for _, statements in functions_named(tokens_of(definition), name):
+                self.results(statements, body, scope, followed)
+        if not definitions and name not in RESULT_CALLS:
+            body.unresolved = f"react() returns the result of '{name}( ... )', which sclint cannot follow"
 
     def transit(self, transit: Transit, args: list[list[str]], scope: str) -> None:
         if not args:

@@ -12,8 +12,8 @@ def check(model):
     Reports an event defined in the analysed files (not in a library header) that no
     `reactions` list of any state names, after merging every translation unit. A reaction
     to `sc::event_base` does not count as naming it. When some state's reactions could
-    not be resolved, or some file gave no facts, the rule says nothing, since what it
-    did not see might name the event.
+    not be resolved, some state is in no machine sclint saw, or some file gave no facts,
+    the rule says nothing, since what it did not see might name the event.
 
     ## Why is this bad?
     Posting the event does nothing but reach the outer states' catch-all, if any, and be
@@ -37,8 +37,8 @@ def check(model):
     };
     ```
     """
-    if model.failures or any(state.unresolved for state in model.states()):
-        return
+    if model.failures or model.unplaced or any(state.unresolved for state in model.states()):
+        return  # what sclint did not see (a state in no machine it saw, too) may name it
     named = {reaction.event for reaction in model.reactions()}
     for event in model.events.values():
         if event.usr not in named:

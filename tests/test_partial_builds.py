@@ -167,3 +167,24 @@ def test_a_unit_that_names_boost_statechart_and_gives_nothing_is_said_under_verb
     assert notes == [
         "sclint: note: events.cpp: it mentions Boost.Statechart, but sclint found no state machine and no state in it"
     ]
+
+
+def test_a_state_whose_machine_no_file_declares_says_which_name_is_unknown(tmp_path, capsys, monkeypatch):
+    """insula's state headers analysed without ../machine.hpp: the context 'machine' is
+    declared nowhere, so which class it names cannot be known; -v says so, by name,
+    and no rule speaks of the events the state reacts to."""
+    monkeypatch.chdir(tmp_path)
+    (tmp_path / "running.hpp").write_text(
+        "#include <boost/statechart/simple_state.hpp>\n#include <boost/statechart/transition.hpp>\n"
+        '#include "../machine.hpp"\n#include <boost/statechart/event.hpp>\n'
+        "namespace game { namespace states {\n"
+        "struct tick : boost::statechart::event< tick > {};\n"
+        "struct running : boost::statechart::simple_state< running, machine > {\n"
+        "  typedef boost::statechart::transition< tick, running > reactions;\n};\n} }\n"
+    )
+    code, out, err = run(capsys, "check", "--no-cache", "-v", "running.hpp")
+    assert (
+        "sclint: unresolved: running.hpp:7: state 'game::states::running' is in no machine: "
+        "its context is unknown: 'machine' names no class sclint knows"
+    ) in err.splitlines()
+    assert "SC301" not in out + err and "SC302" not in out + err

@@ -160,8 +160,11 @@ class Merger:
                     f"its context is its template parameter '{fact.context_parameter}', "
                     "and no machine sclint saw enters it"
                 )
-            else:
-                why = "its context leads to no machine sclint saw" if fact.context else "its context is unknown"
+            elif fact.context:
+                why = "its context leads to no machine sclint saw"
+            else:  # say why, when the facts do (a name no file declares, in a partial build)
+                told = [u.removeprefix("context: ") for u in fact.unresolved if u.startswith("context: ")]
+                why = f"its context is unknown: {told[0]}" if told else "its context is unknown"
             found.append(Unplaced(self.loc(fact.location), fact.name, why))
         return sorted(found)
 

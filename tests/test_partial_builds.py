@@ -17,7 +17,8 @@ import pytest
 
 from conftest import FIXTURES, ROOT
 from sclint import cli
-from sclint.analyzer import Request, analyze
+from sclint.analyzer import Request, analyze, boost_include_flags
+from sclint.analyzer.prefilter import Prefilter
 from sclint.analyzer.statechart import is_boost_header
 from sclint.config import Config
 from sclint.lint import lint
@@ -139,6 +140,20 @@ def test_boost_is_where_boost_statechart_is_not_any_folder_named_boost(tmp_path)
     assert is_boost_header("/usr/include/boost/statechart/event.hpp")
     assert is_boost_header("/usr/include/boost/mpl/list.hpp")
     assert not is_boost_header(str(tmp_path / "boost" / "statechart" / "mine.hpp"))  # no Boost there
+
+
+@pytest.mark.parametrize("has_statechart", [False, True], ids=["a folder named boost", "Boost"])
+def test_the_flags_the_extractor_and_the_prefilter_agree_on_what_is_boost(tmp_path, has_statechart):
+    """One notion of Boost's include folder: the one holding Boost.Statechart."""
+    statechart = tmp_path / "include" / "boost" / "statechart"
+    statechart.mkdir(parents=True)
+    (statechart / ("state_machine.hpp" if has_statechart else "state.hpp")).write_text("")
+    header = str(statechart.parent / "config.hpp")
+    flags = ("-isystem", str(tmp_path / "include"), f"--sysroot={tmp_path / 'bare'}")  # no system Boost
+    prefilter = Prefilter()
+    assert (boost_include_flags(flags) == ()) == has_statechart  # no bundled headers needed
+    assert is_boost_header(header) == has_statechart
+    assert (prefilter.classify(header, prefilter.search_path(flags)) == "boost") == has_statechart
 
 
 def test_a_vendored_boost_found_with_dash_i_is_still_boost(tmp_path):

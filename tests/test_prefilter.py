@@ -160,15 +160,16 @@ def test_boost_headers_are_not_followed_below_a_folder_that_holds_statechart(tmp
     """Boost's configuration headers include macros; they are not followed, unless the
     project sets one of Boost's configuration macros to a header."""
     root = tree(tmp_path / "fake", {
-        "boost/statechart/state.hpp": "",
+        "boost/statechart/state_machine.hpp": "",
         "boost/config.hpp": "#include BOOST_USER_CONFIG\n",
     })
     tree(tmp_path, {"main.cpp": "#include <boost/config.hpp>\n"})
     assert not verdict(tmp_path, "-isystem", str(root)).parse
     tree(tmp_path, {"main.cpp": '#define BOOST_USER_CONFIG "mine.hpp"\n#include <boost/config.hpp>\n'})
     assert verdict(tmp_path, "-isystem", str(root)).doubt
-    (root / "boost" / "statechart" / "state.hpp").unlink()
-    (root / "boost" / "statechart").rmdir()  # then it is a folder like any other
+    (root / "boost" / "statechart" / "state_machine.hpp").rename(root / "boost" / "statechart" / "state.hpp")
+    # without Boost.Statechart's state_machine.hpp, as for clang's flags and the
+    # extractor, it is a folder like any other
     tree(tmp_path, {"main.cpp": "#include <boost/config.hpp>\n"})
     assert verdict(tmp_path, "-isystem", str(root)).doubt
 

@@ -28,6 +28,7 @@ from sclint.analyzer.facts import TUFacts
 from sclint.analyzer.includers import includers
 from sclint.analyzer.merge import Merger
 from sclint.analyzer.runner import default_jobs, run_parallel
+from sclint.analyzer.statechart import holds_boost_statechart
 from sclint.model import Diagnostic, Failure, Model
 
 SOURCE_SUFFIXES = (".cpp", ".cc", ".cxx", ".c++", ".C", ".cp")
@@ -171,8 +172,6 @@ def in_scope(path: str, scope: list[str] | None) -> bool:
 #: Declaration-only Boost.Statechart headers (boost_decls/README.md), parsed instead of
 #: Boost's when the machine has none: the same model, and no template instantiation.
 BUNDLED_BOOST = os.path.join(os.path.dirname(os.path.abspath(__file__)), "boost_decls")
-#: The header whose presence says that Boost.Statechart is installed.
-BOOST_PROBE = os.path.join("boost", "statechart", "state_machine.hpp")
 #: Where clang looks for <...> headers after the flags' folders (under the sysroot, if any).
 STANDARD_INCLUDE_DIRS = ("/usr/local/include", "/usr/include")
 #: Flags naming a folder searched for <...> includes (-iquote serves only "..." ones).
@@ -216,7 +215,7 @@ def boost_include_flags(args: tuple[str, ...], boost_headers: str = "auto") -> t
     for variable in ("CPATH", "CPLUS_INCLUDE_PATH"):
         folders += [f for f in os.environ.get(variable, "").split(os.pathsep) if f]
     folders += [sysroot + folder for folder in STANDARD_INCLUDE_DIRS]
-    if any(os.path.isfile(os.path.join(folder, BOOST_PROBE)) for folder in folders):
+    if any(holds_boost_statechart(folder) for folder in folders):
         return ()
     return bundled
 

@@ -25,11 +25,12 @@ is doubt, and a TU in doubt is parsed:
 Boost's headers outside ``boost/statechart/`` are not followed: no Boost library
 includes Statechart (tests/test_prefilter.py checks it on the installed Boost), and
 they are full of computed includes.  A file is Boost's when it lies under ``boost/``
-of an include folder that holds ``boost/statechart/`` -- the folder, never a folder
-name.  The system's other headers (libstdc++, glibc, other installed libraries) are
-followed like project ones, except that one they include from none of the folders is
-not doubt: glibc and libstdc++ include platform headers that do not exist under
-``#if``s, and clang could not read such a file either.
+of an include folder that holds Boost.Statechart (``holds_boost_statechart``, the one
+test of it) -- the folder, never a folder name.  The system's other headers
+(libstdc++, glibc, other installed libraries) are followed like project ones, except
+that one they include from none of the folders is not doubt: glibc and libstdc++
+include platform headers that do not exist under ``#if``s, and clang could not read
+such a file either.
 """
 
 from __future__ import annotations
@@ -44,6 +45,7 @@ from dataclasses import dataclass
 from sclint.analyzer.compdb import CompileCommand
 from sclint.analyzer.facts import TUFacts
 from sclint.analyzer.merge import display_path
+from sclint.analyzer.statechart import holds_boost_statechart
 from sclint.model import Failure
 
 #: The word every way of declaring Boost.Statechart's templates writes somewhere.
@@ -98,7 +100,7 @@ class SearchPath:
     quote: tuple[str, ...]  # -iquote
     angle: tuple[str, ...]  # -I, CPATH, -isystem, CPLUS_INCLUDE_PATH, the built-in folders, -idirafter
     system: frozenset[str]  # the folders whose headers are system headers
-    boost_roots: tuple[str, ...]  # folders holding boost/statechart/
+    boost_roots: tuple[str, ...]  # folders holding Boost.Statechart
 
 
 def compiler_folders(sysroot: str = "") -> list[str]:
@@ -141,7 +143,6 @@ class Prefilter:
         self._compilers: dict[str, list[str]] = {} if compiler is None else {"": compiler}
         self._scanned: dict[str, Scanned | None] = {}  # None: not a readable regular file
         self._is_file: dict[str, bool] = {}
-        self._is_dir: dict[str, bool] = {}
         self._found: dict[tuple, str | None] = {}
         self._paths: dict[tuple[str, ...], SearchPath | str] = {}
         self._interned: dict[SearchPath, SearchPath] = {}
@@ -185,9 +186,7 @@ class Prefilter:
         system = folders(values["-isystem"], env["CPLUS_INCLUDE_PATH"], compiler, values["-idirafter"])
         angle = folders(values["-I"], env["CPATH"], system)
         quote = folders(values["-iquote"])
-        boost_roots = tuple(
-            f for f in dict.fromkeys(quote + angle) if self.is_dir(os.path.join(f, "boost", "statechart"))
-        )
+        boost_roots = tuple(f for f in dict.fromkeys(quote + angle) if holds_boost_statechart(f, self.is_file))
         search = SearchPath(quote, angle, frozenset(system), boost_roots)
         return self._interned.setdefault(search, search)  # one object per distinct path: keys use its id
 
@@ -195,12 +194,6 @@ class Prefilter:
         known = self._is_file.get(path)
         if known is None:
             known = self._is_file[path] = os.path.isfile(path)
-        return known
-
-    def is_dir(self, path: str) -> bool:
-        known = self._is_dir.get(path)
-        if known is None:
-            known = self._is_dir[path] = os.path.isdir(path)
         return known
 
     def find(self, name: str, folders: Iterable[str]) -> tuple[str, str] | None:

@@ -4,8 +4,8 @@ from __future__ import annotations
 
 import functools
 import os
+from collections.abc import Callable
 
-from sclint.analyzer import BOOST_PROBE
 from sclint.model import EVENT_BASE_USR
 
 SC = "boost::statechart::"
@@ -56,6 +56,18 @@ def is_list_template(name: str) -> bool:
 
 
 BOOST_FOLDER = f"{os.sep}boost{os.sep}"
+#: The header whose presence says that an include folder holds Boost.Statechart.
+BOOST_PROBE = os.path.join("boost", "statechart", "state_machine.hpp")
+
+
+def holds_boost_statechart(folder: str, is_file: Callable[[str], bool] = os.path.isfile) -> bool:
+    """Whether an include folder is Boost's: it holds Boost.Statechart.  The one test of
+    it, for the flags (is Boost there at all?), the extractor (is this file Boost's?)
+    and the pre-filter (which headers not to follow); ``is_file`` lets a caller cache."""
+    return is_file(os.path.join(folder, BOOST_PROBE))
+
+
+_holds_boost_statechart = functools.cache(holds_boost_statechart)  # a few folders, asked for every cursor
 
 
 def is_boost_header(path: str) -> bool:
@@ -65,12 +77,7 @@ def is_boost_header(path: str) -> bool:
     own code in a folder named ``boost`` (``src/boost/StateChart/Nest.cpp``)."""
     at = path.find(BOOST_FOLDER)
     while at != -1:
-        if holds_boost_statechart(path[:at]):
+        if _holds_boost_statechart(path[:at]):
             return True
         at = path.find(BOOST_FOLDER, at + 1)
     return False
-
-
-@functools.cache
-def holds_boost_statechart(folder: str) -> bool:
-    return os.path.isfile(os.path.join(folder, BOOST_PROBE))

@@ -13,7 +13,11 @@ import shlex
 import signal
 import sys
 from pathlib import Path
+from typing import TYPE_CHECKING
 
+# Only what building the parser and reporting errors need: each command imports the rest
+# (networkx, libclang, the reporters) when it runs, so that `sclint --version`, `rules`
+# and a warm `check` do not pay for what they do not use.
 from sclint import __version__
 from sclint.analyzer import (
     AnalysisError,
@@ -28,25 +32,14 @@ from sclint.analyzer import (
 from sclint.analyzer.cache import CACHE_ENV, DEFAULT_DIR, relocate
 from sclint.analyzer.cache import default_dir as default_cache_dir
 from sclint.analyzer.compdb import find_database
-from sclint.analyzer.merge import display_path
-from sclint.analyzer.runner import default_jobs
 from sclint.baseline import BaselineError, load_baseline
 from sclint.checkout import CheckoutError, checked_out, mapped_database, mapped_paths, moved, resolve, toplevel
 from sclint.config import Config, ConfigError, check_selectors, find_config, load_config
-from sclint.diff import Side, compare
-from sclint.docs import reference_markdown, rule_markdown
 from sclint.findings import SEVERITIES
-from sclint.fingerprint import fingerprints
-from sclint.lint import lint
 from sclint.model import Model, project_errors
-from sclint.render import GraphvizMissing, RenderError, render
-from sclint.reporters import diff as diff_reporter
-from sclint.reporters import table
-from sclint.reporters.diagram import diff_diagrams
-from sclint.reporters.dot import dot_of, to_dot
-from sclint.reporters.mermaid import mermaid_of, to_mermaid
-from sclint.reporters.text import summary as findings_summary
-from sclint.rules import REGISTRY, find_rule
+
+if TYPE_CHECKING:
+    from sclint.diff import Side
 
 EXIT_CLEAN = 0
 EXIT_FINDINGS = 1
@@ -125,7 +118,7 @@ def add_input_arguments(parser: argparse.ArgumentParser, command: str) -> None:
     parser.add_argument("paths", nargs="*", help="C++ files or folders (default: every TU of the compile database)")
     parser.add_argument("-p", dest="build_dir", metavar="DIR", help="build folder holding compile_commands.json")
     parser.add_argument(
-        "-j", "--jobs", type=positive_int, default=default_jobs(),
+        "-j", "--jobs", type=positive_int,
         help="translation units parsed at once (default: the number of CPUs)",
     )
     parser.add_argument(
@@ -164,6 +157,8 @@ def analyze_showing_progress(request: Request):
     """analyze(), with a progress bar on stderr when it is a terminal (nothing otherwise,
     so that CI logs and pre-commit output stay clean).  A run in which no translation
     unit gave facts says so, lest "no findings in 0 files" read as a clean result."""
+    from sclint.analyzer.merge import display_path
+
     for header, (sources, folders) in headers_through_includers(request).items():
         here = os.getcwd()
         flags = "".join(f" -I {display_path(folder, here)}" for folder in folders)
@@ -224,15 +219,23 @@ def run_model(args, extra) -> int:
     return EXIT_FAILURE if model.failures else EXIT_CLEAN
 
 
+#: The table reporter's FORMATS, named here so that building the parser imports no
+#: reporter (tests/test_startup.py holds the two equal).
+TABLE_FORMATS = ("text", "markdown", "csv", "json")
+
+
 def add_table_parser(commands) -> None:
     parser = commands.add_parser("table", help="print the transition table and the statistics of each machine")
     add_input_arguments(parser, "table")
-    parser.add_argument("--format", choices=table.FORMATS, default="text", help="output format (default: text)")
+    parser.add_argument("--format", choices=TABLE_FORMATS, default="text", help="output format (default: text)")
     parser.add_argument("-o", dest="output", metavar="FILE", default="-", help="write to FILE (default: stdout)")
 
 
 def run_table(args, extra) -> int:
     """Informational, so never exit 1; files that gave no facts make the table partial: exit 2."""
+    from sclint.lint import lint
+    from sclint.reporters import table
+
     model = analyze_showing_progress(request_from(args, extra))
     findings = lint(model, file_config(args.paths))  # counted as `check` reports them
     write_output(args.output, table.render(model, findings, args.format))
@@ -310,6 +313,9 @@ def render_findings(output_format: str, model, findings) -> str:
 def run_check(args, extra) -> int:
     """Exit 2 when some file gave no facts, else 1 when a finding reaches --fail-on
     (never with --write-baseline)."""
+    from sclint.lint import lint
+    from sclint.reporters.text import summary as findings_summary
+
     if args.write_baseline:  # recording is not checking: today's findings are the baseline, not a failure
         if args.output != "-" or args.format != "text":
             raise UsageError("--write-baseline writes SARIF to its own file: leave out -o and --format")
@@ -371,6 +377,9 @@ def print_verbose(model, scope: list[str] | None) -> None:
 
 
 def run_rules(args, extra) -> int:
+    from sclint.docs import reference_markdown
+    from sclint.rules import REGISTRY
+
     if args.markdown:
         text = reference_markdown(REGISTRY)
     else:
@@ -381,6 +390,9 @@ def run_rules(args, extra) -> int:
 
 
 def run_rule(args, extra) -> int:
+    from sclint.docs import rule_markdown
+    from sclint.rules import find_rule
+
     found = find_rule(args.key)
     if found is None:
         raise UsageError(f"no rule {args.key!r} (try 'sclint rules')")
@@ -478,6 +490,11 @@ def run_diagram(args, extra) -> int:
 
     With ``--check`` nothing is written: each file that differs from what would be
     written (or is missing) is named in one line, and the exit code is 1."""
+    from sclint.lint import lint
+    from sclint.render import GraphvizMissing, RenderError, render
+    from sclint.reporters.dot import to_dot
+    from sclint.reporters.mermaid import to_mermaid
+
     fmt = diagram_format(args.output)
     if args.check and args.output == "-":
         raise UsageError("--check compares diagram files: name them with -o")
@@ -554,6 +571,10 @@ def add_diff_parser(commands) -> None:
 def analyse_side(args, extra: list[str], config: Config, top: str, root: str, label: str) -> Side:
     """One revision's model, findings and fingerprints, its tree at ``root`` (``top``
     itself for the working tree); SideFailed when a TU gave no facts."""
+    from sclint.diff import Side
+    from sclint.fingerprint import fingerprints
+    from sclint.lint import lint
+
     build_dir = args.build_dir or config.compile_commands
     paths = list(args.paths) or ([] if find_database(build_dir, []) else ["."])  # default: this folder
     request = request_from(args, config.extra_args + extra)
@@ -588,6 +609,13 @@ def analyse_side(args, extra: list[str], config: Config, top: str, root: str, la
 
 def run_diff(args, extra) -> int:
     """Exit 0 when the diff was made (changes or not), 2 when it could not be."""
+    from sclint.diff import compare
+    from sclint.render import GraphvizMissing, RenderError, render
+    from sclint.reporters import diff as diff_reporter
+    from sclint.reporters.diagram import diff_diagrams
+    from sclint.reporters.dot import dot_of
+    from sclint.reporters.mermaid import mermaid_of
+
     top = toplevel()
     base_commit = resolve(args.base, top)
     head_commit = resolve(args.head, top) if args.head else None

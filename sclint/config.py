@@ -9,6 +9,9 @@ Rule selectors are rule ids or their prefixes (``SC1`` is every SC1xx, as in ruf
 rule names; a rule runs when some ``select`` entry matches it and no ``ignore``
 entry does.  Globs (``exclude``, ``per-file-ignores``) match paths relative to the
 configuration file's folder; a glob without ``/`` also matches a bare file name.
+
+The rules are imported when a selector is checked or the enabled rules are asked for,
+not with this module: a warm run that reuses the previous run's findings needs none.
 """
 
 from __future__ import annotations
@@ -18,9 +21,12 @@ import os
 import sys
 from dataclasses import dataclass, field, replace
 from pathlib import Path, PurePosixPath
+from typing import TYPE_CHECKING
 
 from sclint.findings import SEVERITIES, Finding
-from sclint.rules import REGISTRY, Rule, find_rule
+
+if TYPE_CHECKING:
+    from sclint.rules import Rule
 
 if sys.version_info >= (3, 11):
     import tomllib
@@ -48,6 +54,8 @@ class Config:
     path: str | None = None  # the configuration file, when there is one
 
     def enabled_rules(self) -> list[Rule]:
+        from sclint.rules import REGISTRY  # see the module docstring
+
         return [r for r in REGISTRY if selected(r, self.select) and not selected(r, self.ignore)]
 
     def apply(self, findings: list[Finding]) -> list[Finding]:
@@ -59,6 +67,8 @@ class Config:
         ]
 
     def ignored_in_file(self, rule_id: str, path: str) -> bool:
+        from sclint.rules import find_rule  # see the module docstring
+
         found = find_rule(rule_id)
         return any(
             self.matches(glob, path) and selected(found, selectors)
@@ -84,6 +94,8 @@ def selected(rule: Rule | None, selectors: list[str]) -> bool:
 
 def check_selectors(selectors: list[str], key: str) -> list[str]:
     """The selectors, or a ConfigError naming the first that selects no rule."""
+    from sclint.rules import REGISTRY  # see the module docstring
+
     for selector in selectors:
         if not isinstance(selector, str) or not any(selected(r, [selector]) for r in REGISTRY):
             raise ConfigError(f"{key}: unknown rule selector {selector!r}")
@@ -113,6 +125,8 @@ def load_config(path: Path) -> Config:
 
 def from_table(table: dict, root: str = ".", path: str | None = None, prefix: str = "") -> Config:
     """A Config from a TOML table; ``prefix`` leads the offending key's name in errors."""
+    from sclint.rules import find_rule  # see the module docstring
+
     for key in table:
         if key not in KEYS:
             raise ConfigError(f"{prefix}{key}: unknown key (known: {', '.join(KEYS)})")

@@ -11,8 +11,10 @@ from __future__ import annotations
 import re
 from dataclasses import dataclass, field
 from functools import cached_property
+from typing import TYPE_CHECKING
 
-import networkx as nx
+if TYPE_CHECKING:
+    import networkx as nx
 
 SCHEMA = "sclint-model/2"  # the README's "Model schema changes" says what changed
 
@@ -151,6 +153,8 @@ class Machine:
         enter the target ("transition" or "custom"); reaction edges carry the Reaction.
         Targets outside the machine are left out (they are a finding, not an edge).
         """
+        import networkx as nx  # here, when a rule asks: its import costs 150 ms a start
+
         graph = nx.MultiDiGraph()
         graph.add_node(self.usr)
         graph.add_nodes_from(self.states)

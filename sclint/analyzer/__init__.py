@@ -26,8 +26,6 @@ from sclint.analyzer.compdb import (
 )
 from sclint.analyzer.facts import TUFacts
 from sclint.analyzer.includers import includers
-from sclint.analyzer.merge import Merger
-from sclint.analyzer.runner import default_jobs, run_parallel
 from sclint.model import Diagnostic, Failure, Model
 
 SOURCE_SUFFIXES = (".cpp", ".cc", ".cxx", ".c++", ".C", ".cp")
@@ -58,7 +56,7 @@ class Request:
     build_dir: str | None = None  # -p
     extra_args: list[str] = field(default_factory=list)  # after --
     use_database: bool = True
-    jobs: int = field(default_factory=default_jobs)
+    jobs: int | None = None  # translation units parsed at once (None: the number of CPUs)
     tu_timeout: float | None = 300.0  # seconds a TU may take before it is given up
     cache_dir: Path | None = None  # None: no cache
     #: Translation units not to parse (the configuration's ``exclude``); None: parse all.
@@ -359,8 +357,11 @@ def analyze_one(command: CompileCommand, boost_headers: str = "auto", skip_pream
 def analyze(request: Request, progress: Callable[[int, int], None] | None = None) -> Model:
     """The model of every planned translation unit: from the cache where it is still
     valid, else parsed in worker processes.  ``progress(done, total)`` follows the run."""
+    # here, not above: planning a run, and a run whose findings are reused, need none of them
     from sclint.analyzer.cache import FactsCache
+    from sclint.analyzer.merge import Merger
     from sclint.analyzer.prefilter import Screening
+    from sclint.analyzer.runner import default_jobs, run_parallel
 
     commands = plan(request)
     cache = FactsCache(request.cache_dir, root=request.root) if request.cache_dir is not None else None
@@ -381,7 +382,8 @@ def analyze(request: Request, progress: Callable[[int, int], None] | None = None
             import sclint.analyzer.extract  # noqa: F401
         by_command = {id(commands[n]): n for n in numbers}
         to_parse = [commands[n] for n in numbers]
-        for command, result in run_parallel(to_parse, analyze_one, request.jobs, request.tu_timeout):
+        jobs = request.jobs or default_jobs()
+        for command, result in run_parallel(to_parse, analyze_one, jobs, request.tu_timeout):
             results[by_command[id(command)]] = result
             if cache and isinstance(result, TUFacts):
                 cache.put(command, result)

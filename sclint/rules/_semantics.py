@@ -9,10 +9,12 @@ them never reports something Boost could do as impossible.
 from __future__ import annotations
 
 from collections.abc import Iterable, Iterator
-
-import networkx as nx
+from typing import TYPE_CHECKING
 
 from sclint.model import EVENT_BASE_USR, Machine, Model, Reaction, State
+
+if TYPE_CHECKING:
+    import networkx as nx
 
 
 def handler(state: State, event: str) -> Reaction | None:
@@ -25,6 +27,8 @@ def handler(state: State, event: str) -> Reaction | None:
 
 def initial_graph(machine: Machine) -> nx.DiGraph:
     """The "initial" edges of Machine.graph: from a state to each inner initial state."""
+    import networkx as nx  # here, not above: see the module docstring
+
     return nx.DiGraph(
         (source, target) for source, target, kind in machine.graph.edges(data="kind") if kind == "initial"
     )
@@ -55,6 +59,8 @@ def entered_by(machine: Machine, target: str, initials: nx.DiGraph, source: str 
 
 
 def _initial_closure(initials: nx.DiGraph, usr: str) -> set[str]:
+    import networkx as nx  # here, not above: see the module docstring
+
     return nx.descendants(initials, usr) if usr in initials else set()
 
 
@@ -64,6 +70,8 @@ def entry_graph(machine: Machine) -> nx.DiGraph:
     active, i.e. whenever any of its inner states is.  History targets enter their default
     (what a history restores was active before, so it is reached already).  Each edge
     carries the ``reactions`` that cause it (none for the machine's initial entry)."""
+    import networkx as nx  # here, not above: see the module docstring
+
     initials = initial_graph(machine)
     graph = nx.DiGraph()
     graph.add_node(machine.usr)
@@ -86,12 +94,16 @@ def entry_graph(machine: Machine) -> nx.DiGraph:
 
 def reachable_states(machine: Machine, graph: nx.DiGraph | None = None) -> set[str]:
     """The states that can become active from the machine's initial configuration."""
+    import networkx as nx  # here, not above: see the module docstring
+
     graph = entry_graph(machine) if graph is None else graph
     return nx.descendants(graph, machine.usr) - {machine.usr}
 
 
 def reachable_from(machine: Machine, starts: Iterable[str], graph: nx.DiGraph) -> set[str]:
     """The states that can become active once the ``starts`` are (the starts included)."""
+    import networkx as nx  # here, not above: see the module docstring
+
     found = set(starts)
     for usr in list(found):
         found |= nx.descendants(graph, usr)

@@ -1,0 +1,71 @@
+"""A start imports only what its command needs (issue 14, fast start).
+
+pre-commit and editors start sclint again and again: ``--version``, ``--help``,
+``rules`` and ``rule`` must not load networkx (150 ms of imports), libclang or the
+reporters, and a check whose findings are reused (tests/test_findings_memo.py) must
+not load networkx nor libclang either.  Each case runs in a fresh interpreter, where
+``sys.modules`` shows what the command imported.  (How long a start takes is measured
+in bench/startup.py, never asserted here.)
+"""
+
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+
+import pytest
+
+from sclint import cli
+from sclint.reporters import table
+
+#: Modules whose import a command that parses nothing, or builds no graph, must not pay.
+HEAVY = ("networkx", "clang", "sclint.analyzer.libclang", "sclint.reporters")
+
+PROBE = """
+import contextlib, io, json, sys
+from sclint.cli import main
+with contextlib.redirect_stdout(io.StringIO()), contextlib.redirect_stderr(io.StringIO()):
+    try:
+        code = main(json.loads(sys.argv[1]))
+    except SystemExit as exit:
+        code = exit.code
+print(json.dumps({"code": code, "modules": sorted(sys.modules)}))
+"""
+
+
+def modules_after(argv: list[str], cwd=None) -> tuple[int, list[str]]:
+    """(exit code, every module imported) of ``sclint ARGV`` run in a fresh interpreter."""
+    done = subprocess.run(
+        [sys.executable, "-c", PROBE, json.dumps(argv)], capture_output=True, text=True, check=True, cwd=cwd
+    )
+    result = json.loads(done.stdout)
+    return result["code"], result["modules"]
+
+
+def heavy(modules: list[str], kinds=HEAVY) -> list[str]:
+    return [m for m in modules if any(m == kind or m.startswith(kind + ".") for kind in kinds)]
+
+
+@pytest.mark.parametrize("argv", [["--version"], ["--help"], ["check", "--help"], ["rules"], ["rule", "SC101"]])
+def test_commands_that_analyse_nothing_import_no_graph_library_parser_or_reporter(argv):
+    code, modules = modules_after(argv)
+    assert code == 0
+    assert heavy(modules) == []
+
+
+def test_a_run_that_analyses_imports_what_it_needs(tmp_path):
+    """The other side: the probe does see the imports a real analysis makes."""
+    source = tmp_path / "chart.cpp"
+    source.write_text(
+        "#include <boost/statechart/state_machine.hpp>\n#include <boost/statechart/simple_state.hpp>\n"
+        "namespace sc = boost::statechart;\nstruct A;\nstruct M : sc::state_machine< M, A > {};\n"
+        "struct A : sc::simple_state< A, M > {};\n"
+    )
+    code, modules = modules_after(["check", "--exit-zero", "--no-cache", str(source)])
+    assert code == 0
+    assert {"networkx", "clang.cindex", "sclint.reporters.text"} <= set(modules)
+
+
+def test_the_table_formats_the_parser_offers_are_the_reporters():
+    assert cli.TABLE_FORMATS == table.FORMATS

@@ -26,11 +26,11 @@ import hashlib
 import os
 import re
 import secrets
-from collections.abc import Iterator
+from collections.abc import Callable, Iterator
 from dataclasses import fields, is_dataclass, replace
 from pathlib import Path
 from stat import S_ISREG
-from typing import NamedTuple
+from typing import NamedTuple, TypeVar
 
 from sclint import __version__
 from sclint.analyzer import factsdata
@@ -122,7 +122,148 @@ def _write_all(fd: int, data: bytes) -> None:
         view = view[os.write(fd, view) :]
 
 
-class FactsCache:
+Entry = TypeVar("Entry")
+
+
+class CacheFolder:
+    """The cache folder's entries, each ``<key>.json`` in the sub-folder named by the
+    key's first two digits, read and written never through a symlink, bounded in size.
+    The facts cache keeps its entries here, and so does the findings memo (sclint.memo)."""
+
+    def __init__(self, folder: Path, limit: int = DEFAULT_LIMIT):
+        self.folder = Path(folder)
+        self.limit = limit
+        self._marked = False
+        #: (entry, why) of each entry found unusable in this run: a sentence for a person.
+        self.rejected: list[tuple[str, str]] = []
+
+    def load(self, key: str, decode: Callable[[bytes], Entry | None]) -> Entry | None:
+        """What ``decode`` makes of the entry ``key``: None when there is none or when
+        ``decode`` finds it out of date; a FactsDataError from ``decode``, or an entry that
+        is a symlink or no regular file, is a miss too, noted in ``rejected``.  An entry
+        used is marked recently used, so that eviction takes it last."""
+        name = f"{key}.json"
+        try:
+            with self._subfolder(key[:2]) as sub:
+                fd = os.open(name, _READ, dir_fd=sub)
+                try:
+                    value = decode(self._read_entry(fd))
+                    if value is not None:
+                        os.utime(fd)  # recently used: evicted last
+                finally:
+                    os.close(fd)
+        except FileNotFoundError:
+            return None
+        except OSError as err:  # a symlink: ELOOP for an entry, ENOTDIR for a sub-folder
+            return self._reject(name, f"cannot be read: a symlink or no regular file ({err.strerror or err})")
+        except FactsDataError as err:
+            return self._reject(name, str(err))
+        return value
+
+    def store(self, key: str, text: bytes) -> None:
+        """Write the entry ``key`` whole or not at all; a read-only or full disk, or a
+        planted symlink, costs the next run's speed, never a result."""
+        name = f"{key}.json"
+        # named before it exists (not mkstemp), so that an interrupt at any point knows what to remove
+        tmp = f".{secrets.token_hex(6)}.tmp"
+        try:
+            with self._subfolder(key[:2], create=True) as sub:
+                try:
+                    fd = os.open(tmp, _CREATE, 0o644, dir_fd=sub)
+                    try:
+                        _write_all(fd, text)
+                    finally:
+                        os.close(fd)
+                    os.replace(tmp, name, src_dir_fd=sub, dst_dir_fd=sub)  # replaces a symlink, never follows it
+                except BaseException:  # interrupted too: no half-written entry left behind
+                    with contextlib.suppress(OSError):
+                        os.unlink(tmp, dir_fd=sub)
+                    raise
+        except OSError:
+            pass
+
+    def _reject(self, name: str, why: str) -> None:
+        self.rejected.append((str(self.folder / name[:2] / name), why))
+        return None
+
+    def _read_entry(self, fd: int) -> bytes:
+        stat = os.fstat(fd)
+        if not S_ISREG(stat.st_mode):
+            raise FactsDataError("not a regular file")
+        if stat.st_size > MAX_ENTRY_BYTES:
+            raise FactsDataError(f"{stat.st_size:,} bytes, more than an entry can be")
+        with open(fd, "rb", closefd=False) as f:
+            return f.read(MAX_ENTRY_BYTES + 1)
+
+    @contextlib.contextmanager
+    def _subfolder(self, name: str, create: bool = False) -> Iterator[int]:
+        """A descriptor of the folder's sub-folder ``name``; OSError (ELOOP, ENOTDIR) when
+        the folder or that sub-folder is a symlink or no folder."""
+        if create:
+            self._create_folder()
+        top = os.open(self.folder, _DIRECTORY)
+        try:
+            if create:
+                with contextlib.suppress(FileExistsError):
+                    os.mkdir(name, dir_fd=top)
+            sub = os.open(name, _DIRECTORY, dir_fd=top)
+        finally:
+            os.close(top)
+        try:
+            yield sub
+        finally:
+            os.close(sub)
+
+    def _create_folder(self) -> None:
+        """The folder, with its markers when it has none (once a run: it may predate them)."""
+        if self._marked:
+            return
+        self.folder.mkdir(parents=True, exist_ok=True)
+        top = os.open(self.folder, _DIRECTORY)
+        try:
+            for name, text in MARKERS.items():
+                try:
+                    fd = os.open(name, _CREATE, 0o644, dir_fd=top)
+                except FileExistsError:  # ours, or planted: neither is written through
+                    continue
+                try:
+                    _write_all(fd, text)
+                finally:
+                    os.close(fd)
+        finally:
+            os.close(top)
+        self._marked = True
+
+    def evict(self) -> None:
+        """Remove least recently used entries until the folder is under its limit."""
+        entries = []
+        try:
+            with os.scandir(self.folder) as listing:
+                folders = [
+                    e.name for e in listing if SUBFOLDER_NAME.fullmatch(e.name) and e.is_dir(follow_symlinks=False)
+                ]
+            for folder in folders:
+                with self._subfolder(folder) as sub, os.scandir(sub) as listing:
+                    for entry in listing:
+                        match = ENTRY_NAME.fullmatch(entry.name)
+                        if match and match[1] == folder and entry.is_file(follow_symlinks=False):
+                            stat = entry.stat(follow_symlinks=False)
+                            entries.append((stat.st_mtime_ns, stat.st_size, folder, entry.name))
+        except OSError:
+            return
+        total = sum(size for _, size, _, _ in entries)
+        for _, size, folder, name in sorted(entries):
+            if total <= self.limit:
+                break
+            try:
+                with self._subfolder(folder) as sub:
+                    os.unlink(name, dir_fd=sub)
+                total -= size
+            except OSError:
+                pass
+
+
+class FactsCache(CacheFolder):
     """``root``: the checkout the analysed tree is in (None: none).  A rooted cache keys
     and stores paths below it relative to it, so that ``sclint diff`` finds the entries of
     the working tree for the files a base revision's temporary checkout has unchanged."""
@@ -130,15 +271,11 @@ class FactsCache:
     def __init__(self, folder: Path, limit: int = DEFAULT_LIMIT, root: str | None = None):
         from sclint.analyzer.libclang import version
 
-        self.folder = Path(folder)
+        super().__init__(folder, limit)
         self.root = os.path.abspath(root) if root else None
-        self.limit = limit
         self._salt = f"{__version__}\0{analyzer_digest()}\0{version()}".encode()
         self._digests: dict[tuple[str, int, int], str] = {}  # one hash per file per run
         self._checked: dict[tuple[str, int, int, str], bool] = {}  # one stat per file per run: TUs share headers
-        self._marked = False
-        #: (entry, why) of each entry found unusable in this run: a sentence for a person.
-        self.rejected: list[tuple[str, str]] = []
 
     # -- file stamps --------------------------------------------------------------------
 
@@ -186,83 +323,11 @@ class FactsCache:
         text = "\0".join((file, source.digest, *args)).encode("utf-8", "surrogateescape")
         return hashlib.sha256(self._salt + b"\0" + text).hexdigest()
 
-    # -- the folder, never through a symlink ----------------------------------------------
-
-    @contextlib.contextmanager
-    def _subfolder(self, name: str, create: bool = False) -> Iterator[int]:
-        """A descriptor of the folder's sub-folder ``name``; OSError (ELOOP, ENOTDIR) when
-        the folder or that sub-folder is a symlink or no folder."""
-        if create:
-            self._create_folder()
-        top = os.open(self.folder, _DIRECTORY)
-        try:
-            if create:
-                with contextlib.suppress(FileExistsError):
-                    os.mkdir(name, dir_fd=top)
-            sub = os.open(name, _DIRECTORY, dir_fd=top)
-        finally:
-            os.close(top)
-        try:
-            yield sub
-        finally:
-            os.close(sub)
-
-    def _create_folder(self) -> None:
-        """The folder, with its markers when it has none (once a run: it may predate them)."""
-        if self._marked:
-            return
-        self.folder.mkdir(parents=True, exist_ok=True)
-        top = os.open(self.folder, _DIRECTORY)
-        try:
-            for name, text in MARKERS.items():
-                try:
-                    fd = os.open(name, _CREATE, 0o644, dir_fd=top)
-                except FileExistsError:  # ours, or planted: neither is written through
-                    continue
-                try:
-                    _write_all(fd, text)
-                finally:
-                    os.close(fd)
-        finally:
-            os.close(top)
-        self._marked = True
-
     # -- entries --------------------------------------------------------------------------
 
     def get(self, command: CompileCommand) -> TUFacts | None:
         key = self.key(command)
-        if key is None:
-            return None
-        name = f"{key}.json"
-        try:
-            with self._subfolder(key[:2]) as sub:
-                fd = os.open(name, _READ, dir_fd=sub)
-                try:
-                    facts = self._facts_of(self._read_entry(fd), command)
-                    if facts is not None:
-                        os.utime(fd)  # recently used: evicted last
-                finally:
-                    os.close(fd)
-        except FileNotFoundError:
-            return None
-        except OSError as err:  # a symlink: ELOOP for an entry, ENOTDIR for a sub-folder
-            return self._reject(name, f"cannot be read: a symlink or no regular file ({err.strerror or err})")
-        except FactsDataError as err:
-            return self._reject(name, str(err))
-        return facts
-
-    def _reject(self, name: str, why: str) -> None:
-        self.rejected.append((str(self.folder / name[:2] / name), why))
-        return None
-
-    def _read_entry(self, fd: int) -> bytes:
-        stat = os.fstat(fd)
-        if not S_ISREG(stat.st_mode):
-            raise FactsDataError("not a regular file")
-        if stat.st_size > MAX_ENTRY_BYTES:
-            raise FactsDataError(f"{stat.st_size:,} bytes, more than an entry can be")
-        with open(fd, "rb", closefd=False) as f:
-            return f.read(MAX_ENTRY_BYTES + 1)
+        return None if key is None else self.load(key, lambda text: self._facts_of(text, command))
 
     def _facts_of(self, text: bytes, command: CompileCommand) -> TUFacts | None:
         """The entry's facts when it is whole and every file it stamps is unchanged; None
@@ -327,50 +392,4 @@ class FactsCache:
         if self.root:  # stored below the stand-in root: any checkout of the tree reads them
             facts, also = relocate(facts, self.root, ROOT_MARK), relocate(also, self.root, ROOT_MARK)
         inputs = {"also": also, "size": sizes, "mtime_ns": mtimes, "sha1": digests}
-        text = factsdata.dumps({"format": FORMAT, "facts": factsdata.to_data(facts), "inputs": inputs})
-        name = f"{key}.json"
-        # named before it exists (not mkstemp), so that an interrupt at any point knows what to remove
-        tmp = f".{secrets.token_hex(6)}.tmp"
-        try:
-            with self._subfolder(key[:2], create=True) as sub:
-                try:
-                    fd = os.open(tmp, _CREATE, 0o644, dir_fd=sub)
-                    try:
-                        _write_all(fd, text)
-                    finally:
-                        os.close(fd)
-                    os.replace(tmp, name, src_dir_fd=sub, dst_dir_fd=sub)  # replaces a symlink, never follows it
-                except BaseException:  # interrupted too: no half-written entry left behind
-                    with contextlib.suppress(OSError):
-                        os.unlink(tmp, dir_fd=sub)
-                    raise
-        except OSError:
-            pass  # a read-only or full disk, a planted symlink: costs speed, never a result
-
-    def evict(self) -> None:
-        """Remove least recently used entries until the folder is under its limit."""
-        entries = []
-        try:
-            with os.scandir(self.folder) as listing:
-                folders = [
-                    e.name for e in listing if SUBFOLDER_NAME.fullmatch(e.name) and e.is_dir(follow_symlinks=False)
-                ]
-            for folder in folders:
-                with self._subfolder(folder) as sub, os.scandir(sub) as listing:
-                    for entry in listing:
-                        match = ENTRY_NAME.fullmatch(entry.name)
-                        if match and match[1] == folder and entry.is_file(follow_symlinks=False):
-                            stat = entry.stat(follow_symlinks=False)
-                            entries.append((stat.st_mtime_ns, stat.st_size, folder, entry.name))
-        except OSError:
-            return
-        total = sum(size for _, size, _, _ in entries)
-        for _, size, folder, name in sorted(entries):
-            if total <= self.limit:
-                break
-            try:
-                with self._subfolder(folder) as sub:
-                    os.unlink(name, dir_fd=sub)
-                total -= size
-            except OSError:
-                pass
+        self.store(key, factsdata.dumps({"format": FORMAT, "facts": factsdata.to_data(facts), "inputs": inputs}))

@@ -153,10 +153,25 @@ def split_extra_args(argv: list[str]) -> tuple[list[str], list[str]]:
     return argv, []
 
 
-def analyze_showing_progress(request: Request):
+def analyze_showing_progress(request: Request, notes: bool = True):
     """analyze(), with a progress bar on stderr when it is a terminal (nothing otherwise,
     so that CI logs and pre-commit output stay clean).  A run in which no translation
-    unit gave facts says so, lest "no findings in 0 files" read as a clean result."""
+    unit gave facts says so, lest "no findings in 0 files" read as a clean result.
+    ``notes``: first print the includer notes (the caller did, when False)."""
+    if notes:
+        print_includer_notes(request)
+    model = analyze_with_progress_bar(request) if sys.stderr.isatty() else analyze(request)
+    if model.failures and not model.files:
+        units = f"{len(model.failures)} translation unit" + ("" if len(model.failures) == 1 else "s")
+        print(
+            f"sclint: error: nothing was analysed: none of the {units} gave facts (each is named below)",
+            file=sys.stderr,
+        )
+    return model
+
+
+def print_includer_notes(request: Request) -> None:
+    """One note on stderr for each named header analysed through the sources that include it."""
     from sclint.analyzer.merge import display_path
 
     for header, (sources, folders) in headers_through_includers(request).items():
@@ -167,14 +182,6 @@ def analyze_showing_progress(request: Request):
             f"that include it{' with' + flags if flags else ''}: {', '.join(display_path(s, here) for s in sources)}",
             file=sys.stderr,
         )
-    model = analyze_with_progress_bar(request) if sys.stderr.isatty() else analyze(request)
-    if model.failures and not model.files:
-        units = f"{len(model.failures)} translation unit" + ("" if len(model.failures) == 1 else "s")
-        print(
-            f"sclint: error: nothing was analysed: none of the {units} gave facts (each is named below)",
-            file=sys.stderr,
-        )
-    return model
 
 
 def analyze_with_progress_bar(request: Request):
@@ -313,7 +320,6 @@ def render_findings(output_format: str, model, findings) -> str:
 def run_check(args, extra) -> int:
     """Exit 2 when some file gave no facts, else 1 when a finding reaches --fail-on
     (never with --write-baseline)."""
-    from sclint.lint import lint
     from sclint.reporters.text import summary as findings_summary
 
     if args.write_baseline:  # recording is not checking: today's findings are the baseline, not a failure
@@ -322,14 +328,13 @@ def run_check(args, extra) -> int:
         args.output, args.format, args.exit_zero = args.write_baseline, "sarif", True
     config, request = check_config(args, extra)
     baseline = load_baseline(args.baseline) if args.baseline else None  # before the analysis: fail fast
-    model = analyze_showing_progress(request)
-    scope = report_scope(request)  # the model may be the whole database's; report on the paths given
-    findings = lint(model, config, in_scope=lambda path: in_scope(path, scope), baseline=baseline)
+    model, findings, verbose = checked(request, config, baseline)
     write_output(args.output, render_findings(args.format, model, findings))
     for failure in model.failures:
         print(f"sclint: error: {failure.file}: {failure.message}", file=sys.stderr)
     if args.verbose:
-        print_verbose(model, scope)
+        for line in verbose:
+            print(line, file=sys.stderr)
     print(findings_summary(model, findings), file=sys.stderr)
     if model.failures:
         return EXIT_FAILURE
@@ -338,42 +343,70 @@ def run_check(args, extra) -> int:
     return EXIT_FINDINGS if failing and not args.exit_zero else EXIT_CLEAN
 
 
-def print_verbose(model, scope: list[str] | None) -> None:
-    """``check -v``: on stderr, what sclint could not resolve or did not parse, its notes
-    on the parse (each once, with how many translation units it concerns) and every
-    error clang reported in a project file, also those SC001 sums up."""
+#: What ``check -v`` says first when nothing was analysed because no input changed.
+REUSED = "sclint: findings reused from the previous run: no file, flag, setting or rule changed since"
+
+
+def checked(request: Request, config: Config, baseline) -> tuple[Model, list, list[str]]:
+    """The model, the findings and what ``-v`` says of a check: those of the previous
+    run when no input changed since (``sclint.memo``: the model then holds only what
+    the formats show of it, its translation units and clang's diagnostics), else
+    analysed and linted now, and remembered for the next run."""
+    from sclint.memo import FindingsMemo, Report
+
+    scope = report_scope(request)  # the model may be the whole database's; report on the paths given
+    print_includer_notes(request)
+    memo = FindingsMemo(request.cache_dir, plan(request), config, scope, baseline) if request.cache_dir else None
+    reused = memo.get() if memo else None
+    if reused is not None:
+        return Model(files=reused.files, diagnostics=reused.diagnostics), reused.findings, [REUSED, *reused.verbose]
+    from sclint.lint import lint
+
+    model = analyze_showing_progress(request, notes=False)
+    findings = lint(model, config, in_scope=lambda path: in_scope(path, scope), baseline=baseline)
+    verbose = verbose_lines(model, scope)
+    if memo and not model.failures:  # a TU that gave no facts is tried again next time
+        memo.put(Report(findings, model.files, model.diagnostics, verbose), model.inputs)
+    return model, findings, verbose
+
+
+def verbose_lines(model, scope: list[str] | None) -> list[str]:
+    """What ``check -v`` prints on stderr: what sclint could not resolve or did not
+    parse, its notes on the parse (each once, with how many translation units it
+    concerns) and every error clang reported in a project file, also those SC001 sums up."""
+    lines = []
     for machine in model.machines.values():
         if not machine.states:
             at = machine.location
             why = "no state sclint saw has it as context"
-            print(f"sclint: unresolved: {at.file}:{at.line}: machine '{machine.name}': {why}", file=sys.stderr)
+            lines.append(f"sclint: unresolved: {at.file}:{at.line}: machine '{machine.name}': {why}")
     for unplaced in model.unplaced:
         at = unplaced.location
         where = f"{at.file}:{at.line}: state '{unplaced.name}'"
-        print(f"sclint: unresolved: {where} is in no machine: {unplaced.reason}", file=sys.stderr)
+        lines.append(f"sclint: unresolved: {where} is in no machine: {unplaced.reason}")
     for state in model.states():
         for reason in state.unresolved:
             at = state.location
-            print(f"sclint: unresolved: {at.file}:{at.line}: state '{state.name}': {reason}", file=sys.stderr)
+            lines.append(f"sclint: unresolved: {at.file}:{at.line}: state '{state.name}': {reason}")
     if model.skipped:
-        print(
+        lines.append(
             f"sclint: skipped {len(model.skipped)} of {len(model.files)} translation units: "
-            "no file they include names Boost.Statechart or a class of the others' machines",
-            file=sys.stderr,
+            "no file they include names Boost.Statechart or a class of the others' machines"
         )
     for file, why in model.in_doubt:
-        print(f"sclint: parsed {file}, though it may not use Boost.Statechart: {why}", file=sys.stderr)
+        lines.append(f"sclint: parsed {file}, though it may not use Boost.Statechart: {why}")
     notes: dict[str, list[str]] = {}
     for diagnostic in model.diagnostics:
         if diagnostic.severity == "note" and in_scope(diagnostic.file, scope):
             notes.setdefault(diagnostic.message, []).append(diagnostic.file)
     for message, files in notes.items():
         where = files[0] if len(files) == 1 else f"{len(files)} translation units"
-        print(f"sclint: note: {where}: {message}", file=sys.stderr)
+        lines.append(f"sclint: note: {where}: {message}")
     for error in project_errors(model.diagnostics):
         if in_scope(error.file, scope):
             at = f"{error.file}:{error.line}:{error.column}"
-            print(f"sclint: clang: {at}: {error.severity}: {error.message}", file=sys.stderr)
+            lines.append(f"sclint: clang: {at}: {error.severity}: {error.message}")
+    return lines
 
 
 def run_rules(args, extra) -> int:

@@ -263,6 +263,9 @@ class Model:
     #: (TU, why): parsed though no Boost.Statechart was found, as something was not followed.
     in_doubt: list[tuple[str, str]] = field(default_factory=list)
     unplaced: list[Unplaced] = field(default_factory=list)  # states in no machine (shown by -v)
+    #: Every file the model was built from (absolute paths): each TU's source, the files it
+    #: includes and those its facts name, and the files the pre-filter read to skip TUs.
+    inputs: list[str] = field(default_factory=list)
 
     def name(self, usr: str) -> str:
         return self.names.get(usr, usr)

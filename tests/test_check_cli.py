@@ -139,7 +139,8 @@ def test_unknown_configuration_key_is_one_line_naming_it(tmp_path, monkeypatch, 
 
 
 def with_facts(monkeypatch, change):
-    """Make `sclint check` see the duplicate fixture's model, changed by ``change``."""
+    """Make `sclint check` see the duplicate fixture's model, changed by ``change``: run
+    it with --no-cache, lest the findings memo show (or keep) another run's findings."""
     model = copy.deepcopy(model_of(FIXTURES / "rules" / "duplicate-reaction" / "duplicate.cpp"))
     change(model)
     monkeypatch.setattr(cli, "analyze", lambda request: model)
@@ -148,7 +149,7 @@ def with_facts(monkeypatch, change):
 def test_failed_translation_units_exit_2_and_the_rest_is_still_reported(in_root, monkeypatch, capsys):
     failure = Failure("broken.cpp", "cannot read: Permission denied")
     with_facts(monkeypatch, lambda model: model.failures.append(failure))
-    code, out, err = run(capsys, "check", DUPLICATE)
+    code, out, err = run(capsys, "check", "--no-cache", DUPLICATE)
     assert code == cli.EXIT_FAILURE
     assert out.count("[SC201 duplicate-reaction]") == 2
     assert err.splitlines() == ["sclint: error: broken.cpp: cannot read: Permission denied", "2 warnings in 1 file"]
@@ -159,9 +160,9 @@ def test_verbose_lists_what_was_unresolved(in_root, monkeypatch, capsys):
         model.states()[0].unresolved.append("history mode")
 
     with_facts(monkeypatch, unresolve)
-    _, _, err = run(capsys, "check", DUPLICATE, "-v")
+    _, _, err = run(capsys, "check", "--no-cache", DUPLICATE, "-v")
     assert f"sclint: unresolved: {DUPLICATE}:21: state 'duplicated::Idle': history mode" in err.splitlines()
-    assert "unresolved" not in run(capsys, "check", DUPLICATE)[2]
+    assert "unresolved" not in run(capsys, "check", "--no-cache", DUPLICATE)[2]
 
 
 def test_rules_lists_every_rule(capsys):

@@ -22,6 +22,15 @@ from sclint.reporters import table
 #: Modules whose import a command that parses nothing, or builds no graph, must not pay.
 HEAVY = ("networkx", "clang", "sclint.analyzer.libclang", "sclint.reporters")
 
+CHART = """\
+#include <boost/statechart/state_machine.hpp>
+#include <boost/statechart/simple_state.hpp>
+namespace sc = boost::statechart;
+struct A;
+struct M : sc::state_machine< M, A > {};
+struct A : sc::simple_state< A, M > {};
+"""
+
 PROBE = """
 import contextlib, io, json, sys
 from sclint.cli import main
@@ -57,11 +66,7 @@ def test_commands_that_analyse_nothing_import_no_graph_library_parser_or_reporte
 def test_a_run_that_analyses_imports_what_it_needs(tmp_path):
     """The other side: the probe does see the imports a real analysis makes."""
     source = tmp_path / "chart.cpp"
-    source.write_text(
-        "#include <boost/statechart/state_machine.hpp>\n#include <boost/statechart/simple_state.hpp>\n"
-        "namespace sc = boost::statechart;\nstruct A;\nstruct M : sc::state_machine< M, A > {};\n"
-        "struct A : sc::simple_state< A, M > {};\n"
-    )
+    source.write_text(CHART)
     code, modules = modules_after(["check", "--exit-zero", "--no-cache", str(source)])
     assert code == 0
     assert {"networkx", "clang.cindex", "sclint.reporters.text"} <= set(modules)
@@ -69,3 +74,13 @@ def test_a_run_that_analyses_imports_what_it_needs(tmp_path):
 
 def test_the_table_formats_the_parser_offers_are_the_reporters():
     assert cli.TABLE_FORMATS == table.FORMATS
+
+
+def test_a_check_whose_findings_are_reused_imports_no_graph_library_parser_or_rule(tmp_path):
+    source = tmp_path / "chart.cpp"
+    source.write_text(CHART)
+    argv = ["check", "--exit-zero", "--cache-dir", str(tmp_path / "cache"), str(source)]
+    assert heavy(modules_after(argv)[1]) != []  # the first run analyses
+    code, modules = modules_after(argv)
+    assert code == 0
+    assert heavy(modules, ("networkx", "clang", "sclint.analyzer.libclang", "sclint.rules", "sclint.lint")) == []

@@ -359,6 +359,7 @@ def analyze(request: Request, progress: Callable[[int, int], None] | None = None
     valid, else parsed in worker processes.  ``progress(done, total)`` follows the run."""
     # here, not above: planning a run, and a run whose findings are reused, need none of them
     from sclint.analyzer.cache import FactsCache
+    from sclint.analyzer.factsdata import files_named
     from sclint.analyzer.merge import Merger
     from sclint.analyzer.prefilter import Screening
     from sclint.analyzer.runner import default_jobs, run_parallel
@@ -411,7 +412,12 @@ def analyze(request: Request, progress: Callable[[int, int], None] | None = None
             merger.add(result)
     model = merger.build(failures)
     model.from_cache = sorted(merger.display(f) for f in from_cache)
+    inputs = set(screening.prefilter.files_read()) if screening else set()
     if screening:
         model.skipped = sorted(merger.display(commands[n].file) for n in screening.skipped)
         model.in_doubt = sorted((merger.display(commands[n].file), why) for n, why in screening.doubts.items())
+    for result in results.values():
+        if isinstance(result, TUFacts):
+            inputs.update((result.file, *result.includes), files_named(result))
+    model.inputs = sorted(inputs - {""})
     return model

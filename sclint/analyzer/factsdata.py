@@ -13,7 +13,8 @@ sentence saying what is wrong where.
 
 The codec is derived from the dataclasses of facts.py (their fields and annotations),
 so a field added there is stored and checked without a change here; a field of a type
-this module does not know fails at import, in every test.
+this module does not know fails at import, in every test.  ``codec`` gives the same
+strict codec for sclint's other data kept on disk (the findings memo's findings).
 """
 
 from __future__ import annotations
@@ -27,6 +28,7 @@ import typing
 from collections.abc import Callable
 
 from sclint.analyzer.facts import MachineFact, ReactBody, ReactionFact, StateFact, Transit, TUFacts
+from sclint.findings import SEVERITIES, SUBJECT_KINDS, Finding, Subject
 from sclint.model import DIAGNOSTIC_SEVERITIES, HISTORY_MODES, REACTION_KINDS, RESULT_KINDS, Diagnostic, Location
 
 FORMAT = "sclint-facts/1"
@@ -47,6 +49,8 @@ CHOICES: dict[tuple[type, str], tuple[str, ...]] = {
     (Transit, "history"): ("shallow", "deep"),
     (ReactBody, "results"): RESULT_KINDS,
     (Diagnostic, "severity"): DIAGNOSTIC_SEVERITIES,
+    (Finding, "severity"): SEVERITIES,
+    (Subject, "kind"): SUBJECT_KINDS,
 }
 #: Fields that name files: absolute normalized paths ("" where clang gave no file).
 PATHS = {(Location, "file"), (Diagnostic, "file"), (TUFacts, "file"), (TUFacts, "includes")}
@@ -288,6 +292,9 @@ def _codec(hint, leaf: Decoder | None = None) -> tuple[Encoder, Decoder]:
         encode, decode = _codec(args[0], leaf)
         plain = encode is _identity
         return (list if plain else lambda value: [encode(item) for item in value]), _items(decode, list)
+    if origin is tuple and len(args) == 2 and args[1] is Ellipsis:
+        encode, decode = _codec(args[0], leaf)
+        return (lambda value: [encode(item) for item in value]), _items(decode, tuple)
     if origin is set and args == (str,):
         return sorted, _items(leaf or _decode_text, set)
     if origin is dict and args[0] is str:
@@ -299,6 +306,12 @@ def _codec(hint, leaf: Decoder | None = None) -> tuple[Encoder, Decoder]:
     if dataclasses.is_dataclass(hint):
         return _record(hint)
     raise TypeError(f"factsdata cannot store {hint!r}: teach _codec this type")
+
+
+def codec(cls: type) -> tuple[Encoder, Decoder]:
+    """(encode, decode) of a dataclass as this format stores it, checked as strictly as
+    the facts (file names absolute and normalized, kinds and severities known)."""
+    return _record(cls)
 
 
 _encode_facts, _decode_facts = _record(TUFacts)

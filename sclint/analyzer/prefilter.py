@@ -213,6 +213,10 @@ class Prefilter:
 
     # -- files ---------------------------------------------------------------------
 
+    def files_read(self) -> list[str]:
+        """Every file read so far: what the verdicts rest on, besides which files exist."""
+        return [path for path, scanned in self._scanned.items() if scanned is not None]
+
     def scan(self, path: str) -> Scanned | None:
         if path in self._scanned:
             return self._scanned[path]

@@ -412,7 +412,8 @@ def test_a_repository_that_ships_a_planted_cache_runs_none_of_it(case):
     again = run_sclint(*args, cwd=case)
     assert not marker.exists()
     assert (again.returncode, error_lines(again.stderr), results(sarif_log(out))) == (clean.returncode, [], expected)
-    assert all(json.loads(entry.read_bytes())["format"] == "sclint-cache/1" for entry in planted)  # rebuilt as data
+    # rebuilt as data: the facts entries and the findings memo's (sclint/memo.py)
+    assert {json.loads(entry.read_bytes())["format"] for entry in planted} == {"sclint-cache/1", "sclint-findings/1"}
 
 
 PLUGIN = """\

@@ -8,7 +8,6 @@ import importlib
 import json
 import os
 import re
-import secrets
 import shlex
 import signal
 import sys
@@ -81,7 +80,7 @@ def write_output(path: str, text: str | bytes) -> None:
         return
     folder = os.path.dirname(os.path.abspath(path))
     # named before it exists (not mkstemp), so that an interrupt at any point knows what to remove
-    tmp = os.path.join(folder, f".{os.path.basename(path)}.{secrets.token_hex(6)}.tmp")
+    tmp = os.path.join(folder, f".{os.path.basename(path)}.{os.urandom(6).hex()}.tmp")
     try:
         os.makedirs(folder, exist_ok=True)
         with open(tmp, "xb") as out:

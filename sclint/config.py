@@ -28,11 +28,6 @@ from sclint.findings import SEVERITIES, Finding
 if TYPE_CHECKING:
     from sclint.rules import Rule
 
-if sys.version_info >= (3, 11):
-    import tomllib
-else:
-    import tomli as tomllib
-
 FILE_NAMES = (".sclint.toml", "pyproject.toml")
 KEYS = ("select", "ignore", "severity", "per-file-ignores", "exclude", "compile-commands", "extra-args")
 
@@ -160,6 +155,12 @@ def from_table(table: dict, root: str = ".", path: str | None = None, prefix: st
 
 
 def _read(path: Path) -> dict:
+    # here, not above: most runs find no configuration file, and the parser costs 5 ms a start
+    if sys.version_info >= (3, 11):
+        import tomllib
+    else:
+        import tomli as tomllib
+
     try:
         with open(path, "rb") as source:
             return tomllib.load(source)

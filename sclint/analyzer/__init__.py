@@ -65,6 +65,9 @@ class Request:
     prefilter: bool = True
     #: The checkout the inputs are in, for a cache shared by checkouts (``sclint diff``).
     root: str | None = None
+    #: database_of's answer, with the fields it was found from: looking for a database
+    #: lists every folder above the inputs, and a run asks five times.
+    _database: tuple[tuple, Path | None] | None = field(default=None, init=False, repr=False, compare=False)
 
 
 def collect_sources(paths: list[str], language_given: bool = False) -> list[str]:
@@ -134,7 +137,10 @@ def plan(request: Request) -> list[CompileCommand]:
 
 
 def database_of(request: Request) -> Path | None:
-    return find_database(request.build_dir, request.paths) if request.use_database else None
+    asked = (request.build_dir, tuple(request.paths), request.use_database)
+    if request._database is None or request._database[0] != asked:
+        request._database = (asked, find_database(request.build_dir, request.paths) if request.use_database else None)
+    return request._database[1]
 
 
 def headers_through_includers(request: Request) -> dict[str, tuple[list[str], list[str]]]:

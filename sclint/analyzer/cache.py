@@ -25,7 +25,6 @@ import contextlib
 import hashlib
 import os
 import re
-import secrets
 from collections.abc import Callable, Iterator
 from dataclasses import fields, is_dataclass, replace
 from pathlib import Path
@@ -165,7 +164,7 @@ class CacheFolder:
         planted symlink, costs the next run's speed, never a result."""
         name = f"{key}.json"
         # named before it exists (not mkstemp), so that an interrupt at any point knows what to remove
-        tmp = f".{secrets.token_hex(6)}.tmp"
+        tmp = f".{os.urandom(6).hex()}.tmp"
         try:
             with self._subfolder(key[:2], create=True) as sub:
                 try:

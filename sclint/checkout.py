@@ -6,6 +6,10 @@ worktree list.  The compile database stays the
 working tree's (build folders are not in git): each entry's paths below the repository's
 top folder are moved below the temporary checkout's, and entries whose file the revision
 does not have are left out (that revision has no such TU).
+
+subprocess, tempfile and shutil are imported where git runs: every command imports this
+module for CheckoutError (cli.py's error handling), and a warm ``sclint check`` should
+not pay for what only ``sclint diff`` uses.
 """
 
 from __future__ import annotations
@@ -13,9 +17,6 @@ from __future__ import annotations
 import contextlib
 import json
 import os
-import shutil
-import subprocess
-import tempfile
 from collections.abc import Iterator
 from pathlib import Path
 
@@ -31,6 +32,8 @@ class CheckoutError(Exception):
 
 
 def git(args: list[str], cwd: str) -> str:
+    import subprocess  # see the module docstring
+
     try:
         done = subprocess.run(["git", *args], cwd=cwd, capture_output=True, text=True)
     except OSError as err:
@@ -62,6 +65,10 @@ def checked_out(commit: str, top: str) -> Iterator[str]:
     Through an index of its own (``read-tree``, ``checkout-index``): the files as a
     checkout has them, ``export-ignore`` ones too (``git archive`` would leave those
     out), and nothing recorded in the repository (``git worktree`` would be)."""
+    import shutil  # these three: see the module docstring
+    import subprocess
+    import tempfile
+
     scratch = tempfile.mkdtemp(prefix="sclint-diff-")
     tree = os.path.join(scratch, "tree")
     env = {**os.environ, "GIT_INDEX_FILE": os.path.join(scratch, "index")}

@@ -19,9 +19,11 @@ It stamps, by size and mtime, every file the run read: each translation unit's s
 and includes, the files its facts name, the files the pre-filter read to skip a TU; it
 is used only while every stamp still matches, as the facts cache trusts a stamp (a
 file touched without a change is a miss here, and the facts cache then still saves the
-parse).  As for the facts cache, a header newly created earlier on a TU's include path
-than the one it includes is not noticed.  A run in which some TU gave no facts is not
-remembered, so that the next one tries that TU again.
+parse).  A run during which one of those files changed is not remembered: its findings
+may be of the file before the change, its stamp of the file after.  A run in which some
+TU gave no facts is not remembered either, so that the next one tries that TU again.
+As for the facts cache, a header newly created earlier on a TU's include path than the
+one it includes is not noticed.
 
 Entries live in the facts cache's folder, in the same form (``CacheFolder``): JSON
 (``sclint-findings/1``) decoded as strictly as facts are (factsdata's codec of the
@@ -37,6 +39,7 @@ import hashlib
 import importlib.util
 import json
 import os
+import time
 from collections.abc import Callable
 from dataclasses import dataclass, replace
 from pathlib import Path
@@ -76,9 +79,11 @@ def code_digest() -> str:
     """A hash of the sclint package's Python code: other rules, other findings, even
     under the same version number (a development checkout, a patched install)."""
     digest = hashlib.sha1()
-    package = Path(__file__).parent
-    for source in sorted(package.rglob("*.py")):
-        digest.update(str(source.relative_to(package)).encode() + b"\0" + source.read_bytes() + b"\0")
+    package = os.path.dirname(os.path.abspath(__file__))
+    sources = [os.path.join(folder, name) for folder, _, names in os.walk(package) for name in names]
+    for source in sorted(s for s in sources if s.endswith(".py")):
+        with open(source, "rb") as file:
+            digest.update(os.path.relpath(source, package).encode() + b"\0" + file.read() + b"\0")
     return digest.hexdigest()
 
 
@@ -111,6 +116,7 @@ class FindingsMemo:
     ):
         self.folder = CacheFolder(folder)
         self.root = os.getcwd()
+        self.started_ns = time.time_ns()
         run = {
             "format": FORMAT,
             "sclint": [__version__, code_digest()],
@@ -137,8 +143,8 @@ class FindingsMemo:
             return  # a file name that would not read back as it is shown: not remembered
         paths = sorted(set(inputs) | _files_named(stored))
         stamps = [_stamp(path) for path in paths]
-        if None in stamps:
-            return  # a file vanished or is no regular file: nothing trustworthy to store
+        if None in stamps or any(mtime >= self.started_ns for _, mtime in stamps):
+            return  # a file vanished, is no regular file or changed during the run: nothing to trust
         sizes, mtimes = zip(*stamps) if stamps else ((), ())
         inputs_data = {"path": paths, "size": sizes, "mtime_ns": mtimes}
         self.folder.store(self.key, dumps({"format": FORMAT, "report": _encode_report(stored), "inputs": inputs_data}))

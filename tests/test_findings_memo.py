@@ -11,6 +11,7 @@ from __future__ import annotations
 import json
 import os
 import shutil
+import time
 from pathlib import Path
 
 import pytest
@@ -210,3 +211,10 @@ def test_a_run_in_which_a_unit_gave_no_facts_is_not_remembered(project, capsys):
     assert code == cli.EXIT_FAILURE and "[SC101 unreachable-state]" in out
     assert memo_entries(project.parent / "cache") == []
     assert not reused(check(capsys, "-v", ".")[2])
+
+
+def test_a_run_during_which_an_input_changed_is_not_remembered(project, capsys):
+    later = time.time_ns() + 60 * 10**9  # as if the header had been saved while the run went on
+    os.utime("chart.hpp", ns=(later, later))
+    check(capsys, ".")
+    assert memo_entries(project.parent / "cache") == []

@@ -16,38 +16,15 @@ from pathlib import Path
 
 import pytest
 
+from cli_process import GOOD_CHART
 from conftest import FIXTURES
 from sclint import cli
 from sclint.memo import FORMAT
 
-CHART_HEADER = """\
-#include <boost/statechart/state_machine.hpp>
-#include <boost/statechart/simple_state.hpp>
-#include <boost/statechart/event.hpp>
-#include <boost/statechart/transition.hpp>
-
-namespace sc = boost::statechart;
-
-struct EvGo : sc::event< EvGo > {};
-struct Idle;
-struct Busy;
-struct Orphan;
-struct Machine : sc::state_machine< Machine, Idle > {};
-struct Idle : sc::simple_state< Idle, Machine > {
-  typedef sc::transition< EvGo, Busy > reactions;
-};
-struct Busy : sc::simple_state< Busy, Machine > {
-  typedef sc::transition< EvGo, Idle > reactions;
-};
-"""
-#: Orphan, which nothing enters (SC101), is in the source; the rest in the header.
-CHART = """\
-#include "chart.hpp"
-
-struct Orphan : sc::simple_state< Orphan, Machine > {
-  typedef sc::transition< EvGo, Idle > reactions;
-};
-"""
+#: cli_process's machine split in two: Orphan, which nothing enters (SC101), in the
+#: source; the rest in the header it includes.
+CHART_HEADER, _, ORPHAN = GOOD_CHART.partition("struct Orphan : ")
+CHART = f'#include "chart.hpp"\n\nstruct Orphan : {ORPHAN}'
 #: A TU without Boost.Statechart, which the pre-filter skips (``-v`` says so).
 PLAIN = '#include "util.hpp"\nint twice(int x) { return helper(x) * 2; }\n'
 UTIL = "inline int helper(int x) { return x; }\n"

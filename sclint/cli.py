@@ -8,12 +8,15 @@ import importlib
 import json
 import os
 import re
-import secrets
 import shlex
 import signal
 import sys
 from pathlib import Path
+from typing import TYPE_CHECKING
 
+# Only what building the parser and reporting errors need: each command imports the rest
+# (networkx, libclang, the reporters) when it runs, so that `sclint --version`, `rules`
+# and a warm `check` do not pay for what they do not use.
 from sclint import __version__
 from sclint.analyzer import (
     AnalysisError,
@@ -28,25 +31,14 @@ from sclint.analyzer import (
 from sclint.analyzer.cache import CACHE_ENV, DEFAULT_DIR, relocate
 from sclint.analyzer.cache import default_dir as default_cache_dir
 from sclint.analyzer.compdb import find_database
-from sclint.analyzer.merge import display_path
-from sclint.analyzer.runner import default_jobs
 from sclint.baseline import BaselineError, load_baseline
 from sclint.checkout import CheckoutError, checked_out, mapped_database, mapped_paths, moved, resolve, toplevel
 from sclint.config import Config, ConfigError, check_selectors, find_config, load_config
-from sclint.diff import Side, compare
-from sclint.docs import reference_markdown, rule_markdown
 from sclint.findings import SEVERITIES
-from sclint.fingerprint import fingerprints
-from sclint.lint import lint
 from sclint.model import Model, project_errors
-from sclint.render import GraphvizMissing, RenderError, render
-from sclint.reporters import diff as diff_reporter
-from sclint.reporters import table
-from sclint.reporters.diagram import diff_diagrams
-from sclint.reporters.dot import dot_of, to_dot
-from sclint.reporters.mermaid import mermaid_of, to_mermaid
-from sclint.reporters.text import summary as findings_summary
-from sclint.rules import REGISTRY, find_rule
+
+if TYPE_CHECKING:
+    from sclint.diff import Side
 
 EXIT_CLEAN = 0
 EXIT_FINDINGS = 1
@@ -88,7 +80,7 @@ def write_output(path: str, text: str | bytes) -> None:
         return
     folder = os.path.dirname(os.path.abspath(path))
     # named before it exists (not mkstemp), so that an interrupt at any point knows what to remove
-    tmp = os.path.join(folder, f".{os.path.basename(path)}.{secrets.token_hex(6)}.tmp")
+    tmp = os.path.join(folder, f".{os.path.basename(path)}.{os.urandom(6).hex()}.tmp")
     try:
         os.makedirs(folder, exist_ok=True)
         with open(tmp, "xb") as out:
@@ -125,7 +117,7 @@ def add_input_arguments(parser: argparse.ArgumentParser, command: str) -> None:
     parser.add_argument("paths", nargs="*", help="C++ files or folders (default: every TU of the compile database)")
     parser.add_argument("-p", dest="build_dir", metavar="DIR", help="build folder holding compile_commands.json")
     parser.add_argument(
-        "-j", "--jobs", type=positive_int, default=default_jobs(),
+        "-j", "--jobs", type=positive_int,
         help="translation units parsed at once (default: the number of CPUs)",
     )
     parser.add_argument(
@@ -160,18 +152,13 @@ def split_extra_args(argv: list[str]) -> tuple[list[str], list[str]]:
     return argv, []
 
 
-def analyze_showing_progress(request: Request):
+def analyze_showing_progress(request: Request, notes: bool = True):
     """analyze(), with a progress bar on stderr when it is a terminal (nothing otherwise,
     so that CI logs and pre-commit output stay clean).  A run in which no translation
-    unit gave facts says so, lest "no findings in 0 files" read as a clean result."""
-    for header, (sources, folders) in headers_through_includers(request).items():
-        here = os.getcwd()
-        flags = "".join(f" -I {display_path(folder, here)}" for folder in folders)
-        print(
-            f"sclint: note: {display_path(header, here)}: no compile database, so analysed through the sources "
-            f"that include it{' with' + flags if flags else ''}: {', '.join(display_path(s, here) for s in sources)}",
-            file=sys.stderr,
-        )
+    unit gave facts says so, lest "no findings in 0 files" read as a clean result.
+    ``notes``: first print the includer notes (the caller did, when False)."""
+    if notes:
+        print_includer_notes(request)
     model = analyze_with_progress_bar(request) if sys.stderr.isatty() else analyze(request)
     if model.failures and not model.files:
         units = f"{len(model.failures)} translation unit" + ("" if len(model.failures) == 1 else "s")
@@ -180,6 +167,20 @@ def analyze_showing_progress(request: Request):
             file=sys.stderr,
         )
     return model
+
+
+def print_includer_notes(request: Request) -> None:
+    """One note on stderr for each named header analysed through the sources that include it."""
+    from sclint.analyzer.merge import display_path
+
+    for header, (sources, folders) in headers_through_includers(request).items():
+        here = os.getcwd()
+        flags = "".join(f" -I {display_path(folder, here)}" for folder in folders)
+        print(
+            f"sclint: note: {display_path(header, here)}: no compile database, so analysed through the sources "
+            f"that include it{' with' + flags if flags else ''}: {', '.join(display_path(s, here) for s in sources)}",
+            file=sys.stderr,
+        )
 
 
 def analyze_with_progress_bar(request: Request):
@@ -224,15 +225,23 @@ def run_model(args, extra) -> int:
     return EXIT_FAILURE if model.failures else EXIT_CLEAN
 
 
+#: The table reporter's FORMATS, named here so that building the parser imports no
+#: reporter (tests/test_startup.py holds the two equal).
+TABLE_FORMATS = ("text", "markdown", "csv", "json")
+
+
 def add_table_parser(commands) -> None:
     parser = commands.add_parser("table", help="print the transition table and the statistics of each machine")
     add_input_arguments(parser, "table")
-    parser.add_argument("--format", choices=table.FORMATS, default="text", help="output format (default: text)")
+    parser.add_argument("--format", choices=TABLE_FORMATS, default="text", help="output format (default: text)")
     parser.add_argument("-o", dest="output", metavar="FILE", default="-", help="write to FILE (default: stdout)")
 
 
 def run_table(args, extra) -> int:
     """Informational, so never exit 1; files that gave no facts make the table partial: exit 2."""
+    from sclint.lint import lint
+    from sclint.reporters import table
+
     model = analyze_showing_progress(request_from(args, extra))
     findings = lint(model, file_config(args.paths))  # counted as `check` reports them
     write_output(args.output, table.render(model, findings, args.format))
@@ -310,20 +319,21 @@ def render_findings(output_format: str, model, findings) -> str:
 def run_check(args, extra) -> int:
     """Exit 2 when some file gave no facts, else 1 when a finding reaches --fail-on
     (never with --write-baseline)."""
+    from sclint.reporters.text import summary as findings_summary
+
     if args.write_baseline:  # recording is not checking: today's findings are the baseline, not a failure
         if args.output != "-" or args.format != "text":
             raise UsageError("--write-baseline writes SARIF to its own file: leave out -o and --format")
         args.output, args.format, args.exit_zero = args.write_baseline, "sarif", True
     config, request = check_config(args, extra)
     baseline = load_baseline(args.baseline) if args.baseline else None  # before the analysis: fail fast
-    model = analyze_showing_progress(request)
-    scope = report_scope(request)  # the model may be the whole database's; report on the paths given
-    findings = lint(model, config, in_scope=lambda path: in_scope(path, scope), baseline=baseline)
+    model, findings, verbose = checked(request, config, baseline)
     write_output(args.output, render_findings(args.format, model, findings))
     for failure in model.failures:
         print(f"sclint: error: {failure.file}: {failure.message}", file=sys.stderr)
     if args.verbose:
-        print_verbose(model, scope)
+        for line in verbose:
+            print(line, file=sys.stderr)
     print(findings_summary(model, findings), file=sys.stderr)
     if model.failures:
         return EXIT_FAILURE
@@ -332,45 +342,76 @@ def run_check(args, extra) -> int:
     return EXIT_FINDINGS if failing and not args.exit_zero else EXIT_CLEAN
 
 
-def print_verbose(model, scope: list[str] | None) -> None:
-    """``check -v``: on stderr, what sclint could not resolve or did not parse, its notes
-    on the parse (each once, with how many translation units it concerns) and every
-    error clang reported in a project file, also those SC001 sums up."""
+#: What ``check -v`` says first when nothing was analysed because no input changed.
+REUSED = "sclint: findings reused from the previous run: no file, flag, setting or rule changed since"
+
+
+def checked(request: Request, config: Config, baseline) -> tuple[Model, list, list[str]]:
+    """The model, the findings and what ``-v`` says of a check: those of the previous
+    run when no input changed since (``sclint.memo``: the model then holds only what
+    the formats show of it, its translation units and clang's diagnostics), else
+    analysed and linted now, and remembered for the next run."""
+    from sclint.memo import FindingsMemo, Report
+
+    scope = report_scope(request)  # the model may be the whole database's; report on the paths given
+    print_includer_notes(request)
+    memo = FindingsMemo(request.cache_dir, plan(request), config, scope, baseline) if request.cache_dir else None
+    reused = memo.get() if memo else None
+    if reused is not None:
+        return Model(files=reused.files, diagnostics=reused.diagnostics), reused.findings, [REUSED, *reused.verbose]
+    from sclint.lint import lint
+
+    model = analyze_showing_progress(request, notes=False)
+    findings = lint(model, config, in_scope=lambda path: in_scope(path, scope), baseline=baseline)
+    verbose = verbose_lines(model, scope)
+    if memo and not model.failures:  # a TU that gave no facts is tried again next time
+        memo.put(Report(findings, model.files, model.diagnostics, verbose), model.inputs)
+    return model, findings, verbose
+
+
+def verbose_lines(model, scope: list[str] | None) -> list[str]:
+    """What ``check -v`` prints on stderr: what sclint could not resolve or did not
+    parse, its notes on the parse (each once, with how many translation units it
+    concerns) and every error clang reported in a project file, also those SC001 sums up."""
+    lines = []
     for machine in model.machines.values():
         if not machine.states:
             at = machine.location
             why = "no state sclint saw has it as context"
-            print(f"sclint: unresolved: {at.file}:{at.line}: machine '{machine.name}': {why}", file=sys.stderr)
+            lines.append(f"sclint: unresolved: {at.file}:{at.line}: machine '{machine.name}': {why}")
     for unplaced in model.unplaced:
         at = unplaced.location
         where = f"{at.file}:{at.line}: state '{unplaced.name}'"
-        print(f"sclint: unresolved: {where} is in no machine: {unplaced.reason}", file=sys.stderr)
+        lines.append(f"sclint: unresolved: {where} is in no machine: {unplaced.reason}")
     for state in model.states():
         for reason in state.unresolved:
             at = state.location
-            print(f"sclint: unresolved: {at.file}:{at.line}: state '{state.name}': {reason}", file=sys.stderr)
+            lines.append(f"sclint: unresolved: {at.file}:{at.line}: state '{state.name}': {reason}")
     if model.skipped:
-        print(
+        lines.append(
             f"sclint: skipped {len(model.skipped)} of {len(model.files)} translation units: "
-            "no file they include names Boost.Statechart or a class of the others' machines",
-            file=sys.stderr,
+            "no file they include names Boost.Statechart or a class of the others' machines"
         )
     for file, why in model.in_doubt:
-        print(f"sclint: parsed {file}, though it may not use Boost.Statechart: {why}", file=sys.stderr)
+        lines.append(f"sclint: parsed {file}, though it may not use Boost.Statechart: {why}")
     notes: dict[str, list[str]] = {}
     for diagnostic in model.diagnostics:
         if diagnostic.severity == "note" and in_scope(diagnostic.file, scope):
             notes.setdefault(diagnostic.message, []).append(diagnostic.file)
     for message, files in notes.items():
         where = files[0] if len(files) == 1 else f"{len(files)} translation units"
-        print(f"sclint: note: {where}: {message}", file=sys.stderr)
+        lines.append(f"sclint: note: {where}: {message}")
     for error in project_errors(model.diagnostics):
         if in_scope(error.file, scope):
             at = f"{error.file}:{error.line}:{error.column}"
-            print(f"sclint: clang: {at}: {error.severity}: {error.message}", file=sys.stderr)
+            lines.append(f"sclint: clang: {at}: {error.severity}: {error.message}")
+    return lines
 
 
 def run_rules(args, extra) -> int:
+    from sclint.docs import reference_markdown
+    from sclint.rules import REGISTRY
+
     if args.markdown:
         text = reference_markdown(REGISTRY)
     else:
@@ -381,6 +422,9 @@ def run_rules(args, extra) -> int:
 
 
 def run_rule(args, extra) -> int:
+    from sclint.docs import rule_markdown
+    from sclint.rules import find_rule
+
     found = find_rule(args.key)
     if found is None:
         raise UsageError(f"no rule {args.key!r} (try 'sclint rules')")
@@ -478,6 +522,11 @@ def run_diagram(args, extra) -> int:
 
     With ``--check`` nothing is written: each file that differs from what would be
     written (or is missing) is named in one line, and the exit code is 1."""
+    from sclint.lint import lint
+    from sclint.render import GraphvizMissing, RenderError, render
+    from sclint.reporters.dot import to_dot
+    from sclint.reporters.mermaid import to_mermaid
+
     fmt = diagram_format(args.output)
     if args.check and args.output == "-":
         raise UsageError("--check compares diagram files: name them with -o")
@@ -554,6 +603,10 @@ def add_diff_parser(commands) -> None:
 def analyse_side(args, extra: list[str], config: Config, top: str, root: str, label: str) -> Side:
     """One revision's model, findings and fingerprints, its tree at ``root`` (``top``
     itself for the working tree); SideFailed when a TU gave no facts."""
+    from sclint.diff import Side
+    from sclint.fingerprint import fingerprints
+    from sclint.lint import lint
+
     build_dir = args.build_dir or config.compile_commands
     paths = list(args.paths) or ([] if find_database(build_dir, []) else ["."])  # default: this folder
     request = request_from(args, config.extra_args + extra)
@@ -588,6 +641,13 @@ def analyse_side(args, extra: list[str], config: Config, top: str, root: str, la
 
 def run_diff(args, extra) -> int:
     """Exit 0 when the diff was made (changes or not), 2 when it could not be."""
+    from sclint.diff import compare
+    from sclint.render import GraphvizMissing, RenderError, render
+    from sclint.reporters import diff as diff_reporter
+    from sclint.reporters.diagram import diff_diagrams
+    from sclint.reporters.dot import dot_of
+    from sclint.reporters.mermaid import mermaid_of
+
     top = toplevel()
     base_commit = resolve(args.base, top)
     head_commit = resolve(args.head, top) if args.head else None

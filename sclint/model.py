@@ -11,8 +11,10 @@ from __future__ import annotations
 import re
 from dataclasses import dataclass, field
 from functools import cached_property
+from typing import TYPE_CHECKING
 
-import networkx as nx
+if TYPE_CHECKING:
+    import networkx as nx
 
 SCHEMA = "sclint-model/2"  # the README's "Model schema changes" says what changed
 
@@ -151,6 +153,8 @@ class Machine:
         enter the target ("transition" or "custom"); reaction edges carry the Reaction.
         Targets outside the machine are left out (they are a finding, not an edge).
         """
+        import networkx as nx  # here, when a rule asks: its import costs 150 ms a start
+
         graph = nx.MultiDiGraph()
         graph.add_node(self.usr)
         graph.add_nodes_from(self.states)
@@ -259,6 +263,9 @@ class Model:
     #: (TU, why): parsed though no Boost.Statechart was found, as something was not followed.
     in_doubt: list[tuple[str, str]] = field(default_factory=list)
     unplaced: list[Unplaced] = field(default_factory=list)  # states in no machine (shown by -v)
+    #: Every file the model was built from (absolute paths): each TU's source, the files it
+    #: includes and those its facts name, and the files the pre-filter read to skip TUs.
+    inputs: list[str] = field(default_factory=list)
 
     def name(self, usr: str) -> str:
         return self.names.get(usr, usr)

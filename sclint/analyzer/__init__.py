@@ -26,8 +26,6 @@ from sclint.analyzer.compdb import (
 )
 from sclint.analyzer.facts import TUFacts
 from sclint.analyzer.includers import includers
-from sclint.analyzer.merge import Merger
-from sclint.analyzer.runner import default_jobs, run_parallel
 from sclint.analyzer.statechart import holds_boost_statechart
 from sclint.model import Diagnostic, Failure, Model
 
@@ -59,7 +57,7 @@ class Request:
     build_dir: str | None = None  # -p
     extra_args: list[str] = field(default_factory=list)  # after --
     use_database: bool = True
-    jobs: int = field(default_factory=default_jobs)
+    jobs: int | None = None  # translation units parsed at once (None: the number of CPUs)
     tu_timeout: float | None = 300.0  # seconds a TU may take before it is given up
     cache_dir: Path | None = None  # None: no cache
     #: Translation units not to parse (the configuration's ``exclude``); None: parse all.
@@ -68,6 +66,9 @@ class Request:
     prefilter: bool = True
     #: The checkout the inputs are in, for a cache shared by checkouts (``sclint diff``).
     root: str | None = None
+    #: database_of's answer, with the fields it was found from: looking for a database
+    #: lists every folder above the inputs, and a run asks five times.
+    _database: tuple[tuple, Path | None] | None = field(default=None, init=False, repr=False, compare=False)
 
 
 def collect_sources(paths: list[str], language_given: bool = False) -> list[str]:
@@ -137,7 +138,10 @@ def plan(request: Request) -> list[CompileCommand]:
 
 
 def database_of(request: Request) -> Path | None:
-    return find_database(request.build_dir, request.paths) if request.use_database else None
+    asked = (request.build_dir, tuple(request.paths), request.use_database)
+    if request._database is None or request._database[0] != asked:
+        request._database = (asked, find_database(request.build_dir, request.paths) if request.use_database else None)
+    return request._database[1]
 
 
 def headers_through_includers(request: Request) -> dict[str, tuple[list[str], list[str]]]:
@@ -358,8 +362,12 @@ def analyze_one(command: CompileCommand, boost_headers: str = "auto", skip_pream
 def analyze(request: Request, progress: Callable[[int, int], None] | None = None) -> Model:
     """The model of every planned translation unit: from the cache where it is still
     valid, else parsed in worker processes.  ``progress(done, total)`` follows the run."""
+    # here, not above: planning a run, and a run whose findings are reused, need none of them
     from sclint.analyzer.cache import FactsCache
+    from sclint.analyzer.factsdata import files_named
+    from sclint.analyzer.merge import Merger
     from sclint.analyzer.prefilter import Screening
+    from sclint.analyzer.runner import default_jobs, run_parallel
 
     commands = plan(request)
     cache = FactsCache(request.cache_dir, root=request.root) if request.cache_dir is not None else None
@@ -380,7 +388,8 @@ def analyze(request: Request, progress: Callable[[int, int], None] | None = None
             import sclint.analyzer.extract  # noqa: F401
         by_command = {id(commands[n]): n for n in numbers}
         to_parse = [commands[n] for n in numbers]
-        for command, result in run_parallel(to_parse, analyze_one, request.jobs, request.tu_timeout):
+        jobs = request.jobs or default_jobs()
+        for command, result in run_parallel(to_parse, analyze_one, jobs, request.tu_timeout):
             results[by_command[id(command)]] = result
             if cache and isinstance(result, TUFacts):
                 cache.put(command, result)
@@ -408,7 +417,12 @@ def analyze(request: Request, progress: Callable[[int, int], None] | None = None
             merger.add(result)
     model = merger.build(failures)
     model.from_cache = sorted(merger.display(f) for f in from_cache)
+    inputs = set(screening.prefilter.files_read()) if screening else set()
     if screening:
         model.skipped = sorted(merger.display(commands[n].file) for n in screening.skipped)
         model.in_doubt = sorted((merger.display(commands[n].file), why) for n, why in screening.doubts.items())
+    for result in results.values():
+        if isinstance(result, TUFacts):
+            inputs.update((result.file, *result.includes), files_named(result))
+    model.inputs = sorted(inputs - {""})
     return model

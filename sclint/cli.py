@@ -38,7 +38,7 @@ from sclint.docs import reference_markdown, rule_markdown
 from sclint.findings import SEVERITIES
 from sclint.fingerprint import fingerprints
 from sclint.lint import lint
-from sclint.model import Model, project_errors
+from sclint.model import Failure, Model, project_errors
 from sclint.render import GraphvizMissing, RenderError, render
 from sclint.reporters import diff as diff_reporter
 from sclint.reporters import table
@@ -119,7 +119,8 @@ CLANG_FLAGS_HELP = (
 )
 
 
-def add_input_arguments(parser: argparse.ArgumentParser, command: str) -> None:
+def add_input_arguments(parser: argparse.ArgumentParser, command: str, merge: bool = True) -> None:
+    """The options of every command that analyses code; ``merge``: also ``--facts``."""
     parser.usage = "%(prog)s [options] [paths ...] [-- CLANG_FLAGS ...]"
     parser.epilog = CLANG_FLAGS_HELP.format(command=command)
     parser.add_argument("paths", nargs="*", help="C++ files or folders (default: every TU of the compile database)")
@@ -136,6 +137,11 @@ def add_input_arguments(parser: argparse.ArgumentParser, command: str) -> None:
         "--no-cache", action="store_true", help="parse everything again; neither read nor write the cache"
     )
     parser.add_argument("--cache-dir", metavar="DIR", help=f"facts cache (default: ${CACHE_ENV} or {DEFAULT_DIR})")
+    if merge:
+        parser.add_argument(
+            "--facts", nargs="+", metavar="FILE",
+            help="instead of analysing, merge the files of every 'sclint facts --shard K/N' of a CI matrix",
+        )
 
 
 def build_parser() -> ArgumentParser:
@@ -149,7 +155,18 @@ def build_parser() -> ArgumentParser:
     add_check_parsers(commands)
     add_diagram_parser(commands)
     add_diff_parser(commands)
+    facts = commands.add_parser("facts", help="analyse a share of the TUs for a CI matrix; write what it found")
+    add_input_arguments(facts, "facts", merge=False)
+    facts.add_argument("--shard", type=shard_spec, metavar="K/N", help="analyse the K-th of N shares (default: all)")
+    facts.add_argument("-o", dest="output", metavar="FILE", default="-", help="write to FILE (default: stdout)")
     return parser
+
+
+def shard_spec(text: str) -> tuple[int, int]:
+    match = re.fullmatch(r"(\d+)/(\d+)", text)
+    if not match or not 1 <= int(match[1]) <= int(match[2]):
+        raise argparse.ArgumentTypeError(f"'{text}' is not K/N with 1 <= K <= N, e.g. 2/3")
+    return int(match[1]), int(match[2])
 
 
 def split_extra_args(argv: list[str]) -> tuple[list[str], list[str]]:
@@ -208,6 +225,7 @@ def request_from(args, extra: list[str]) -> Request:
         jobs=args.jobs,
         tu_timeout=args.tu_timeout,
         cache_dir=cache,
+        facts=getattr(args, "facts", None) or [],
     )
 
 
@@ -293,13 +311,38 @@ def check_config(args, extra: list[str]) -> tuple[Config, Request]:
         config.select = check_selectors(args.select, "--select")
     if args.ignore is not None:
         config.ignore = check_selectors(args.ignore, "--ignore")
+    return config, analysis_request(args, extra, config)
+
+
+def analysis_request(args, extra: list[str], config: Config) -> Request:
+    """What to analyse, with the configuration's flags, database and exclusions."""
     request = request_from(args, config.extra_args + extra)  # the command line's flags last, so they win
     request.build_dir = args.build_dir or config.compile_commands
-    if config.exclude:
+    if config.exclude and not request.facts:  # the shards' files are of the TUs left
         request.exclude = config.excluded
         if not plan(request):
             raise UsageError(f"every input is excluded by {config.path}")
-    return config, request
+    return request
+
+
+def run_facts(args, extra) -> int:
+    """Exit 0 once the file is written, with the TUs that gave no facts in it: those are
+    ``check --facts``'s to report, as one run reports them (exit 2)."""
+    from sclint.analyzer.shards import analyse_shard, shard_document
+
+    shard = args.shard or (1, 1)
+    analysis, owned = analyse_shard(analysis_request(args, extra, file_config(args.paths)), shard)
+    write_output(args.output, shard_document(analysis, owned, shard))
+    failed = sum(isinstance(analysis.results[n], Failure) for n in owned)
+    skipped = len(analysis.screening.skipped) if analysis.screening else 0
+    cached = len(analysis.from_cache)
+    print(
+        f"sclint: shard {shard[0]}/{shard[1]}: {len(owned)} of {len(analysis.commands)} translation units: "
+        f"{len(owned) - cached - skipped - failed} parsed, {cached} from the cache, {skipped} skipped by the "
+        f"pre-filter, {failed} gave no facts",
+        file=sys.stderr,
+    )
+    return EXIT_CLEAN
 
 
 def render_findings(output_format: str, model, findings) -> str:
@@ -634,6 +677,7 @@ COMMANDS = {
     "rule": run_rule,
     "diagram": run_diagram,
     "diff": run_diff,
+    "facts": run_facts,
 }
 
 
@@ -647,6 +691,8 @@ def main(argv: list[str] | None = None) -> int:
         args.argv = argv  # for the commands that show how to run them again
         if args.command is None:
             raise UsageError("missing command (try 'sclint --help')")
+        if getattr(args, "facts", None) and extra:
+            raise UsageError("--facts reads what 'sclint facts' found: give the flags after -- to it")
         return COMMANDS[args.command](args, extra)
     except (
         UsageError, ConfigError, AnalysisError, DatabaseError, BaselineError, OutputError, CheckoutError, SideFailed

@@ -67,6 +67,8 @@ class Request:
     prefilter: bool = True
     #: The checkout the inputs are in, for a cache shared by checkouts (``sclint diff``).
     root: str | None = None
+    #: Files ``sclint facts`` wrote (shards.py): read back instead of analysing the inputs.
+    facts: list[str] = field(default_factory=list)
 
 
 def collect_sources(paths: list[str], language_given: bool = False) -> list[str]:
@@ -358,58 +360,90 @@ def analyze_one(command: CompileCommand, boost_headers: str = "auto", skip_pream
 
 def analyze(request: Request, progress: Callable[[int, int], None] | None = None) -> Model:
     """The model of every planned translation unit: from the cache where it is still
-    valid, else parsed in worker processes.  ``progress(done, total)`` follows the run."""
-    from sclint.analyzer.cache import FactsCache
-    from sclint.analyzer.prefilter import Screening
+    valid, else parsed in worker processes.  ``progress(done, total)`` follows the run.
+    With ``request.facts``, the model of the shard files ``sclint facts`` wrote instead
+    (shards.py): what this run would have analysed, read back."""
+    if request.facts:
+        from sclint.analyzer.shards import merged_analysis
 
+        return merged_analysis(request, progress).model()
     commands = plan(request)
-    cache = FactsCache(request.cache_dir, root=request.root) if request.cache_dir is not None else None
-    results: dict[int, TUFacts | Failure] = {}
-    for number, command in enumerate(commands):
-        cached = cache.get(command) if cache else None
-        if cached is not None:
-            results[number] = cached
-    from_cache = [commands[n].file for n in results]
-    todo = [n for n in range(len(commands)) if n not in results]
-    if progress:
-        progress(len(results), len(commands))
+    analysis = Analysis(request, commands, progress)
+    analysis.run(range(len(commands)))
+    return analysis.model()
 
-    def parse(numbers: list[int]) -> None:
+
+class Analysis:
+    """One run's results by plan number: from the cache, parsed, or skipped by the
+    pre-filter.  ``run`` analyses some of the plan's TUs (all of them, or a shard's)."""
+
+    def __init__(self, request: Request, commands: list[CompileCommand], progress=None):
+        from sclint.analyzer.cache import FactsCache
+
+        self.request, self.commands, self.progress = request, commands, progress
+        self.cache = FactsCache(request.cache_dir, root=request.root) if request.cache_dir is not None else None
+        self.results: dict[int, TUFacts | Failure] = {}
+        self.from_cache: list[int] = []
+        self.screening = None
+
+    def run(self, numbers, prefilter=None) -> None:
+        """Analyse the TUs ``numbers``; ``prefilter``: one that has read their files already."""
+        from sclint.analyzer.prefilter import Screening
+
+        commands, cache, results = self.commands, self.cache, self.results
+        for number in numbers:
+            cached = cache.get(commands[number]) if cache else None
+            if cached is not None:
+                results[number] = cached
+                self.from_cache.append(number)
+        todo = [n for n in numbers if n not in results]
+        self.report_progress()
+        self.screening = Screening(commands, todo, prefilter) if self.request.prefilter else None
+        self.parse(self.screening.to_parse if self.screening else todo)
+        if self.screening:
+            self.parse_named_and_skip()
+        if cache:
+            cache.evict()
+
+    def parse_named_and_skip(self) -> None:
+        """After the pre-filter's TUs: those that name a class of the results (they may post
+        its event), then the others are skipped, with no facts."""
+        self.parse(self.screening.also_to_parse(self.results.values()))
+        for number in self.screening.skipped:
+            self.results[number] = TUFacts(self.commands[number].file)
+        self.report_progress()
+
+    def report_progress(self) -> None:
+        if self.progress:
+            self.progress(len(self.results), len(self.commands))
+
+    def parse(self, numbers: list[int]) -> None:
         if numbers:
             # Load the bindings and libclang.so here, once: every worker is forked from this
             # process and inherits them, instead of each paying the import (30-40 ms a TU).
             import sclint.analyzer.extract  # noqa: F401
+        commands, results = self.commands, self.results
         by_command = {id(commands[n]): n for n in numbers}
         to_parse = [commands[n] for n in numbers]
-        for command, result in run_parallel(to_parse, analyze_one, request.jobs, request.tu_timeout):
+        for command, result in run_parallel(to_parse, analyze_one, self.request.jobs, self.request.tu_timeout):
             results[by_command[id(command)]] = result
-            if cache and isinstance(result, TUFacts):
-                cache.put(command, result)
-            if progress:
-                progress(len(results), len(commands))
+            if self.cache and isinstance(result, TUFacts):
+                self.cache.put(command, result)
+            self.report_progress()
 
-    screening = Screening(commands, todo) if request.prefilter else None
-    parse(screening.to_parse if screening else todo)
-    if screening:
-        # a TU with no Statechart may still name a class of those just parsed (post its event)
-        parse(screening.also_to_parse(results.values()))
-        for number in screening.skipped:
-            results[number] = TUFacts(commands[number].file)
-        if progress:
-            progress(len(results), len(commands))
-    if cache:
-        cache.evict()
-    merger = Merger()
-    failures = []
-    for number in range(len(commands)):  # in plan order, so that the model is deterministic
-        result = results[number]
-        if isinstance(result, Failure):
-            failures.append(result)
-        else:
-            merger.add(result)
-    model = merger.build(failures)
-    model.from_cache = sorted(merger.display(f) for f in from_cache)
-    if screening:
-        model.skipped = sorted(merger.display(commands[n].file) for n in screening.skipped)
-        model.in_doubt = sorted((merger.display(commands[n].file), why) for n, why in screening.doubts.items())
-    return model
+    def model(self) -> Model:
+        merger = Merger()
+        failures = []
+        for number in range(len(self.commands)):  # in plan order, so that the model is deterministic
+            result = self.results[number]
+            if isinstance(result, Failure):
+                failures.append(result)
+            else:
+                merger.add(result)
+        model = merger.build(failures)
+        model.from_cache = sorted(merger.display(self.commands[n].file) for n in self.from_cache)
+        if self.screening:
+            files = self.commands
+            model.skipped = sorted(merger.display(files[n].file) for n in self.screening.skipped)
+            model.in_doubt = sorted((merger.display(files[n].file), why) for n, why in self.screening.doubts.items())
+        return model

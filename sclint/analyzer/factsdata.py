@@ -318,6 +318,13 @@ def from_data(data: object) -> TUFacts:
     return _decode_facts({key: value for key, value in data.items() if key != "format"})
 
 
+def record_codec(cls: type) -> tuple[Encoder, Decoder]:
+    """(encode, decode) of another dataclass made of the types this module stores (the
+    records of a shard file, shards.py), its TUFacts fields in this format: data read
+    back is checked as strictly as facts are."""
+    return _record(cls)
+
+
 def files_named(facts: TUFacts) -> set[str]:
     """Every file the facts' locations and diagnostics name (not their includes)."""
     named: set[str] = set()

@@ -360,7 +360,9 @@ class Prefilter:
         ``##`` there (a pasted name); None when there is neither."""
         for path in self._project_files.get(command.file, ()):
             words = self._identifiers.get(path)
-            scanned = self._scanned[path]
+            scanned = self.scan(path)  # read already, unless the verdict was a shard's
+            if scanned is None:
+                return f"{shown(path)} cannot be read"
             if words is None:
                 words = self._identifiers[path] = frozenset(_IDENTIFIER.findall(scanned.text))
             common = words & names
@@ -386,15 +388,31 @@ class Screening:
     ``to_parse`` first; then, once their facts are known, ``also_to_parse`` the TUs
     that name one of their classes; the rest are ``skipped``."""
 
-    def __init__(self, commands: list[CompileCommand], numbers: list[int]):
+    def __init__(self, commands: list[CompileCommand], numbers: list[int], prefilter: Prefilter | None = None):
+        """``prefilter``: one that has read the files already (a shard's, which screened
+        every TU to share them out)."""
         from sclint.analyzer import boost_include_flags
 
         self.commands = commands
-        self.prefilter = Prefilter()
+        self.prefilter = prefilter or Prefilter()
         verdicts = {n: self.prefilter.verdict(commands[n], boost_include_flags(commands[n].args)) for n in numbers}
         self.to_parse = [n for n, v in verdicts.items() if v.parse]
         self.skipped = [n for n, v in verdicts.items() if not v.parse]
         self.doubts = {n: v.reason for n, v in verdicts.items() if v.doubt}
+
+    @classmethod
+    def restored(cls, commands: list[CompileCommand], skipped: dict[int, list[str]]) -> Screening:
+        """The screening of TUs that shards skipped (by plan number, with the files of
+        each that are not system headers, as ``project_files`` gave them), so that
+        ``also_to_parse`` decides with the classes that all the shards found."""
+        screening = cls(commands, [])
+        screening.skipped = list(skipped)
+        screening.prefilter._project_files.update((commands[n].file, files) for n, files in skipped.items())
+        return screening
+
+    def project_files(self, number: int) -> list[str]:
+        """The files, not system headers, of a skipped TU: those ``also_to_parse`` reads."""
+        return self.prefilter._project_files[self.commands[number].file]
 
     def also_to_parse(self, results: Iterable[TUFacts | Failure]) -> list[int]:
         """The skipped TUs that name a machine, state or event of ``results``: they may

@@ -211,13 +211,17 @@ def checked(shard: Shard) -> None:
         try:
             if not 0 <= unit.index < shard.planned:
                 raise FactsDataError(f"index {unit.index} is not one of the {shard.planned} planned", "index")
-            try:
-                factsdata.decode_path(unit.file)
-                if unit.skipped:
-                    factsdata.decode_path(unit.skipped.directory)
-                    factsdata.decode_paths(unit.skipped.project_files)
-            except FactsDataError as err:
-                raise err.inside("file" if not unit.skipped else "skipped") from None
+            paths = [("file", factsdata.decode_path, unit.file)]
+            if unit.skipped:
+                paths += [
+                    ("skipped.directory", factsdata.decode_path, unit.skipped.directory),
+                    ("skipped.project_files", factsdata.decode_paths, unit.skipped.project_files),
+                ]
+            for where, decode, value in paths:
+                try:
+                    decode(value)
+                except FactsDataError as err:
+                    raise err.inside(where) from None
             if sum(part is not None for part in (unit.facts, unit.failure, unit.skipped)) != 1:
                 raise FactsDataError("not exactly one of facts, failure and skipped")
             if unit.facts and unit.facts.file != unit.file:

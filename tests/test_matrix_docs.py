@@ -14,8 +14,8 @@ import subprocess
 from conftest import ROOT
 from sclint import cli
 from sclint.analyzer.cache import DEFAULT_DIR
-from test_ci_docs import github_workflow as code_scanning_workflow
 from test_ci_docs import (
+    README,
     gitlab_job,
     jammed_project,  # noqa: F401 (a fixture)
     needs_cmake,
@@ -28,6 +28,7 @@ from test_ci_docs import (
     steps_of,
     yaml_blocks,
 )
+from test_ci_docs import github_workflow as code_scanning_workflow
 
 DOC = ROOT / "docs" / "ci" / "matrix-shards.md"
 MATRIX = "${{ matrix.shard }}"
@@ -60,6 +61,9 @@ def test_the_example_lines_are_sclint_commands():
     facts, check = (parsed(line) for line in sh_lines(DOC))
     assert (facts.command, facts.shard) == ("facts", (2, 3))
     assert (check.command, check.facts) == ("check", ["sclint-facts-*.json"])
+    facts, check = (parsed(line) for line in sh_lines(README) if "facts" in line)
+    assert (facts.shard, facts.output) == ((1, 3), "facts-1.json")
+    assert check.facts == [f"facts-{k}.json" for k in (1, 2, 3)] and check.format == "sarif"
 
 
 def test_github_matrix_writes_one_file_a_shard_and_the_last_job_merges_them_all():

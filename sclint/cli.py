@@ -587,7 +587,7 @@ class SideFailed(Exception):
 
 def add_diff_parser(commands) -> None:
     parser = commands.add_parser("diff", help="what changed in the machines since a git revision")
-    add_input_arguments(parser, "diff")
+    add_input_arguments(parser, "diff", merge=False)  # two revisions' analyses: no one run's shards
     parser.add_argument("--base", required=True, metavar="REV", help="the git revision to compare with")
     parser.add_argument("--head", metavar="REV", help="the revision compared (default: the working tree)")
     parser.add_argument("--format", choices=DIFF_FORMATS, default="text", help="output format (default: text)")

@@ -37,6 +37,7 @@ HEADER_SUFFIXES = (".hpp", ".h", ".hh", ".hxx", ".h++", ".ipp", ".inl", ".tpp", 
 OTHER_CODE_SUFFIXES = (".c", ".cppm", ".ccm", ".cxxm", ".c++m", ".ixx", ".ino", ".mm")
 
 __all__ = [
+    "Analysis",
     "AnalysisError",
     "DatabaseError",
     "Request",
@@ -443,7 +444,7 @@ class Analysis:
         model = merger.build(failures)
         model.from_cache = sorted(merger.display(self.commands[n].file) for n in self.from_cache)
         if self.screening:
-            files = self.commands
-            model.skipped = sorted(merger.display(files[n].file) for n in self.screening.skipped)
-            model.in_doubt = sorted((merger.display(files[n].file), why) for n, why in self.screening.doubts.items())
+            shown = [merger.display(command.file) for command in self.commands]
+            model.skipped = sorted(shown[n] for n in self.screening.skipped)
+            model.in_doubt = sorted((shown[n], why) for n, why in self.screening.doubts.items())
         return model

@@ -163,9 +163,13 @@ def build_parser() -> ArgumentParser:
 
 
 def shard_spec(text: str) -> tuple[int, int]:
-    match = re.fullmatch(r"(\d+)/(\d+)", text)
+    from sclint.analyzer.shards import MAX_SHARDS
+
+    match = re.fullmatch(r"(\d{1,9})/(\d{1,9})", text)
     if not match or not 1 <= int(match[1]) <= int(match[2]):
         raise argparse.ArgumentTypeError(f"'{text}' is not K/N with 1 <= K <= N, e.g. 2/3")
+    if int(match[2]) > MAX_SHARDS:
+        raise argparse.ArgumentTypeError(f"{match[2]} shards are more than the {MAX_SHARDS:,} sclint shares out")
     return int(match[1]), int(match[2])
 
 

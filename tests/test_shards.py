@@ -170,13 +170,20 @@ def test_a_unit_that_gives_no_facts_fails_the_merge_as_it_fails_one_run(tmp_path
     assert [json.loads(f.read_text())["shard"] for f in files] == [[1, 3], [2, 3], [3, 3]]
 
 
-@pytest.mark.parametrize("shard", ["0/3", "4/3", "3", "1/0", "a/b", "2/1", "1/3/3"])
+@pytest.mark.parametrize("shard", ["0/3", "4/3", "3", "1/0", "a/b", "2/1", "1/3/3", "1/" + "9" * 5000])
 def test_a_shard_that_is_not_k_of_n_is_a_usage_error(shard, tmp_path, capsys):
     assert cli.main(["facts", str(tmp_path), "--shard", shard, "-o", str(tmp_path / "f.json")]) == 2
     assert capsys.readouterr().err == (
         f"sclint: error: argument --shard: '{shard}' is not K/N with 1 <= K <= N, e.g. 2/3\n"
     )
     assert not (tmp_path / "f.json").exists()
+
+
+def test_more_shards_than_a_matrix_runs_is_a_usage_error(tmp_path, capsys):
+    assert cli.main(["facts", str(tmp_path), "--shard", "1/1001"]) == 2
+    assert capsys.readouterr().err == (
+        "sclint: error: argument --shard: 1001 shards are more than the 1,000 sclint shares out\n"
+    )
 
 
 def merge_error(project: Path, *files: str) -> str:

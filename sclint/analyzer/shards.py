@@ -31,6 +31,7 @@ partial result.
 from __future__ import annotations
 
 import hashlib
+import heapq
 import os
 from collections.abc import Callable
 from dataclasses import dataclass
@@ -48,6 +49,8 @@ from sclint.model import Failure
 SCHEMA = "sclint-shard/1"
 #: A file larger than this is not sclint's (a share of 10,000 TUs' facts is far smaller).
 MAX_FILE_BYTES = 1024**3
+#: More shards than any CI matrix runs (GitHub's allows 256 jobs, GitLab's parallel: 200).
+MAX_SHARDS = 1000
 
 
 class ShardError(AnalysisError):
@@ -109,11 +112,11 @@ def share_out(commands: list[CompileCommand], parsed: set[int], count: int) -> l
     numbers = range(len(commands))
     for group in ([n for n in numbers if n in parsed], [n for n in numbers if n not in parsed]):
         sizes = {n: source_size(commands[n].file) + 1 for n in group}  # + 1: empty files are shared out too
-        load = [0] * count
+        lightest = [(0, k) for k in range(count)]  # (bytes so far, shard): a heap
         for number in sorted(group, key=lambda n: (-sizes[n], display_path(commands[n].file, root), n)):
-            lightest = min(range(count), key=lambda k: (load[k], k))
-            shares[lightest].append(number)
-            load[lightest] += sizes[number]
+            load, k = heapq.heappop(lightest)
+            shares[k].append(number)
+            heapq.heappush(lightest, (load + sizes[number], k))
     return [sorted(share) for share in shares]
 
 

@@ -45,6 +45,7 @@ from sclint.reporters import table
 from sclint.reporters.diagram import diff_diagrams
 from sclint.reporters.dot import dot_of, to_dot
 from sclint.reporters.mermaid import mermaid_of, to_mermaid
+from sclint.reporters.report import render as html_report
 from sclint.reporters.text import summary as findings_summary
 from sclint.rules import REGISTRY, find_rule
 
@@ -149,6 +150,7 @@ def build_parser() -> ArgumentParser:
     add_check_parsers(commands)
     add_diagram_parser(commands)
     add_diff_parser(commands)
+    add_report_parser(commands)
     return parser
 
 
@@ -248,24 +250,31 @@ def comma_list(text: str) -> list[str]:
     return [item.strip() for item in text.split(",") if item.strip()]
 
 
-def add_check_parsers(commands) -> None:
-    check = commands.add_parser("check", help="report what the rules find")
-    add_input_arguments(check, "check")
-    check.add_argument("--format", choices=CHECK_FORMATS, default="text", help="output format (default: text)")
-    check.add_argument("-o", dest="output", metavar="FILE", default="-", help="write to FILE (default: stdout)")
-    check.add_argument("--select", type=comma_list, metavar="RULES", help="rule ids, id prefixes or names to run")
-    check.add_argument("--ignore", type=comma_list, metavar="RULES", help="rule ids, id prefixes or names not to run")
-    check.add_argument(
-        "--fail-on", choices=SEVERITIES, default="warning", help="exit 1 on findings this severe (default: warning)"
-    )
-    check.add_argument("--exit-zero", action="store_true", help="exit 0 even when there are findings")
-    check.add_argument("-v", "--verbose", action="store_true", help="also list what sclint could not resolve")
-    baseline = check.add_mutually_exclusive_group()
+def add_findings_arguments(parser: argparse.ArgumentParser):
+    """The options that choose the findings shown, as ``check`` takes them; the group
+    holding --baseline, which ``check`` adds --write-baseline to."""
+    parser.add_argument("--select", type=comma_list, metavar="RULES", help="rule ids, id prefixes or names to run")
+    parser.add_argument("--ignore", type=comma_list, metavar="RULES", help="rule ids, id prefixes or names not to run")
+    baseline = parser.add_mutually_exclusive_group()
     baseline.add_argument(
         "--baseline",
         metavar="SARIF",
         help="report only findings not in this earlier 'sclint check --format sarif' output",
     )
+    return baseline
+
+
+def add_check_parsers(commands) -> None:
+    check = commands.add_parser("check", help="report what the rules find")
+    add_input_arguments(check, "check")
+    check.add_argument("--format", choices=CHECK_FORMATS, default="text", help="output format (default: text)")
+    check.add_argument("-o", dest="output", metavar="FILE", default="-", help="write to FILE (default: stdout)")
+    check.add_argument(
+        "--fail-on", choices=SEVERITIES, default="warning", help="exit 1 on findings this severe (default: warning)"
+    )
+    check.add_argument("--exit-zero", action="store_true", help="exit 0 even when there are findings")
+    check.add_argument("-v", "--verbose", action="store_true", help="also list what sclint could not resolve")
+    baseline = add_findings_arguments(check)
     baseline.add_argument(
         "--write-baseline",
         metavar="SARIF",
@@ -618,6 +627,41 @@ def run_diff(args, extra) -> int:
     return EXIT_CLEAN
 
 
+def add_report_parser(commands) -> None:
+    parser = commands.add_parser("report", help="write an interactive HTML report: diagrams, tables, findings")
+    add_input_arguments(parser, "report")
+    parser.add_argument(
+        "-o", dest="output", metavar="FILE", required=True, help="the HTML file to write (- writes to stdout)"
+    )
+    add_findings_arguments(parser)
+
+
+def run_report(args, extra) -> int:
+    """The findings are check's (configuration, --select/--ignore, suppressions, scope,
+    baseline), the diagrams diagram's SVG.  Exit 0 when written; 2 when it could not be,
+    or when some file gave no facts (the report names them, as its summary's "failed")."""
+    config, request = check_config(args, extra)
+    baseline = load_baseline(args.baseline) if args.baseline else None
+    model = analyze_showing_progress(request)
+    scope = report_scope(request)
+    findings = lint(model, config, in_scope=lambda path: in_scope(path, scope), baseline=baseline)
+    folder = "." if args.output == "-" else os.path.relpath(os.path.dirname(os.path.abspath(args.output)))
+    try:
+        svgs = {
+            usr: render(to_dot(model, findings, machines=[usr], link_from=folder, show_legend=False), "svg").decode()
+            for usr in model.machines
+        }
+        legend = render(dot_of([]), "svg").decode()
+    except (GraphvizMissing, RenderError) as err:
+        print(f"sclint: error: {err}; no report written", file=sys.stderr)
+        return EXIT_FAILURE
+    write_output(args.output, html_report(model, findings, svgs, legend=legend, link_from=folder))
+    for failure in model.failures:
+        print(f"sclint: error: {failure.file}: {failure.message}", file=sys.stderr)
+    print(findings_summary(model, findings), file=sys.stderr)
+    return EXIT_FAILURE if model.failures else EXIT_CLEAN
+
+
 def read_bytes(path: str) -> bytes | None:
     try:
         with open(path, "rb") as file:
@@ -634,6 +678,7 @@ COMMANDS = {
     "rule": run_rule,
     "diagram": run_diagram,
     "diff": run_diff,
+    "report": run_report,
 }
 
 

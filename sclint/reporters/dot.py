@@ -286,7 +286,7 @@ class MachineDrawing:
                 for edge in group
             ]
             first = group[0].reaction
-            ident = f"{dot_id(source)}.reaction{first.index}.{head}" + (f".{change}" if change else "")
+            ident = self.group_id(source, key, group)
             style = "dashed" if custom or shadowed or change == "removed" else None
             color = {"added": ADDED, "removed": REMOVED}.get(change, GREY if shadowed else None)
             link = {"href": self.link(first.location, "")["href"], "tooltip": "\n".join(tooltips)}
@@ -308,6 +308,12 @@ class MachineDrawing:
                 penwidth=2 if change == "added" else None,
                 **link,
             )
+
+    def group_id(self, source: str, key: tuple, group: list[Edge]) -> str:
+        """The id of a group's dot edge (``.out`` added for the half to a detour point):
+        what a page that shows the SVG finds the reactions of an edge by."""
+        head, change = key[2], key[6]
+        return f"{dot_id(source)}.reaction{group[0].reaction.index}.{head}" + (f".{change}" if change else "")
 
     def target_description(self, edge: Edge) -> str:
         if edge.target_kind == "final":

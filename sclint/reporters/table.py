@@ -15,7 +15,7 @@ import csv
 import io
 import json
 from collections import Counter
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 from sclint.findings import SEVERITIES, Finding
 from sclint.model import EVENT_BASE_USR, Location, Machine, Model, Reaction
@@ -41,6 +41,8 @@ class Row:
     targets: tuple[str, ...]  # state paths; "(discard)" etc. for a custom reaction's other outcomes
     action: str
     location: Location
+    #: The model's reaction the row shows (for the HTML report, which finds a state's rows by it).
+    reaction: Reaction = field(compare=False, repr=False)
     shadowed: bool = False  # Boost never uses the reaction (SC201)
 
     def cells(self) -> tuple[str, ...]:
@@ -91,6 +93,7 @@ def machine_rows(model: Model, machine: Machine) -> list[Row]:
                 targets=targets(namer, reaction),
                 action=namer.name(reaction.action) if reaction.action else "",
                 location=reaction.location,
+                reaction=reaction,
                 shadowed=id(reaction) not in effective,
             )
             for reaction in sorted(state.reactions, key=lambda r: r.index)

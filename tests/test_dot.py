@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import re
 import subprocess
+import xml.etree.ElementTree as ET
 from collections import Counter
 from pathlib import Path
 
@@ -13,6 +14,7 @@ from conftest import BOOST_EXAMPLES, DRAWN, FIXTURES, drawn_path, model_of
 from renderers import Box, DotPicture, Point, render_dot
 from sclint.findings import Finding, Subject
 from sclint.model import Location, Machine, Model, Reaction, State
+from sclint.render import render
 from sclint.reporters.diagram import diagram
 from sclint.reporters.dot import dot_id, to_dot
 from sclint.rules import run_all
@@ -322,3 +324,14 @@ def test_transitions_between_a_composite_and_its_inner_states_meet_its_frame():
     assert on_border(ends[restart][1], frame), "A --EvRestart--> Outer does not end on Outer's frame"
     assert on_border(ends[f"{skip}.out"][0], frame), "Outer --EvSkip--> B does not start on Outer's frame"
     assert picture.at(ends[skip][1], {dot_id(b.usr)}) == dot_id(b.usr)
+
+
+def test_a_source_path_holding_markup_still_gives_a_valid_svg(tmp_path):
+    """dot writes links into its SVG as given: the link is percent-quoted, so that the
+    SVG stays well-formed XML whatever the path holds."""
+    model = hand_made_model()
+    state = model.machines["c:@S@graph"].states["c:@S@node"]
+    state.location = Location('src/<a href="x">/odd.cpp', 3, 1)
+    svg = render(to_dot(model, []), "svg").decode()
+    assert 'href="src/%3Ca%20href%3D%22x%22%3E/odd.cpp#L3"' in svg
+    ET.fromstring(svg)

@@ -19,6 +19,7 @@ from __future__ import annotations
 import html
 import os
 import string
+import urllib.parse
 
 from sclint.findings import Finding
 from sclint.model import Location, Model
@@ -39,6 +40,17 @@ def dot_id(usr: str) -> str:
     """A stable, XML-friendly id for a USR: letters and digits kept, ``@`` becomes ``.``,
     anything else ``_XX`` (its hex code), so distinct USRs never share an id."""
     return "".join(ch if ch in _ID_CHARS else "." if ch == "@" else f"_{ord(ch):02X}" for ch in usr)
+
+
+def source_href(location: Location, link_from: str) -> str:
+    """A link to the source line, relative to the folder ``link_from`` (an absolute path
+    stays so), percent-quoted: dot writes links into its SVG as they are, so a path holding
+    ``<`` or ``"`` would break the SVG, and none is read as a scheme (``javascript:``) or a
+    host (``//``)."""
+    target = location.file if os.path.isabs(location.file) else os.path.relpath(location.file, link_from)
+    if target.startswith("//"):
+        target = "/" + target.lstrip("/")
+    return urllib.parse.quote(target, safe="/") + f"#L{location.line}"
 
 
 def quote(text: str) -> str:
@@ -92,11 +104,8 @@ class MachineDrawing:
 
     def link(self, location: Location, what: str) -> dict[str, str]:
         """``href`` to the source line (relative to the drawing's folder) and a tooltip."""
-        target = location.file
-        if not os.path.isabs(target):
-            target = os.path.relpath(target, self.link_from)
         return {
-            "href": f"{target}#L{location.line}",
+            "href": source_href(location, self.link_from),
             "tooltip": f"{what}\n{location.file}:{location.line}",
         }
 

@@ -18,8 +18,6 @@ from __future__ import annotations
 
 import html
 import json
-import os
-import urllib.parse
 import xml.etree.ElementTree as ET
 from importlib import resources
 
@@ -28,7 +26,7 @@ from sclint.findings import SEVERITIES, Finding
 from sclint.model import Location, Model
 from sclint.reporters import table
 from sclint.reporters.diagram import MachineDiagram, diagram
-from sclint.reporters.dot import MachineDrawing, dot_id
+from sclint.reporters.dot import MachineDrawing, dot_id, source_href
 from sclint.reporters.names import Namer
 from sclint.reporters.text import plural
 
@@ -49,15 +47,6 @@ def script_json(data: object) -> str:
     """JSON that is safe inside a <script> element, whatever its strings hold."""
     text = json.dumps(data, ensure_ascii=False, separators=(",", ":"))
     return text.replace("&", "\\u0026").replace("<", "\\u003c").replace(">", "\\u003e")
-
-
-def source_href(location: Location, link_from: str) -> str:
-    """A link to the source line relative to the report's folder (an absolute path stays
-    so), percent-quoted: no path is read as a scheme (``javascript:``) or a host (``//``)."""
-    target = location.file if os.path.isabs(location.file) else os.path.relpath(location.file, link_from)
-    if target.startswith("//"):
-        target = "/" + target.lstrip("/")
-    return urllib.parse.quote(target, safe="/") + f"#L{location.line}"
 
 
 def where(location: Location) -> str:

@@ -112,7 +112,6 @@ class Page:
             if state:
                 states[state]["findings"].append(index)
         return {
-            "headings": table.HEADINGS[1:],
             "states": states,
             "rows": rows,
             "findings": [

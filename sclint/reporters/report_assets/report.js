@@ -5,7 +5,6 @@
   "use strict";
 
   const data = JSON.parse(document.getElementById("sclint-data").textContent);
-  const TABLE_HEADINGS = data.headings; // the transition table's, without its machine column
   const MIN_SCALE = 0.02;
   const MAX_SCALE = 8;
   const ZOOM_STEP = 1.25;
@@ -357,30 +356,23 @@
       return button;
     }
 
-    /** Reactions as the transition table shows them, without the column that is this state:
-     * out of it, the source; into it, the target (which are links to the other state). */
-    reactionTable(indexes, direction) {
+    /** Reactions as the transition table has them, one a line: out of the state, its event
+     * and targets; into it, the source and event; then kind, action and location. */
+    reactionList(indexes, direction) {
       if (!indexes.length) {
         return element("p", { class: "empty" }, `no reactions ${direction}`);
       }
-      const skipped = direction === "out" ? 0 : 3; // columns of TABLE_HEADINGS: the state, or the target
-      const headings = TABLE_HEADINGS.filter((_, i) => i !== skipped);
-      const body = indexes.map((index) => {
+      const items = indexes.map((index) => {
+        const [, event, kind, targets, action, location] = data.rows[index].cells;
         const row = data.rows[index];
-        const cells = row.cells.map((cell) => element("td", {}, cell));
-        if (direction === "in") {
-          cells[0].replaceChildren(this.stateButton(row.state));
-        } else if (row.targets.length) {
-          cells[3].replaceChildren(...this.stateButtons(row.targets, ", "));
-        }
-        return element("tr", { "data-row": index }, ...cells.filter((_, i) => i !== skipped));
+        const ends =
+          direction === "in"
+            ? [this.stateButton(row.state), ` \u2014${event}\u2192`]
+            : [`${event} \u2192 `, ...(row.targets.length ? this.stateButtons(row.targets, ", ") : [targets])];
+        const meta = [kind, action, location].filter(Boolean).join(" \u00b7 ");
+        return element("li", { "data-row": index }, ...ends, element("span", { class: "meta" }, meta));
       });
-      return element(
-        "table",
-        { class: `reactions-${direction}` },
-        element("thead", {}, element("tr", {}, ...headings.map((h) => element("th", {}, h)))),
-        element("tbody", {}, ...body),
-      );
+      return element("ul", { class: `reactions-${direction}` }, ...items);
     }
 
     stateButtons(keys, separator) {
@@ -404,8 +396,8 @@
       if (state.children.length) {
         parts.push(element("h3", {}, "Inner states"), element("p", { class: "children" }, ...this.stateButtons(state.children, ", ")));
       }
-      parts.push(element("h3", {}, `Reactions out (${state.out.length})`), this.reactionTable(state.out, "out"));
-      parts.push(element("h3", {}, `Reactions in (${state.in.length})`), this.reactionTable(state.in, "in"));
+      parts.push(element("h3", {}, `Reactions out (${state.out.length})`), this.reactionList(state.out, "out"));
+      parts.push(element("h3", {}, `Reactions in (${state.in.length})`), this.reactionList(state.in, "in"));
       if (state.listed.length) {
         parts.push(element("h3", {}, "Listed in the state"), element("ul", {}, ...state.listed.map((line) => element("li", {}, line))));
       }

@@ -29,8 +29,10 @@ demo: debian-packages $(INSTALLED)
 	$(BIN)/sclint model $(DEMO_INPUT) > out/model.json
 	$(BIN)/sclint table $(DEMO_INPUT) -o out/table.txt
 	$(BIN)/sclint diagram $(DEMO_INPUT) -o 'out/{machine}.svg'
+	$(BIN)/sclint report $(DEMO_INPUT) -o out/report.html
 	@echo
 	@echo "outputs under out/:"
+	@echo "  out/report.html    the HTML report: diagrams, findings, tables (open it in a browser)"
 	@echo "  out/sclint.sarif   findings as SARIF 2.1.0 (for code scanning)"
 	@echo "  out/model.json     the statechart model"
 	@echo "  out/table.txt      transition table and statistics"

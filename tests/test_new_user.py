@@ -22,7 +22,7 @@ def help_of(capsys, *command) -> str:
     return capsys.readouterr().out
 
 
-@pytest.mark.parametrize("command", ["model", "table", "check", "diagram"])
+@pytest.mark.parametrize("command", ["model", "table", "check", "diagram", "report"])
 def test_help_of_each_command_that_parses_says_flags_after_a_double_dash_go_to_clang(capsys, command):
     text = help_of(capsys, command)
     assert f"usage: sclint {command} [options] [paths ...] [-- CLANG_FLAGS ...]" in text

@@ -4,8 +4,9 @@ Each test makes a venv with that interpreter, runs the README's install line in 
 (from a commit for the oldest, from a clone for the newest: both ways get tested),
 with a real git repository of the working tree standing for GitHub's, and runs the
 demo's check (`make demo`'s first line) with it: the output must be the development
-venv's, byte for byte.  pip's cache makes the install a few seconds once the wheels
-are in it.  The interpreters are looked for on PATH and under pyenv; a machine without
+venv's, byte for byte; and the demo's HTML report, whose assets must have been
+installed.  pip's cache makes the install a few seconds once the wheels are in it.
+The interpreters are looked for on PATH and under pyenv; a machine without
 one skips its test, saying which to install."""
 
 from __future__ import annotations
@@ -23,6 +24,7 @@ import tomllib
 
 from conftest import FACTS_CACHE, ROOT
 from repository import GIT_IDENTITY, UPSTREAM, working_tree_repository
+from sclint.reporters.report import asset
 from test_ci_docs import README, sh_lines
 
 #: The demo's check, as the Makefile runs it (fixtures/document holds the example machines);
@@ -92,3 +94,9 @@ def test_installs_as_the_readme_says_and_runs_the_demo_check(tmp_path, version, 
     installed = demo_output([str(venv / "bin" / "sclint")], repo, ["--no-cache"], env)
     assert installed == demo_output([sys.executable, "-m", "sclint"], ROOT, ["--cache-dir", str(FACTS_CACHE)])
     assert installed[0] == 0 and " warning" in installed[2]
+    # the report's style sheet and script are package data: in the installed package too
+    report = tmp_path / "report.html"
+    command = [str(venv / "bin" / "sclint"), "report", "--no-cache", "fixtures/document", "-o", str(report)]
+    done = subprocess.run(command, cwd=repo, env=env, capture_output=True, text=True)
+    assert done.returncode == 0, done.stderr
+    assert asset("report.css") in report.read_text() and asset("report.js") in report.read_text()

@@ -7,11 +7,13 @@ from __future__ import annotations
 import copy
 import json
 import re
+import shlex
+import shutil
 from pathlib import Path
 
 import pytest
 
-from conftest import FACTS_CACHE, FIXTURES, model_of
+from conftest import FACTS_CACHE, FIXTURES, ROOT, model_of
 from sclint import cli
 from sclint.findings import Finding, Subject
 from sclint.model import Failure, Location, Machine, Model, Reaction, State
@@ -204,3 +206,18 @@ def test_the_assets_are_package_data(asset):
     assert (root / asset).is_file()
     pyproject = (Path(report.__file__).parents[2] / "pyproject.toml").read_text()
     assert f'"report_assets/*{Path(asset).suffix}"' in pyproject
+
+
+def test_the_readmes_report_commands_parse_and_the_first_runs(capsys, tmp_path, monkeypatch):
+    section = (ROOT / "README.md").read_text().split("## HTML report\n", 1)[1].split("\n## ", 1)[0]
+    [block] = re.findall(r"^```sh\n(.*?)^```", section, re.M | re.S)
+    commands = [shlex.split(line.split("  #")[0]) for line in block.splitlines()]
+    assert len(commands) == 3 and all(words[:2] == ["sclint", "report"] for words in commands)
+    for words in commands:
+        cli.build_parser().parse_args(words[1:])  # argparse's error would raise UsageError
+    (tmp_path / "src").mkdir()
+    shutil.copy(FIXTURES / "document" / "traffic_light.cpp", tmp_path / "src")
+    monkeypatch.chdir(tmp_path)
+    assert run(capsys, *commands[0][1:], "--cache-dir", str(FACTS_CACHE))[0] == cli.EXIT_CLEAN
+    assert (tmp_path / "report.html").read_text().count('<section class="machine"') == 1
+    assert "docs/img/report.png" in section

@@ -191,10 +191,7 @@ def test_output_is_deterministic(in_root):
 
 #: Drawings the real dot shows wrong today, each with its defect (strict: a fix fails the
 #: test until its mark is removed).
-GRAPHVIZ_DEFECTS = {
-    "rules/invalid-orthogonal-region/invalid_region.cpp": "a state inside a state that has no inner initial "
-    "state (SC402) is not declared: dot draws it as a bare node outside its parent",
-}
+GRAPHVIZ_DEFECTS: dict[str, str] = {}
 
 
 def on_border(point: Point, box: Box, slack: float = 2.0) -> bool:
@@ -236,7 +233,8 @@ def test_graphviz_draws_every_state_in_its_parent_and_every_transition(in_root, 
     for machine in model.machines.values():
         usrs = {dot_id(usr): usr for usr in machine.states}
         for state in machine.states.values():
-            kind = "cluster" if state.is_composite else "node"
+            # a state holding states is a cluster, also without an inner initial state (SC402)
+            kind = "cluster" if state.is_composite or machine.children(state.usr) else "node"
             box = picture.box(dot_id(state.usr), kind)
             assert box is not None, f"{state.name} is not drawn as a {kind}"
             around = picture.box(dot_id(state.parent), "cluster")

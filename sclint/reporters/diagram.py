@@ -154,6 +154,10 @@ class _Builder:
         self.machine = machine
         self.marks = marks
         self.namer = Namer(model, machine)
+        #: States drawn as composites: those with inner initial states, and those holding
+        #: states without one (SC402), so that their states are drawn inside them.
+        parents = {s.parent for s in machine.states.values()}
+        self.composites = {s.usr for s in machine.states.values() if s.is_composite or s.usr in parents}
 
     def display(self, usr: str) -> str:
         """The naming rule's name; diagrams call the catch-all event plain ``event_base``."""
@@ -175,7 +179,7 @@ class _Builder:
         edges = [edge for state in machine.states.values() for edge in self.edges(state)]
         self.add_pseudo_states(diagram, edges)
         for state in machine.states.values():
-            kind = "composite" if state.is_composite else "state"
+            kind = "composite" if state.usr in self.composites else "state"
             diagram.states[state.usr] = Node(
                 kind,
                 state.usr,
@@ -189,10 +193,9 @@ class _Builder:
                 mark=self.marks.get(state.usr, NO_MARK),
             )
         # A state with inner states but no inner initial state (SC402) has regions too,
-        # none declared, so that its states are drawn inside it.
-        parents = {s.parent for s in machine.states.values()}
+        # none declared.
         for container, initial in [(machine.usr, machine.initial)] + [
-            (s.usr, s.initial) for s in machine.states.values() if s.is_composite or s.usr in parents
+            (s.usr, s.initial) for s in machine.states.values() if s.usr in self.composites
         ]:
             diagram.regions[container] = self.regions(container, initial)
         diagram.edges = edges
@@ -288,8 +291,8 @@ class _Builder:
                     history=reaction.history if target_kind == "history" else None,
                     default=default,
                     shadowed=id(reaction) not in effective,
-                    source_composite=state.is_composite,
-                    target_composite=target_kind == "state" and self.machine.states[target].is_composite,
+                    source_composite=state.usr in self.composites,
+                    target_composite=target_kind == "state" and target in self.composites,
                 )
                 for target_kind, target, default in ends
             ]

@@ -157,7 +157,7 @@ class MachineDrawing:
         """The bullets, states and pseudo-states inside a machine or composite state."""
         regions = self.diagram.regions[container]
         location = self.diagram.container_location(container)
-        if len(regions) > 1:
+        if self.anchored(container):
             link = self.link(location, self.display(container))
             self.node(depth, self.anchor_id(container), shape="point", style="invis", width=0.01, label="", **link)
         for pseudo in self.diagram.pseudo_states.get(container, ()):
@@ -251,15 +251,22 @@ class MachineDrawing:
 
     # -- edges ----------------------------------------------------------------------
 
+    def anchored(self, container: str) -> bool:
+        """Whether the container's edges attach to an invisible anchor: with several
+        regions (which it leaves side by side), or with no initial state (SC402), whose
+        bullet they would attach to otherwise."""
+        regions = self.diagram.regions[container]
+        return len(regions) > 1 or not regions[0].initial_declared
+
     def endpoint(self, usr: str) -> tuple[str, str | None]:
         """The node an edge to or from a state attaches to, and the cluster to clip at.
 
-        A composite's edges attach to the bullet of its region; with several regions,
-        to an invisible anchor outside them, which leaves the regions side by side.
+        A composite's edges attach to the bullet of its region, or to its anchor (see
+        ``anchored``).
         """
         if self.diagram.node(usr).kind != "composite":
             return dot_id(usr), None
-        node = self.anchor_id(usr) if len(self.diagram.regions[usr]) > 1 else self.bullet_id(usr, 0)
+        node = self.anchor_id(usr) if self.anchored(usr) else self.bullet_id(usr, 0)
         return node, f"cluster.{dot_id(usr)}"
 
     def cluster_of(self, usr: str) -> str | None:

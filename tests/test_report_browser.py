@@ -214,18 +214,16 @@ def test_the_findings_filter_by_rule_and_by_severity(chromium, examples):
 
 def test_a_finding_leads_to_its_state_in_the_diagram(chromium, examples):
     with visit(chromium, examples) as seen:
-        page = seen.page
-        row = page.locator('.findings tbody tr[data-rule="SC101"]').first
-        key = row.get_attribute("data-state")
+        row = seen.page.locator('.findings tbody tr[data-rule="SC101"]').first
         row.locator("button.goto").click()
-        node = page.locator(f'g.state[data-state="{key}"]')
+        node = seen.page.locator(f'g.state[data-state="{row.get_attribute("data-state")}"]')
         assert "selected" in node.get_attribute("class").split()
-        part = page.locator("section.machine", has=node)
+        part = seen.page.locator("section.machine", has=node)
         assert part.locator(".details h3.state-name").inner_text() == "MotionBase/close_to_target"
         view, box = part.locator(".viewport").bounding_box(), node.bounding_box()
         assert view["x"] <= box["x"] and box["x"] + box["width"] <= view["x"] + view["width"]
         assert view["y"] <= box["y"] and box["y"] + box["height"] <= view["y"] + view["height"]
-        assert 0 <= view["y"] < page.viewport_size["height"]  # scrolled to the diagram
+        assert 0 <= view["y"] < seen.page.viewport_size["height"]  # scrolled to the diagram
         quiet(seen)
 
 

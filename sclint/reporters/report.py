@@ -241,6 +241,8 @@ def summary_section(page: Page, heading: tuple[str, ...], lines: list[tuple[str,
         for label, value in figures
     )
     out = [f'<section id="summary"><h2>Summary</h2><div class="figures">{cells}</div>']
+    if not page.machines:
+        out.append('<p class="none">No state machine found in the input.</p>')
     lost = [
         f"{failure.file}: {failure.message} (no facts: its machines are missing from this report)"
         for failure in model.failures

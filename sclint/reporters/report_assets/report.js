@@ -131,7 +131,8 @@
       let press = null;
       this.viewport.addEventListener("pointerdown", (event) => {
         if (event.button === 0) {
-          press = { x: event.clientX, y: event.clientY, fromX: this.x, fromY: this.y, dragging: false, id: event.pointerId };
+          press = { x: event.clientX, y: event.clientY, fromX: this.x, fromY: this.y, dragging: false };
+          press.id = event.pointerId;
         }
       });
       this.viewport.addEventListener("pointermove", (event) => {
@@ -203,7 +204,8 @@
         if (event.target.closest("select, input, textarea") || event.ctrlKey || event.metaKey || event.altKey) {
           return;
         }
-        const actions = { "+": "zoom-in", "=": "zoom-in", "-": "zoom-out", 0: "fit", 1: "actual", f: "focus", F: "focus" };
+        const actions = { "+": "zoom-in", "=": "zoom-in", "-": "zoom-out", 0: "fit", 1: "actual", f: "focus" };
+        actions.F = "focus";
         if (event.key in actions) {
           event.preventDefault();
           this.act(actions[event.key]);
@@ -320,7 +322,8 @@
       // the view fits the state and the states its reactions join it with; a composite
       // counts by its name (its frame may be most of the drawing), parents are not fitted
       const fitted = [...this.neighbourhood(this.selected, false)].map((key) => this.states.get(key)).filter(Boolean);
-      this.fit(this.boxOf(fitted.map((node) => (node.classList.contains("cluster") ? node.querySelector("text") || node : node))), 2);
+      const named = (node) => (node.classList.contains("cluster") ? node.querySelector("text") || node : node);
+      this.fit(this.boxOf(fitted.map(named)), 2);
     }
 
     /** The focus view's card: the state with its parents, what enters it and where it goes. */
@@ -335,7 +338,7 @@
       });
       const parents = [...state.parents].reverse();
       this.card.replaceChildren(
-        element("div", { class: "column in" }, element("h4", {}, `In (${state.in.length})`), element("ul", {}, ...into)),
+        element("div", { class: "column in" }, element("h4", {}, `In (${into.length})`), element("ul", {}, ...into)),
         element(
           "div",
           { class: "column self" },
@@ -343,7 +346,7 @@
           element("p", { class: "parents" }, ...(parents.length ? this.stateButtons(parents, " / ") : ["the machine"])),
           element("p", { class: "name" }, data.states[key].name),
         ),
-        element("div", { class: "column out" }, element("h4", {}, `Out (${state.out.length})`), element("ul", {}, ...out)),
+        element("div", { class: "column out" }, element("h4", {}, `Out (${out.length})`), element("ul", {}, ...out)),
       );
     }
 
@@ -381,9 +384,10 @@
 
     showDetails(key) {
       const state = data.states[key];
+      const initial = state.initial ? ", initial in its region" : "";
       const parts = [
         element("h3", { class: "state-name" }, state.name),
-        element("p", { class: "kind" }, `${state.kind === "composite" ? "composite state" : "state"}${state.initial ? ", initial in its region" : ""}`),
+        element("p", { class: "kind" }, (state.kind === "composite" ? "composite state" : "state") + initial),
         element("p", { class: "source" }, "Source: ", element("a", { href: state.href }, state.location)),
       ];
       const parents = [...state.parents].reverse();
@@ -394,19 +398,22 @@
           : element("p", { class: "parents empty" }, "the machine"),
       );
       if (state.children.length) {
-        parts.push(element("h3", {}, "Inner states"), element("p", { class: "children" }, ...this.stateButtons(state.children, ", ")));
+        const children = element("p", { class: "children" }, ...this.stateButtons(state.children, ", "));
+        parts.push(element("h3", {}, "Inner states"), children);
       }
       parts.push(element("h3", {}, `Reactions out (${state.out.length})`), this.reactionList(state.out, "out"));
       parts.push(element("h3", {}, `Reactions in (${state.in.length})`), this.reactionList(state.in, "in"));
       if (state.listed.length) {
-        parts.push(element("h3", {}, "Listed in the state"), element("ul", {}, ...state.listed.map((line) => element("li", {}, line))));
+        const listed = element("ul", {}, ...state.listed.map((line) => element("li", {}, line)));
+        parts.push(element("h3", {}, "Listed in the state"), listed);
       }
       parts.push(element("h3", {}, `Findings (${state.findings.length})`));
       parts.push(
         state.findings.length
           ? element("ul", { class: "state-findings" }, ...state.findings.map((index) => {
             const finding = data.findings[index];
-            return element("li", { class: finding.severity }, `${finding.severity}: ${finding.message} [${finding.label}] (${finding.location})`);
+            const line = `${finding.severity}: ${finding.message} [${finding.label}] (${finding.location})`;
+            return element("li", { class: finding.severity }, line);
           }))
           : element("p", { class: "empty" }, "no findings"),
       );
@@ -448,7 +455,8 @@
     const rows = document.querySelectorAll(".findings tbody tr");
     let count = 0;
     for (const row of rows) {
-      const visible = (!ruleFilter.value || row.dataset.rule === ruleFilter.value) && (!severityFilter.value || row.dataset.severity === severityFilter.value);
+      const ruleShown = !ruleFilter.value || row.dataset.rule === ruleFilter.value;
+      const visible = ruleShown && (!severityFilter.value || row.dataset.severity === severityFilter.value);
       row.hidden = !visible;
       count += visible ? 1 : 0;
     }

@@ -50,6 +50,7 @@ HANDLED = [(signal.SIGTERM, 143, "sclint: terminated"), (signal.SIGINT, 130, "sc
 OUTPUTS = {
     "sarif": ("check", "--format", "sarif", "-o"),
     "dot": ("diagram", "-o"),
+    "html": ("report", "-o"),
 }
 
 

@@ -8,12 +8,15 @@ import importlib
 import json
 import os
 import re
-import secrets
 import shlex
 import signal
 import sys
 from pathlib import Path
+from typing import TYPE_CHECKING
 
+# Only what building the parser and reporting errors need: each command imports the rest
+# (networkx, libclang, the reporters) when it runs, so that `sclint --version`, `rules`
+# and a warm `check` do not pay for what they do not use.
 from sclint import __version__
 from sclint.analyzer import (
     AnalysisError,
@@ -28,25 +31,14 @@ from sclint.analyzer import (
 from sclint.analyzer.cache import CACHE_ENV, DEFAULT_DIR, relocate
 from sclint.analyzer.cache import default_dir as default_cache_dir
 from sclint.analyzer.compdb import find_database
-from sclint.analyzer.merge import display_path
-from sclint.analyzer.runner import default_jobs
 from sclint.baseline import BaselineError, load_baseline
 from sclint.checkout import CheckoutError, checked_out, mapped_database, mapped_paths, moved, resolve, toplevel
 from sclint.config import Config, ConfigError, check_selectors, find_config, load_config
-from sclint.diff import Side, compare
-from sclint.docs import reference_markdown, rule_markdown
 from sclint.findings import SEVERITIES
-from sclint.fingerprint import fingerprints
-from sclint.lint import lint
-from sclint.model import Model, project_errors
-from sclint.render import GraphvizMissing, RenderError, render
-from sclint.reporters import diff as diff_reporter
-from sclint.reporters import table
-from sclint.reporters.diagram import diff_diagrams
-from sclint.reporters.dot import dot_of, to_dot
-from sclint.reporters.mermaid import mermaid_of, to_mermaid
-from sclint.reporters.text import summary as findings_summary
-from sclint.rules import REGISTRY, find_rule
+from sclint.model import Failure, Model, project_errors
+
+if TYPE_CHECKING:
+    from sclint.diff import Side
 
 EXIT_CLEAN = 0
 EXIT_FINDINGS = 1
@@ -88,7 +80,7 @@ def write_output(path: str, text: str | bytes) -> None:
         return
     folder = os.path.dirname(os.path.abspath(path))
     # named before it exists (not mkstemp), so that an interrupt at any point knows what to remove
-    tmp = os.path.join(folder, f".{os.path.basename(path)}.{secrets.token_hex(6)}.tmp")
+    tmp = os.path.join(folder, f".{os.path.basename(path)}.{os.urandom(6).hex()}.tmp")
     try:
         os.makedirs(folder, exist_ok=True)
         with open(tmp, "xb") as out:
@@ -119,13 +111,14 @@ CLANG_FLAGS_HELP = (
 )
 
 
-def add_input_arguments(parser: argparse.ArgumentParser, command: str) -> None:
+def add_input_arguments(parser: argparse.ArgumentParser, command: str, merge: bool = True) -> None:
+    """The options of every command that analyses code; ``merge``: also ``--facts``."""
     parser.usage = "%(prog)s [options] [paths ...] [-- CLANG_FLAGS ...]"
     parser.epilog = CLANG_FLAGS_HELP.format(command=command)
     parser.add_argument("paths", nargs="*", help="C++ files or folders (default: every TU of the compile database)")
     parser.add_argument("-p", dest="build_dir", metavar="DIR", help="build folder holding compile_commands.json")
     parser.add_argument(
-        "-j", "--jobs", type=positive_int, default=default_jobs(),
+        "-j", "--jobs", type=positive_int,
         help="translation units parsed at once (default: the number of CPUs)",
     )
     parser.add_argument(
@@ -136,6 +129,11 @@ def add_input_arguments(parser: argparse.ArgumentParser, command: str) -> None:
         "--no-cache", action="store_true", help="parse everything again; neither read nor write the cache"
     )
     parser.add_argument("--cache-dir", metavar="DIR", help=f"facts cache (default: ${CACHE_ENV} or {DEFAULT_DIR})")
+    if merge:
+        parser.add_argument(
+            "--facts", nargs="+", metavar="FILE",
+            help="instead of analysing, merge the files of every 'sclint facts --shard K/N' of a CI matrix",
+        )
 
 
 def build_parser() -> ArgumentParser:
@@ -149,9 +147,25 @@ def build_parser() -> ArgumentParser:
     add_check_parsers(commands)
     add_diagram_parser(commands)
     add_diff_parser(commands)
+    facts = commands.add_parser("facts", help="analyse a share of the TUs for a CI matrix; write what it found")
+    add_input_arguments(facts, "facts", merge=False)
+    facts.add_argument("--shard", type=shard_spec, metavar="K/N", help="analyse the K-th of N shares (default: all)")
+    facts.add_argument("-o", dest="output", metavar="FILE", default="-", help="write to FILE (default: stdout)")
+    add_report_parser(commands)
     lsp = commands.add_parser("lsp", help="serve the editor as a language server over stdio (docs/editors.md)")
     lsp.add_argument("--stdio", action="store_true", help="accepted for the clients that pass it: stdio is the default")
     return parser
+
+
+def shard_spec(text: str) -> tuple[int, int]:
+    from sclint.analyzer.shards import MAX_SHARDS
+
+    match = re.fullmatch(r"(\d{1,9})/(\d{1,9})", text)
+    if not match or not 1 <= int(match[1]) <= int(match[2]):
+        raise argparse.ArgumentTypeError(f"'{text}' is not K/N with 1 <= K <= N, e.g. 2/3")
+    if int(match[2]) > MAX_SHARDS:
+        raise argparse.ArgumentTypeError(f"{match[2]} shards are more than the {MAX_SHARDS:,} sclint shares out")
+    return int(match[1]), int(match[2])
 
 
 def split_extra_args(argv: list[str]) -> tuple[list[str], list[str]]:
@@ -162,18 +176,13 @@ def split_extra_args(argv: list[str]) -> tuple[list[str], list[str]]:
     return argv, []
 
 
-def analyze_showing_progress(request: Request):
+def analyze_showing_progress(request: Request, notes: bool = True):
     """analyze(), with a progress bar on stderr when it is a terminal (nothing otherwise,
     so that CI logs and pre-commit output stay clean).  A run in which no translation
-    unit gave facts says so, lest "no findings in 0 files" read as a clean result."""
-    for header, (sources, folders) in headers_through_includers(request).items():
-        here = os.getcwd()
-        flags = "".join(f" -I {display_path(folder, here)}" for folder in folders)
-        print(
-            f"sclint: note: {display_path(header, here)}: no compile database, so analysed through the sources "
-            f"that include it{' with' + flags if flags else ''}: {', '.join(display_path(s, here) for s in sources)}",
-            file=sys.stderr,
-        )
+    unit gave facts says so, lest "no findings in 0 files" read as a clean result.
+    ``notes``: first print the includer notes (the caller did, when False)."""
+    if notes:
+        print_includer_notes(request)
     model = analyze_with_progress_bar(request) if sys.stderr.isatty() else analyze(request)
     if model.failures and not model.files:
         units = f"{len(model.failures)} translation unit" + ("" if len(model.failures) == 1 else "s")
@@ -182,6 +191,20 @@ def analyze_showing_progress(request: Request):
             file=sys.stderr,
         )
     return model
+
+
+def print_includer_notes(request: Request) -> None:
+    """One note on stderr for each named header analysed through the sources that include it."""
+    from sclint.analyzer.merge import display_path
+
+    for header, (sources, folders) in headers_through_includers(request).items():
+        here = os.getcwd()
+        flags = "".join(f" -I {display_path(folder, here)}" for folder in folders)
+        print(
+            f"sclint: note: {display_path(header, here)}: no compile database, so analysed through the sources "
+            f"that include it{' with' + flags if flags else ''}: {', '.join(display_path(s, here) for s in sources)}",
+            file=sys.stderr,
+        )
 
 
 def analyze_with_progress_bar(request: Request):
@@ -210,6 +233,7 @@ def request_from(args, extra: list[str]) -> Request:
         jobs=args.jobs,
         tu_timeout=args.tu_timeout,
         cache_dir=cache,
+        facts=getattr(args, "facts", None) or [],
     )
 
 
@@ -226,15 +250,23 @@ def run_model(args, extra) -> int:
     return EXIT_FAILURE if model.failures else EXIT_CLEAN
 
 
+#: The table reporter's FORMATS, named here so that building the parser imports no
+#: reporter (tests/test_startup.py holds the two equal).
+TABLE_FORMATS = ("text", "markdown", "csv", "json")
+
+
 def add_table_parser(commands) -> None:
     parser = commands.add_parser("table", help="print the transition table and the statistics of each machine")
     add_input_arguments(parser, "table")
-    parser.add_argument("--format", choices=table.FORMATS, default="text", help="output format (default: text)")
+    parser.add_argument("--format", choices=TABLE_FORMATS, default="text", help="output format (default: text)")
     parser.add_argument("-o", dest="output", metavar="FILE", default="-", help="write to FILE (default: stdout)")
 
 
 def run_table(args, extra) -> int:
     """Informational, so never exit 1; files that gave no facts make the table partial: exit 2."""
+    from sclint.lint import lint
+    from sclint.reporters import table
+
     model = analyze_showing_progress(request_from(args, extra))
     findings = lint(model, file_config(args.paths))  # counted as `check` reports them
     write_output(args.output, table.render(model, findings, args.format))
@@ -250,24 +282,31 @@ def comma_list(text: str) -> list[str]:
     return [item.strip() for item in text.split(",") if item.strip()]
 
 
-def add_check_parsers(commands) -> None:
-    check = commands.add_parser("check", help="report what the rules find")
-    add_input_arguments(check, "check")
-    check.add_argument("--format", choices=CHECK_FORMATS, default="text", help="output format (default: text)")
-    check.add_argument("-o", dest="output", metavar="FILE", default="-", help="write to FILE (default: stdout)")
-    check.add_argument("--select", type=comma_list, metavar="RULES", help="rule ids, id prefixes or names to run")
-    check.add_argument("--ignore", type=comma_list, metavar="RULES", help="rule ids, id prefixes or names not to run")
-    check.add_argument(
-        "--fail-on", choices=SEVERITIES, default="warning", help="exit 1 on findings this severe (default: warning)"
-    )
-    check.add_argument("--exit-zero", action="store_true", help="exit 0 even when there are findings")
-    check.add_argument("-v", "--verbose", action="store_true", help="also list what sclint could not resolve")
-    baseline = check.add_mutually_exclusive_group()
+def add_findings_arguments(parser: argparse.ArgumentParser):
+    """The options that choose the findings shown, as ``check`` takes them; the group
+    holding --baseline, which ``check`` adds --write-baseline to."""
+    parser.add_argument("--select", type=comma_list, metavar="RULES", help="rule ids, id prefixes or names to run")
+    parser.add_argument("--ignore", type=comma_list, metavar="RULES", help="rule ids, id prefixes or names not to run")
+    baseline = parser.add_mutually_exclusive_group()
     baseline.add_argument(
         "--baseline",
         metavar="SARIF",
         help="report only findings not in this earlier 'sclint check --format sarif' output",
     )
+    return baseline
+
+
+def add_check_parsers(commands) -> None:
+    check = commands.add_parser("check", help="report what the rules find")
+    add_input_arguments(check, "check")
+    check.add_argument("--format", choices=CHECK_FORMATS, default="text", help="output format (default: text)")
+    check.add_argument("-o", dest="output", metavar="FILE", default="-", help="write to FILE (default: stdout)")
+    check.add_argument(
+        "--fail-on", choices=SEVERITIES, default="warning", help="exit 1 on findings this severe (default: warning)"
+    )
+    check.add_argument("--exit-zero", action="store_true", help="exit 0 even when there are findings")
+    check.add_argument("-v", "--verbose", action="store_true", help="also list what sclint could not resolve")
+    baseline = add_findings_arguments(check)
     baseline.add_argument(
         "--write-baseline",
         metavar="SARIF",
@@ -295,13 +334,38 @@ def check_config(args, extra: list[str]) -> tuple[Config, Request]:
         config.select = check_selectors(args.select, "--select")
     if args.ignore is not None:
         config.ignore = check_selectors(args.ignore, "--ignore")
+    return config, analysis_request(args, extra, config)
+
+
+def analysis_request(args, extra: list[str], config: Config) -> Request:
+    """What to analyse, with the configuration's flags, database and exclusions."""
     request = request_from(args, config.extra_args + extra)  # the command line's flags last, so they win
     request.build_dir = args.build_dir or config.compile_commands
-    if config.exclude:
+    if config.exclude and not request.facts:  # the shards' files are of the TUs left
         request.exclude = config.excluded
         if not plan(request):
             raise UsageError(f"every input is excluded by {config.path}")
-    return config, request
+    return request
+
+
+def run_facts(args, extra) -> int:
+    """Exit 0 once the file is written, with the TUs that gave no facts in it: those are
+    ``check --facts``'s to report, as one run reports them (exit 2)."""
+    from sclint.analyzer.shards import analyse_shard, shard_document
+
+    shard = args.shard or (1, 1)
+    analysis, owned = analyse_shard(analysis_request(args, extra, file_config(args.paths)), shard)
+    write_output(args.output, shard_document(analysis, owned, shard))
+    failed = sum(isinstance(analysis.results[n], Failure) for n in owned)
+    skipped = len(analysis.screening.skipped) if analysis.screening else 0
+    cached = len(analysis.from_cache)
+    print(
+        f"sclint: shard {shard[0]}/{shard[1]}: {len(owned)} of {len(analysis.commands)} translation units: "
+        f"{len(owned) - cached - skipped - failed} parsed, {cached} from the cache, {skipped} skipped by the "
+        f"pre-filter, {failed} gave no facts",
+        file=sys.stderr,
+    )
+    return EXIT_CLEAN
 
 
 def render_findings(output_format: str, model, findings) -> str:
@@ -312,20 +376,21 @@ def render_findings(output_format: str, model, findings) -> str:
 def run_check(args, extra) -> int:
     """Exit 2 when some file gave no facts, else 1 when a finding reaches --fail-on
     (never with --write-baseline)."""
+    from sclint.reporters.text import summary as findings_summary
+
     if args.write_baseline:  # recording is not checking: today's findings are the baseline, not a failure
         if args.output != "-" or args.format != "text":
             raise UsageError("--write-baseline writes SARIF to its own file: leave out -o and --format")
         args.output, args.format, args.exit_zero = args.write_baseline, "sarif", True
     config, request = check_config(args, extra)
     baseline = load_baseline(args.baseline) if args.baseline else None  # before the analysis: fail fast
-    model = analyze_showing_progress(request)
-    scope = report_scope(request)  # the model may be the whole database's; report on the paths given
-    findings = lint(model, config, in_scope=lambda path: in_scope(path, scope), baseline=baseline)
+    model, findings, verbose = checked(request, config, baseline)
     write_output(args.output, render_findings(args.format, model, findings))
     for failure in model.failures:
         print(f"sclint: error: {failure.file}: {failure.message}", file=sys.stderr)
     if args.verbose:
-        print_verbose(model, scope)
+        for line in verbose:
+            print(line, file=sys.stderr)
     print(findings_summary(model, findings), file=sys.stderr)
     if model.failures:
         return EXIT_FAILURE
@@ -334,45 +399,78 @@ def run_check(args, extra) -> int:
     return EXIT_FINDINGS if failing and not args.exit_zero else EXIT_CLEAN
 
 
-def print_verbose(model, scope: list[str] | None) -> None:
-    """``check -v``: on stderr, what sclint could not resolve or did not parse, its notes
-    on the parse (each once, with how many translation units it concerns) and every
-    error clang reported in a project file, also those SC001 sums up."""
+#: What ``check -v`` says first when nothing was analysed because no input changed.
+REUSED = "sclint: findings reused from the previous run: no file, flag, setting or rule changed since"
+
+
+def checked(request: Request, config: Config, baseline) -> tuple[Model, list, list[str]]:
+    """The model, the findings and what ``-v`` says of a check: those of the previous
+    run when no input changed since (``sclint.memo``: the model then holds only what
+    the formats show of it, its translation units and clang's diagnostics), else
+    analysed and linted now, and remembered for the next run."""
+    from sclint.memo import FindingsMemo, Report
+
+    scope = report_scope(request)  # the model may be the whole database's; report on the paths given
+    print_includer_notes(request)
+    # the shards' facts files are no input the memo stamps: their findings are made anew
+    remembers = request.cache_dir and not request.facts
+    memo = FindingsMemo(request.cache_dir, plan(request), config, scope, baseline) if remembers else None
+    reused = memo.get() if memo else None
+    if reused is not None:
+        return Model(files=reused.files, diagnostics=reused.diagnostics), reused.findings, [REUSED, *reused.verbose]
+    from sclint.lint import lint
+
+    model = analyze_showing_progress(request, notes=False)
+    findings = lint(model, config, in_scope=lambda path: in_scope(path, scope), baseline=baseline)
+    verbose = verbose_lines(model, scope)
+    if memo and not model.failures:  # a TU that gave no facts is tried again next time
+        memo.put(Report(findings, model.files, model.diagnostics, verbose), model.inputs)
+    return model, findings, verbose
+
+
+def verbose_lines(model, scope: list[str] | None) -> list[str]:
+    """What ``check -v`` prints on stderr: what sclint could not resolve or did not
+    parse, its notes on the parse (each once, with how many translation units it
+    concerns) and every error clang reported in a project file, also those SC001 sums up."""
+    lines = []
     for machine in model.machines.values():
         if not machine.states:
             at = machine.location
             why = "no state sclint saw has it as context"
-            print(f"sclint: unresolved: {at.file}:{at.line}: machine '{machine.name}': {why}", file=sys.stderr)
+            lines.append(f"sclint: unresolved: {at.file}:{at.line}: machine '{machine.name}': {why}")
     for unplaced in model.unplaced:
         at = unplaced.location
         where = f"{at.file}:{at.line}: state '{unplaced.name}'"
-        print(f"sclint: unresolved: {where} is in no machine: {unplaced.reason}", file=sys.stderr)
+        lines.append(f"sclint: unresolved: {where} is in no machine: {unplaced.reason}")
     for state in model.states():
         for reason in state.unresolved:
             at = state.location
-            print(f"sclint: unresolved: {at.file}:{at.line}: state '{state.name}': {reason}", file=sys.stderr)
+            lines.append(f"sclint: unresolved: {at.file}:{at.line}: state '{state.name}': {reason}")
     if model.skipped:
-        print(
+        lines.append(
             f"sclint: skipped {len(model.skipped)} of {len(model.files)} translation units: "
-            "no file they include names Boost.Statechart or a class of the others' machines",
-            file=sys.stderr,
+            "no file they include names Boost.Statechart or a class of the others' machines"
         )
     for file, why in model.in_doubt:
-        print(f"sclint: parsed {file}, though it may not use Boost.Statechart: {why}", file=sys.stderr)
+        lines.append(f"sclint: parsed {file}, though it may not use Boost.Statechart: {why}")
     notes: dict[str, list[str]] = {}
     for diagnostic in model.diagnostics:
         if diagnostic.severity == "note" and in_scope(diagnostic.file, scope):
             notes.setdefault(diagnostic.message, []).append(diagnostic.file)
     for message, files in notes.items():
         where = files[0] if len(files) == 1 else f"{len(files)} translation units"
-        print(f"sclint: note: {where}: {message}", file=sys.stderr)
+        lines.append(f"sclint: note: {where}: {message}")
     for error in project_errors(model.diagnostics):
         if in_scope(error.file, scope):
             at = f"{error.file}:{error.line}:{error.column}"
-            print(f"sclint: clang: {at}: {error.severity}: {error.message}", file=sys.stderr)
+            lines.append(f"sclint: clang: {at}: {error.severity}: {error.message}")
+    return lines
 
 
 def run_rules(args, extra) -> int:
+    from sclint.docs import reference_markdown
+    from sclint.rules import REGISTRY
+
     if args.markdown:
         text = reference_markdown(REGISTRY)
     else:
@@ -383,6 +481,9 @@ def run_rules(args, extra) -> int:
 
 
 def run_rule(args, extra) -> int:
+    from sclint.docs import rule_markdown
+    from sclint.rules import find_rule
+
     found = find_rule(args.key)
     if found is None:
         raise UsageError(f"no rule {args.key!r} (try 'sclint rules')")
@@ -480,6 +581,11 @@ def run_diagram(args, extra) -> int:
 
     With ``--check`` nothing is written: each file that differs from what would be
     written (or is missing) is named in one line, and the exit code is 1."""
+    from sclint.lint import lint
+    from sclint.render import GraphvizMissing, RenderError, render
+    from sclint.reporters.dot import to_dot
+    from sclint.reporters.mermaid import to_mermaid
+
     fmt = diagram_format(args.output)
     if args.check and args.output == "-":
         raise UsageError("--check compares diagram files: name them with -o")
@@ -546,7 +652,7 @@ class SideFailed(Exception):
 
 def add_diff_parser(commands) -> None:
     parser = commands.add_parser("diff", help="what changed in the machines since a git revision")
-    add_input_arguments(parser, "diff")
+    add_input_arguments(parser, "diff", merge=False)  # two revisions' analyses: no one run's shards
     parser.add_argument("--base", required=True, metavar="REV", help="the git revision to compare with")
     parser.add_argument("--head", metavar="REV", help="the revision compared (default: the working tree)")
     parser.add_argument("--format", choices=DIFF_FORMATS, default="text", help="output format (default: text)")
@@ -556,6 +662,10 @@ def add_diff_parser(commands) -> None:
 def analyse_side(args, extra: list[str], config: Config, top: str, root: str, label: str) -> Side:
     """One revision's model, findings and fingerprints, its tree at ``root`` (``top``
     itself for the working tree); SideFailed when a TU gave no facts."""
+    from sclint.diff import Side
+    from sclint.fingerprint import fingerprints
+    from sclint.lint import lint
+
     build_dir = args.build_dir or config.compile_commands
     paths = list(args.paths) or ([] if find_database(build_dir, []) else ["."])  # default: this folder
     request = request_from(args, config.extra_args + extra)
@@ -590,6 +700,13 @@ def analyse_side(args, extra: list[str], config: Config, top: str, root: str, la
 
 def run_diff(args, extra) -> int:
     """Exit 0 when the diff was made (changes or not), 2 when it could not be."""
+    from sclint.diff import compare
+    from sclint.render import GraphvizMissing, RenderError, render
+    from sclint.reporters import diff as diff_reporter
+    from sclint.reporters.diagram import diff_diagrams
+    from sclint.reporters.dot import dot_of
+    from sclint.reporters.mermaid import mermaid_of
+
     top = toplevel()
     base_commit = resolve(args.base, top)
     head_commit = resolve(args.head, top) if args.head else None
@@ -620,6 +737,47 @@ def run_diff(args, extra) -> int:
     return EXIT_CLEAN
 
 
+def add_report_parser(commands) -> None:
+    parser = commands.add_parser("report", help="write an interactive HTML report: diagrams, tables, findings")
+    add_input_arguments(parser, "report")
+    parser.add_argument(
+        "-o", dest="output", metavar="FILE", required=True, help="the HTML file to write (- writes to stdout)"
+    )
+    add_findings_arguments(parser)
+
+
+def run_report(args, extra) -> int:
+    """The findings are check's (configuration, --select/--ignore, suppressions, scope,
+    baseline), the diagrams diagram's SVG.  Exit 0 when written; 2 when it could not be,
+    or when some file gave no facts (the report names them, as its summary's "failed")."""
+    from sclint.lint import lint
+    from sclint.render import GraphvizMissing, RenderError, render
+    from sclint.reporters.dot import dot_of, to_dot
+    from sclint.reporters.report import render as html_report
+    from sclint.reporters.text import summary as findings_summary
+
+    config, request = check_config(args, extra)
+    baseline = load_baseline(args.baseline) if args.baseline else None
+    model = analyze_showing_progress(request)
+    scope = report_scope(request)
+    findings = lint(model, config, in_scope=lambda path: in_scope(path, scope), baseline=baseline)
+    folder = "." if args.output == "-" else os.path.relpath(os.path.dirname(os.path.abspath(args.output)))
+    try:
+        svgs = {
+            usr: render(to_dot(model, findings, machines=[usr], link_from=folder, show_legend=False), "svg").decode()
+            for usr in model.machines
+        }
+        legend = render(dot_of([]), "svg").decode()
+    except (GraphvizMissing, RenderError) as err:
+        print(f"sclint: error: {err}; no report written", file=sys.stderr)
+        return EXIT_FAILURE
+    write_output(args.output, html_report(model, findings, svgs, legend=legend, link_from=folder))
+    for failure in model.failures:
+        print(f"sclint: error: {failure.file}: {failure.message}", file=sys.stderr)
+    print(findings_summary(model, findings), file=sys.stderr)
+    return EXIT_FAILURE if model.failures else EXIT_CLEAN
+
+
 def read_bytes(path: str) -> bytes | None:
     try:
         with open(path, "rb") as file:
@@ -646,6 +804,8 @@ COMMANDS = {
     "rule": run_rule,
     "diagram": run_diagram,
     "diff": run_diff,
+    "facts": run_facts,
+    "report": run_report,
     "lsp": run_lsp,
 }
 
@@ -660,6 +820,8 @@ def main(argv: list[str] | None = None) -> int:
         args.argv = argv  # for the commands that show how to run them again
         if args.command is None:
             raise UsageError("missing command (try 'sclint --help')")
+        if getattr(args, "facts", None) and extra:
+            raise UsageError("--facts reads what 'sclint facts' found: give the flags after -- to it")
         return COMMANDS[args.command](args, extra)
     except (
         UsageError, ConfigError, AnalysisError, DatabaseError, BaselineError, OutputError, CheckoutError, SideFailed

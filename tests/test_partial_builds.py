@@ -17,7 +17,8 @@ import pytest
 
 from conftest import FIXTURES, ROOT
 from sclint import cli
-from sclint.analyzer import Request, analyze
+from sclint.analyzer import Request, analyze, boost_include_flags
+from sclint.analyzer.prefilter import Prefilter
 from sclint.analyzer.statechart import is_boost_header
 from sclint.config import Config
 from sclint.lint import lint
@@ -141,6 +142,20 @@ def test_boost_is_where_boost_statechart_is_not_any_folder_named_boost(tmp_path)
     assert not is_boost_header(str(tmp_path / "boost" / "statechart" / "mine.hpp"))  # no Boost there
 
 
+@pytest.mark.parametrize("has_statechart", [False, True], ids=["a folder named boost", "Boost"])
+def test_the_flags_the_extractor_and_the_prefilter_agree_on_what_is_boost(tmp_path, has_statechart):
+    """One notion of Boost's include folder: the one holding Boost.Statechart."""
+    statechart = tmp_path / "include" / "boost" / "statechart"
+    statechart.mkdir(parents=True)
+    (statechart / ("state_machine.hpp" if has_statechart else "state.hpp")).write_text("")
+    header = str(statechart.parent / "config.hpp")
+    flags = ("-isystem", str(tmp_path / "include"), f"--sysroot={tmp_path / 'bare'}")  # no system Boost
+    prefilter = Prefilter()
+    assert (boost_include_flags(flags) == ()) == has_statechart  # no bundled headers needed
+    assert is_boost_header(header) == has_statechart
+    assert (prefilter.classify(header, prefilter.search_path(flags)) == "boost") == has_statechart
+
+
 def test_a_vendored_boost_found_with_dash_i_is_still_boost(tmp_path):
     """Boost copied into the project and found with -I (not as a system header): its
     headers stay Boost's, so its classes are no states and its errors no SC001."""
@@ -167,3 +182,24 @@ def test_a_unit_that_names_boost_statechart_and_gives_nothing_is_said_under_verb
     assert notes == [
         "sclint: note: events.cpp: it mentions Boost.Statechart, but sclint found no state machine and no state in it"
     ]
+
+
+def test_a_state_whose_machine_no_file_declares_says_which_name_is_unknown(tmp_path, capsys, monkeypatch):
+    """insula's state headers analysed without ../machine.hpp: the context 'machine' is
+    declared nowhere, so which class it names cannot be known; -v says so, by name,
+    and no rule speaks of the events the state reacts to."""
+    monkeypatch.chdir(tmp_path)
+    (tmp_path / "running.hpp").write_text(
+        "#include <boost/statechart/simple_state.hpp>\n#include <boost/statechart/transition.hpp>\n"
+        '#include "../machine.hpp"\n#include <boost/statechart/event.hpp>\n'
+        "namespace game { namespace states {\n"
+        "struct tick : boost::statechart::event< tick > {};\n"
+        "struct running : boost::statechart::simple_state< running, machine > {\n"
+        "  typedef boost::statechart::transition< tick, running > reactions;\n};\n} }\n"
+    )
+    code, out, err = run(capsys, "check", "--no-cache", "-v", "running.hpp")
+    assert (
+        "sclint: unresolved: running.hpp:7: state 'game::states::running' is in no machine: "
+        "its context is unknown: 'machine' names no class sclint knows"
+    ) in err.splitlines()
+    assert "SC301" not in out + err and "SC302" not in out + err

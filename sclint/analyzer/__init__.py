@@ -27,8 +27,7 @@ from sclint.analyzer.compdb import (
 )
 from sclint.analyzer.facts import TUFacts
 from sclint.analyzer.includers import includers
-from sclint.analyzer.merge import Merger
-from sclint.analyzer.runner import default_jobs, run_parallel
+from sclint.analyzer.statechart import holds_boost_statechart
 from sclint.model import Diagnostic, Failure, Model
 
 SOURCE_SUFFIXES = (".cpp", ".cc", ".cxx", ".c++", ".C", ".cp")
@@ -38,6 +37,7 @@ HEADER_SUFFIXES = (".hpp", ".h", ".hh", ".hxx", ".h++", ".ipp", ".inl", ".tpp", 
 OTHER_CODE_SUFFIXES = (".c", ".cppm", ".ccm", ".cxxm", ".c++m", ".ixx", ".ino", ".mm")
 
 __all__ = [
+    "Analysis",
     "AnalysisError",
     "DatabaseError",
     "Request",
@@ -59,7 +59,7 @@ class Request:
     build_dir: str | None = None  # -p
     extra_args: list[str] = field(default_factory=list)  # after --
     use_database: bool = True
-    jobs: int = field(default_factory=default_jobs)
+    jobs: int | None = None  # translation units parsed at once (None: the number of CPUs)
     tu_timeout: float | None = 300.0  # seconds a TU may take before it is given up
     cache_dir: Path | None = None  # None: no cache
     #: Translation units not to parse (the configuration's ``exclude``); None: parse all.
@@ -68,6 +68,11 @@ class Request:
     prefilter: bool = True
     #: The checkout the inputs are in, for a cache shared by checkouts (``sclint diff``).
     root: str | None = None
+    #: database_of's answer, with the fields it was found from: looking for a database
+    #: lists every folder above the inputs, and a run asks five times.
+    _database: tuple[tuple, Path | None] | None = field(default=None, init=False, repr=False, compare=False)
+    #: Files ``sclint facts`` wrote (shards.py): read back instead of analysing the inputs.
+    facts: list[str] = field(default_factory=list)
     #: Unsaved files: an editor's text of files (by absolute path) that differs from the
     #: file on disk (``sclint lsp``).  A TU that is one of them or includes one is parsed
     #: with their text, neither read from nor written to the cache.
@@ -141,7 +146,10 @@ def plan(request: Request) -> list[CompileCommand]:
 
 
 def database_of(request: Request) -> Path | None:
-    return find_database(request.build_dir, request.paths) if request.use_database else None
+    asked = (request.build_dir, tuple(request.paths), request.use_database)
+    if request._database is None or request._database[0] != asked:
+        request._database = (asked, find_database(request.build_dir, request.paths) if request.use_database else None)
+    return request._database[1]
 
 
 def headers_through_includers(request: Request) -> dict[str, tuple[list[str], list[str]]]:
@@ -176,8 +184,6 @@ def in_scope(path: str, scope: list[str] | None) -> bool:
 #: Declaration-only Boost.Statechart headers (boost_decls/README.md), parsed instead of
 #: Boost's when the machine has none: the same model, and no template instantiation.
 BUNDLED_BOOST = os.path.join(os.path.dirname(os.path.abspath(__file__)), "boost_decls")
-#: The header whose presence says that Boost.Statechart is installed.
-BOOST_PROBE = os.path.join("boost", "statechart", "state_machine.hpp")
 #: Where clang looks for <...> headers after the flags' folders (under the sysroot, if any).
 STANDARD_INCLUDE_DIRS = ("/usr/local/include", "/usr/include")
 #: Flags naming a folder searched for <...> includes (-iquote serves only "..." ones).
@@ -221,7 +227,7 @@ def boost_include_flags(args: tuple[str, ...], boost_headers: str = "auto") -> t
     for variable in ("CPATH", "CPLUS_INCLUDE_PATH"):
         folders += [f for f in os.environ.get(variable, "").split(os.pathsep) if f]
     folders += [sysroot + folder for folder in STANDARD_INCLUDE_DIRS]
-    if any(os.path.isfile(os.path.join(folder, BOOST_PROBE)) for folder in folders):
+    if any(holds_boost_statechart(folder) for folder in folders):
         return ()
     return bundled
 
@@ -374,65 +380,113 @@ def analyze_one(
 
 def analyze(request: Request, progress: Callable[[int, int], None] | None = None) -> Model:
     """The model of every planned translation unit: from the cache where it is still
-    valid, else parsed in worker processes.  ``progress(done, total)`` follows the run."""
-    from sclint.analyzer.cache import FactsCache
-    from sclint.analyzer.prefilter import Screening
+    valid, else parsed in worker processes.  ``progress(done, total)`` follows the run.
+    With ``request.facts``, the model of the shard files ``sclint facts`` wrote instead
+    (shards.py): what this run would have analysed, read back."""
+    if request.facts:
+        from sclint.analyzer.shards import merged_analysis
 
+        return merged_analysis(request, progress).model()
     commands = plan(request)
-    cache = FactsCache(request.cache_dir, root=request.root) if request.cache_dir is not None else None
-    unsaved = request.unsaved
+    analysis = Analysis(request, commands, progress)
+    analysis.run(range(len(commands)))
+    return analysis.model()
 
-    def reads_unsaved(facts: TUFacts) -> bool:
+
+class Analysis:
+    """One run's results by plan number: from the cache, parsed, or skipped by the
+    pre-filter.  ``run`` analyses some of the plan's TUs (all of them, or a shard's)."""
+
+    def __init__(self, request: Request, commands: list[CompileCommand], progress=None):
+        from sclint.analyzer.cache import FactsCache
+
+        self.request, self.commands, self.progress = request, commands, progress
+        self.cache = FactsCache(request.cache_dir, root=request.root) if request.cache_dir is not None else None
+        self.results: dict[int, TUFacts | Failure] = {}
+        self.from_cache: list[int] = []
+        self.screening = None
+
+    def run(self, numbers, prefilter=None) -> None:
+        """Analyse the TUs ``numbers``; ``prefilter``: one that has read their files already."""
+        from sclint.analyzer.prefilter import Screening
+
+        commands, cache, results, unsaved = self.commands, self.cache, self.results, self.request.unsaved
+        for number in numbers:
+            cached = cache.get(commands[number]) if cache and commands[number].file not in unsaved else None
+            if cached is not None and not self.reads_unsaved(cached):
+                results[number] = cached
+                self.from_cache.append(number)
+        todo = [n for n in numbers if n not in results]
+        self.report_progress()
+        # an unsaved TU is always parsed: the pre-filter reads the file on disk
+        screened = [n for n in todo if commands[n].file not in unsaved]
+        self.screening = Screening(commands, screened, prefilter) if self.request.prefilter else None
+        always = [n for n in todo if commands[n].file in unsaved]
+        self.parse(always + self.screening.to_parse if self.screening else todo)
+        if self.screening:
+            self.parse_named_and_skip()
+        if cache:
+            cache.evict()
+
+    def parse_named_and_skip(self) -> None:
+        """After the pre-filter's TUs: those that name a class of the results (they may post
+        its event), then the others are skipped, with no facts."""
+        self.parse(self.screening.also_to_parse(self.results.values()))
+        for number in self.screening.skipped:
+            self.results[number] = TUFacts(self.commands[number].file)
+        self.report_progress()
+
+    def reads_unsaved(self, facts: TUFacts) -> bool:
+        """Whether the TU is, or includes, a file of ``request.unsaved``."""
+        unsaved = self.request.unsaved
         return facts.file in unsaved or not unsaved.keys().isdisjoint(facts.includes)
 
-    results: dict[int, TUFacts | Failure] = {}
-    for number, command in enumerate(commands):
-        cached = cache.get(command) if cache and command.file not in unsaved else None
-        if cached is not None and not reads_unsaved(cached):
-            results[number] = cached
-    from_cache = [commands[n].file for n in results]
-    todo = [n for n in range(len(commands)) if n not in results]
-    if progress:
-        progress(len(results), len(commands))
+    def report_progress(self) -> None:
+        if self.progress:
+            self.progress(len(self.results), len(self.commands))
 
-    def parse(numbers: list[int]) -> None:
+    def parse(self, numbers: list[int]) -> None:
         if numbers:
             # Load the bindings and libclang.so here, once: every worker is forked from this
             # process and inherits them, instead of each paying the import (30-40 ms a TU).
             import sclint.analyzer.extract  # noqa: F401
+        from sclint.analyzer.runner import default_jobs, run_parallel
+
+        commands, results = self.commands, self.results
         by_command = {id(commands[n]): n for n in numbers}
         to_parse = [commands[n] for n in numbers]
+        jobs = self.request.jobs or default_jobs()
+        unsaved = self.request.unsaved
         analyse = partial(analyze_one, unsaved=unsaved) if unsaved else analyze_one
-        for command, result in run_parallel(to_parse, analyse, request.jobs, request.tu_timeout):
+        for command, result in run_parallel(to_parse, analyse, jobs, self.request.tu_timeout):
             results[by_command[id(command)]] = result
-            if cache and isinstance(result, TUFacts) and not reads_unsaved(result):
-                cache.put(command, result)
-            if progress:
-                progress(len(results), len(commands))
+            if self.cache and isinstance(result, TUFacts) and not self.reads_unsaved(result):
+                self.cache.put(command, result)
+            self.report_progress()
 
-    # an unsaved TU is always parsed: the pre-filter reads the file on disk
-    screening = Screening(commands, [n for n in todo if commands[n].file not in unsaved]) if request.prefilter else None
-    parse([n for n in todo if commands[n].file in unsaved] + screening.to_parse if screening else todo)
-    if screening:
-        # a TU with no Statechart may still name a class of those just parsed (post its event)
-        parse(screening.also_to_parse(results.values()))
-        for number in screening.skipped:
-            results[number] = TUFacts(commands[number].file)
-        if progress:
-            progress(len(results), len(commands))
-    if cache:
-        cache.evict()
-    merger = Merger()
-    failures = []
-    for number in range(len(commands)):  # in plan order, so that the model is deterministic
-        result = results[number]
-        if isinstance(result, Failure):
-            failures.append(result)
-        else:
-            merger.add(result)
-    model = merger.build(failures)
-    model.from_cache = sorted(merger.display(f) for f in from_cache)
-    if screening:
-        model.skipped = sorted(merger.display(commands[n].file) for n in screening.skipped)
-        model.in_doubt = sorted((merger.display(commands[n].file), why) for n, why in screening.doubts.items())
-    return model
+    def model(self) -> Model:
+        # here, not at the top: planning a run, and a run whose findings are reused, need none of them
+        from sclint.analyzer.factsdata import files_named
+        from sclint.analyzer.merge import Merger
+
+        merger = Merger()
+        failures = []
+        for number in range(len(self.commands)):  # in plan order, so that the model is deterministic
+            result = self.results[number]
+            if isinstance(result, Failure):
+                failures.append(result)
+            else:
+                merger.add(result)
+        model = merger.build(failures)
+        model.from_cache = sorted(merger.display(self.commands[n].file) for n in self.from_cache)
+        if self.screening:
+            shown = [merger.display(command.file) for command in self.commands]
+            model.skipped = sorted(shown[n] for n in self.screening.skipped)
+            model.in_doubt = sorted((shown[n], why) for n, why in self.screening.doubts.items())
+        # every file the run read, for the findings memo's stamps
+        inputs = set(self.screening.prefilter.files_read()) if self.screening else set()
+        for result in self.results.values():
+            if isinstance(result, TUFacts):
+                inputs.update((result.file, *result.includes), files_named(result))
+        model.inputs = sorted(inputs - {""})
+        return model

@@ -99,11 +99,15 @@ class Extractor:
                 continue
             if kind in CLASS_KINDS and self.recovery is not None:
                 self.recovery.saw(cursor, kind)
+            elif kind == K.NAMESPACE_ALIAS and self.recovery is not None:
+                self.recovery.saw_alias(cursor)
             if kind in CLASS_KINDS:
                 if cursor.is_definition():
                     self.classes.visit_class(cursor)
                     self.walk(cursor)
             elif kind in FUNCTION_KINDS and cursor.is_definition():
+                if self.recovery is not None:
+                    self.recovery.saw_function(cursor)
                 self.bodies.visit_function(cursor)
             elif kind in FUNCTION_KINDS and self._bodies_skipped_in_preamble and not self.missed_project_bodies:
                 self.missed_project_bodies = self.had_body(cursor)

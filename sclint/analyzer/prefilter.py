@@ -25,11 +25,12 @@ is doubt, and a TU in doubt is parsed:
 Boost's headers outside ``boost/statechart/`` are not followed: no Boost library
 includes Statechart (tests/test_prefilter.py checks it on the installed Boost), and
 they are full of computed includes.  A file is Boost's when it lies under ``boost/``
-of an include folder that holds ``boost/statechart/`` -- the folder, never a folder
-name.  The system's other headers (libstdc++, glibc, other installed libraries) are
-followed like project ones, except that one they include from none of the folders is
-not doubt: glibc and libstdc++ include platform headers that do not exist under
-``#if``s, and clang could not read such a file either.
+of an include folder that holds Boost.Statechart (``holds_boost_statechart``, the one
+test of it) -- the folder, never a folder name.  The system's other headers
+(libstdc++, glibc, other installed libraries) are followed like project ones, except
+that one they include from none of the folders is not doubt: glibc and libstdc++
+include platform headers that do not exist under ``#if``s, and clang could not read
+such a file either.
 """
 
 from __future__ import annotations
@@ -44,6 +45,7 @@ from dataclasses import dataclass
 from sclint.analyzer.compdb import CompileCommand
 from sclint.analyzer.facts import TUFacts
 from sclint.analyzer.merge import display_path
+from sclint.analyzer.statechart import holds_boost_statechart
 from sclint.model import Failure
 
 #: The word every way of declaring Boost.Statechart's templates writes somewhere.
@@ -98,7 +100,7 @@ class SearchPath:
     quote: tuple[str, ...]  # -iquote
     angle: tuple[str, ...]  # -I, CPATH, -isystem, CPLUS_INCLUDE_PATH, the built-in folders, -idirafter
     system: frozenset[str]  # the folders whose headers are system headers
-    boost_roots: tuple[str, ...]  # folders holding boost/statechart/
+    boost_roots: tuple[str, ...]  # folders holding Boost.Statechart
 
 
 def compiler_folders(sysroot: str = "") -> list[str]:
@@ -141,7 +143,6 @@ class Prefilter:
         self._compilers: dict[str, list[str]] = {} if compiler is None else {"": compiler}
         self._scanned: dict[str, Scanned | None] = {}  # None: not a readable regular file
         self._is_file: dict[str, bool] = {}
-        self._is_dir: dict[str, bool] = {}
         self._found: dict[tuple, str | None] = {}
         self._paths: dict[tuple[str, ...], SearchPath | str] = {}
         self._interned: dict[SearchPath, SearchPath] = {}
@@ -185,9 +186,7 @@ class Prefilter:
         system = folders(values["-isystem"], env["CPLUS_INCLUDE_PATH"], compiler, values["-idirafter"])
         angle = folders(values["-I"], env["CPATH"], system)
         quote = folders(values["-iquote"])
-        boost_roots = tuple(
-            f for f in dict.fromkeys(quote + angle) if self.is_dir(os.path.join(f, "boost", "statechart"))
-        )
+        boost_roots = tuple(f for f in dict.fromkeys(quote + angle) if holds_boost_statechart(f, self.is_file))
         search = SearchPath(quote, angle, frozenset(system), boost_roots)
         return self._interned.setdefault(search, search)  # one object per distinct path: keys use its id
 
@@ -195,12 +194,6 @@ class Prefilter:
         known = self._is_file.get(path)
         if known is None:
             known = self._is_file[path] = os.path.isfile(path)
-        return known
-
-    def is_dir(self, path: str) -> bool:
-        known = self._is_dir.get(path)
-        if known is None:
-            known = self._is_dir[path] = os.path.isdir(path)
         return known
 
     def find(self, name: str, folders: Iterable[str]) -> tuple[str, str] | None:
@@ -212,6 +205,10 @@ class Prefilter:
         return None
 
     # -- files ---------------------------------------------------------------------
+
+    def files_read(self) -> list[str]:
+        """Every file read so far: what the verdicts rest on, besides which files exist."""
+        return [path for path, scanned in self._scanned.items() if scanned is not None]
 
     def scan(self, path: str) -> Scanned | None:
         if path in self._scanned:
@@ -360,7 +357,9 @@ class Prefilter:
         ``##`` there (a pasted name); None when there is neither."""
         for path in self._project_files.get(command.file, ()):
             words = self._identifiers.get(path)
-            scanned = self._scanned[path]
+            scanned = self.scan(path)  # read already, unless the verdict was a shard's
+            if scanned is None:
+                return f"{shown(path)} cannot be read"
             if words is None:
                 words = self._identifiers[path] = frozenset(_IDENTIFIER.findall(scanned.text))
             common = words & names
@@ -386,15 +385,31 @@ class Screening:
     ``to_parse`` first; then, once their facts are known, ``also_to_parse`` the TUs
     that name one of their classes; the rest are ``skipped``."""
 
-    def __init__(self, commands: list[CompileCommand], numbers: list[int]):
+    def __init__(self, commands: list[CompileCommand], numbers: list[int], prefilter: Prefilter | None = None):
+        """``prefilter``: one that has read the files already (a shard's, which screened
+        every TU to share them out)."""
         from sclint.analyzer import boost_include_flags
 
         self.commands = commands
-        self.prefilter = Prefilter()
+        self.prefilter = prefilter or Prefilter()
         verdicts = {n: self.prefilter.verdict(commands[n], boost_include_flags(commands[n].args)) for n in numbers}
         self.to_parse = [n for n, v in verdicts.items() if v.parse]
         self.skipped = [n for n, v in verdicts.items() if not v.parse]
         self.doubts = {n: v.reason for n, v in verdicts.items() if v.doubt}
+
+    @classmethod
+    def restored(cls, commands: list[CompileCommand], skipped: dict[int, list[str]]) -> Screening:
+        """The screening of TUs that shards skipped (by plan number, with the files of
+        each that are not system headers, as ``project_files`` gave them), so that
+        ``also_to_parse`` decides with the classes that all the shards found."""
+        screening = cls(commands, [])
+        screening.skipped = list(skipped)
+        screening.prefilter._project_files.update((commands[n].file, files) for n, files in skipped.items())
+        return screening
+
+    def project_files(self, number: int) -> list[str]:
+        """The files, not system headers, of a skipped TU: those ``also_to_parse`` reads."""
+        return self.prefilter._project_files[self.commands[number].file]
 
     def also_to_parse(self, results: Iterable[TUFacts | Failure]) -> list[int]:
         """The skipped TUs that name a machine, state or event of ``results``: they may

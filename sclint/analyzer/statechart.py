@@ -4,13 +4,20 @@ from __future__ import annotations
 
 import functools
 import os
+from collections.abc import Callable
 
-from sclint.analyzer import BOOST_PROBE
+from sclint.model import EVENT_BASE_USR
 
 SC = "boost::statechart::"
 STATE_BASES = {SC + "simple_state": "simple_state", SC + "state": "state"}
 MACHINE_BASES = {SC + "state_machine": "sync", SC + "asynchronous_state_machine": "async"}
 EVENT_TEMPLATE = SC + "event"
+#: Boost.Statechart's own event classes, by the USR clang gives them: the catch-all,
+#: and the event Boost posts when a reaction throws (exception_translator).
+BOOST_EVENT_CLASSES = {
+    SC + "event_base": EVENT_BASE_USR,
+    SC + "exception_thrown": "c:@N@boost@N@statechart@S@exception_thrown",
+}
 REACTION_TEMPLATES = {
     SC + "transition": "transition",
     SC + "custom_reaction": "custom",
@@ -33,12 +40,34 @@ RESULT_CALLS = {
 }
 
 
+#: The calls that send an event to a machine: simple_state's and state_machine's
+#: post_event and process_event, and fifo_scheduler's queue_event (a processor_handle,
+#: then the event).  A call by any other name sends nothing, whatever it is handed.
+POSTING_CALLS = frozenset({"post_event", "process_event", "queue_event"})
+#: The timer states of the 2013 thesis on timers for Boost.Statechart and the Boost
+#: Statechart viewer: ``runTimer( timer, ms, event )`` keeps the event and posts it when
+#: the timer expires, through a scheduler whose body sclint need not see.
+TIMER_CALLS = frozenset({"runTimer"})
+
+
 def is_list_template(name: str) -> bool:
     # mpl::list, mpl::vector and their numbered forms (list3, vector5, ...)
     return name.rstrip("0123456789") in ("boost::mpl::list", "boost::mpl::vector")
 
 
 BOOST_FOLDER = f"{os.sep}boost{os.sep}"
+#: The header whose presence says that an include folder holds Boost.Statechart.
+BOOST_PROBE = os.path.join("boost", "statechart", "state_machine.hpp")
+
+
+def holds_boost_statechart(folder: str, is_file: Callable[[str], bool] = os.path.isfile) -> bool:
+    """Whether an include folder is Boost's: it holds Boost.Statechart.  The one test of
+    it, for the flags (is Boost there at all?), the extractor (is this file Boost's?)
+    and the pre-filter (which headers not to follow); ``is_file`` lets a caller cache."""
+    return is_file(os.path.join(folder, BOOST_PROBE))
+
+
+_holds_boost_statechart = functools.cache(holds_boost_statechart)  # a few folders, asked for every cursor
 
 
 def is_boost_header(path: str) -> bool:
@@ -48,12 +77,7 @@ def is_boost_header(path: str) -> bool:
     own code in a folder named ``boost`` (``src/boost/StateChart/Nest.cpp``)."""
     at = path.find(BOOST_FOLDER)
     while at != -1:
-        if holds_boost_statechart(path[:at]):
+        if _holds_boost_statechart(path[:at]):
             return True
         at = path.find(BOOST_FOLDER, at + 1)
     return False
-
-
-@functools.cache
-def holds_boost_statechart(folder: str) -> bool:
-    return os.path.isfile(os.path.join(folder, BOOST_PROBE))

@@ -19,6 +19,7 @@ from __future__ import annotations
 import html
 import os
 import string
+import urllib.parse
 
 from sclint.findings import Finding
 from sclint.model import Location, Model
@@ -39,6 +40,17 @@ def dot_id(usr: str) -> str:
     """A stable, XML-friendly id for a USR: letters and digits kept, ``@`` becomes ``.``,
     anything else ``_XX`` (its hex code), so distinct USRs never share an id."""
     return "".join(ch if ch in _ID_CHARS else "." if ch == "@" else f"_{ord(ch):02X}" for ch in usr)
+
+
+def source_href(location: Location, link_from: str) -> str:
+    """A link to the source line, relative to the folder ``link_from`` (an absolute path
+    stays so), percent-quoted: dot writes links into its SVG as they are, so a path holding
+    ``<`` or ``"`` would break the SVG, and none is read as a scheme (``javascript:``) or a
+    host (``//``)."""
+    target = location.file if os.path.isabs(location.file) else os.path.relpath(location.file, link_from)
+    if target.startswith("//"):
+        target = "/" + target.lstrip("/")
+    return urllib.parse.quote(target, safe="/") + f"#L{location.line}"
 
 
 def quote(text: str) -> str:
@@ -92,11 +104,8 @@ class MachineDrawing:
 
     def link(self, location: Location, what: str) -> dict[str, str]:
         """``href`` to the source line (relative to the drawing's folder) and a tooltip."""
-        target = location.file
-        if not os.path.isabs(target):
-            target = os.path.relpath(target, self.link_from)
         return {
-            "href": f"{target}#L{location.line}",
+            "href": source_href(location, self.link_from),
             "tooltip": f"{what}\n{location.file}:{location.line}",
         }
 
@@ -148,7 +157,7 @@ class MachineDrawing:
         """The bullets, states and pseudo-states inside a machine or composite state."""
         regions = self.diagram.regions[container]
         location = self.diagram.container_location(container)
-        if len(regions) > 1:
+        if self.anchored(container):
             link = self.link(location, self.display(container))
             self.node(depth, self.anchor_id(container), shape="point", style="invis", width=0.01, label="", **link)
         for pseudo in self.diagram.pseudo_states.get(container, ()):
@@ -242,15 +251,22 @@ class MachineDrawing:
 
     # -- edges ----------------------------------------------------------------------
 
+    def anchored(self, container: str) -> bool:
+        """Whether the container's edges attach to an invisible anchor: with several
+        regions (which it leaves side by side), or with no initial state (SC402), whose
+        bullet they would attach to otherwise."""
+        regions = self.diagram.regions[container]
+        return len(regions) > 1 or not regions[0].initial_declared
+
     def endpoint(self, usr: str) -> tuple[str, str | None]:
         """The node an edge to or from a state attaches to, and the cluster to clip at.
 
-        A composite's edges attach to the bullet of its region; with several regions,
-        to an invisible anchor outside them, which leaves the regions side by side.
+        A composite's edges attach to the bullet of its region, or to its anchor (see
+        ``anchored``).
         """
         if self.diagram.node(usr).kind != "composite":
             return dot_id(usr), None
-        node = self.anchor_id(usr) if len(self.diagram.regions[usr]) > 1 else self.bullet_id(usr, 0)
+        node = self.anchor_id(usr) if self.anchored(usr) else self.bullet_id(usr, 0)
         return node, f"cluster.{dot_id(usr)}"
 
     def cluster_of(self, usr: str) -> str | None:
@@ -286,7 +302,7 @@ class MachineDrawing:
                 for edge in group
             ]
             first = group[0].reaction
-            ident = f"{dot_id(source)}.reaction{first.index}.{head}" + (f".{change}" if change else "")
+            ident = self.group_id(source, key, group)
             style = "dashed" if custom or shadowed or change == "removed" else None
             color = {"added": ADDED, "removed": REMOVED}.get(change, GREY if shadowed else None)
             link = {"href": self.link(first.location, "")["href"], "tooltip": "\n".join(tooltips)}
@@ -308,6 +324,12 @@ class MachineDrawing:
                 penwidth=2 if change == "added" else None,
                 **link,
             )
+
+    def group_id(self, source: str, key: tuple, group: list[Edge]) -> str:
+        """The id of a group's dot edge (``.out`` added for the half to a detour point):
+        what a page that shows the SVG finds the reactions of an edge by."""
+        head, change = key[2], key[6]
+        return f"{dot_id(source)}.reaction{group[0].reaction.index}.{head}" + (f".{change}" if change else "")
 
     def target_description(self, edge: Edge) -> str:
         if edge.target_kind == "final":

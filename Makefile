@@ -65,10 +65,11 @@ debian-packages:
 	  fi; \
 	fi
 
-$(INSTALLED): pyproject.toml
+# requirements.lock: the versions of everything pip installs, pyproject.toml's pins and what they pull in.
+$(INSTALLED): pyproject.toml requirements.lock
 	$(PYTHON) -m venv $(VENV)
-	$(BIN)/pip install -q --upgrade pip
-	$(BIN)/pip install -q -e '.[test]'
+	$(BIN)/pip install -q -c requirements.lock --upgrade pip
+	$(BIN)/pip install -q -c requirements.lock -e '.[test]'
 	@touch $@
 
 # Puppeteer would download a browser of its own: there is none to download here, and

@@ -48,9 +48,12 @@ def in_root(monkeypatch):
     return ROOT
 
 
-@pytest.fixture(scope="session")
+@pytest.fixture(scope="module")
 def chromium():
-    """Debian's chromium under Playwright, one per test process (see tests/browser.py)."""
+    """Debian's chromium under Playwright (see tests/browser.py), one per test module: while
+    Playwright's sync API is open its asyncio loop is the thread's running loop, so the
+    language server's tests (pytest-asyncio) cannot run theirs in the same test process;
+    pytest closes a module's fixtures before the process goes on to another module."""
     from browser import chromium_browser
 
     with chromium_browser() as browser:

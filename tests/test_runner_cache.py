@@ -498,5 +498,8 @@ def test_two_concurrent_runs_sharing_one_cache_give_one_run_s_findings(project, 
     solo = sclint_command("check", "--format", "json", "--no-cache", ".")
     alone = subprocess.run(solo, cwd=project, capture_output=True)
     assert [out for out, _ in outputs] == [alone.stdout, alone.stdout]
-    assert len(entries(cache)) == 2 and not list(cache.glob("*/.*.tmp"))
+    # one entry a TU, and the findings memo's one entry that both runs wrote whole
+    formats = sorted(json.loads(entry.read_text())["format"] for entry in entries(cache))
+    assert formats == ["sclint-cache/1", "sclint-cache/1", "sclint-findings/1"]
+    assert not list(cache.glob("*/.*.tmp"))
     assert len(run_cached(project, cache).from_cache) == 2

@@ -605,8 +605,7 @@ def run_diagram(args, extra) -> int:
         if fmt == "mermaid":
             emit(path, to_mermaid(model, findings, machines=machines))
             continue
-        folder = "." if path == "-" else os.path.relpath(os.path.dirname(os.path.abspath(path)))
-        dot_text = to_dot(model, findings, machines=machines, link_from=folder)
+        dot_text = to_dot(model, findings, machines=machines, link_from=links_from(path))
         if fmt == "dot":
             emit(path, dot_text)
             continue
@@ -727,8 +726,7 @@ def run_diff(args, extra) -> int:
         blocks = {drawing.name: mermaid_of([drawing]) for drawing in drawings}
         write_output(args.output, diff_reporter.render_markdown(data, blocks))
         return EXIT_CLEAN
-    folder = "." if args.output == "-" else os.path.relpath(os.path.dirname(os.path.abspath(args.output)))
-    dot_text = dot_of(drawings, link_from=folder)
+    dot_text = dot_of(drawings, link_from=links_from(args.output))
     try:
         write_output(args.output, dot_text if args.format == "dot" else render(dot_text, args.format))
     except (GraphvizMissing, RenderError) as err:
@@ -761,7 +759,7 @@ def run_report(args, extra) -> int:
     model = analyze_showing_progress(request)
     scope = report_scope(request)
     findings = lint(model, config, in_scope=lambda path: in_scope(path, scope), baseline=baseline)
-    folder = "." if args.output == "-" else os.path.relpath(os.path.dirname(os.path.abspath(args.output)))
+    folder = links_from(args.output)
     try:
         svgs = {
             usr: render(to_dot(model, findings, machines=[usr], link_from=folder, show_legend=False), "svg").decode()
@@ -776,6 +774,12 @@ def run_report(args, extra) -> int:
         print(f"sclint: error: {failure.file}: {failure.message}", file=sys.stderr)
     print(findings_summary(model, findings), file=sys.stderr)
     return EXIT_FAILURE if model.failures else EXIT_CLEAN
+
+
+def links_from(output: str) -> str:
+    """The folder an output's links to source files are relative to: the output file's,
+    or the current folder for stdout."""
+    return "." if output == "-" else os.path.relpath(os.path.dirname(os.path.abspath(output)))
 
 
 def read_bytes(path: str) -> bytes | None:

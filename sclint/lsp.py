@@ -578,7 +578,7 @@ def hover(ls: SclintServer, params: types.HoverParams) -> types.Hover | None:
     types.TEXT_DOCUMENT_CODE_ACTION, types.CodeActionOptions(code_action_kinds=[types.CodeActionKind.QuickFix])
 )
 def code_action(ls: SclintServer, params: types.CodeActionParams) -> list:
-    """None while the document has changed since it was analysed: the edits would be
+    """None while the editor's buffer has changed since it was analysed: the edits would be
     made against text that is no longer there (the next analysis brings them back)."""
     uri = params.text_document.uri
     path = path_of(uri)

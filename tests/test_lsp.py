@@ -93,7 +93,7 @@ def change_file(client: LanguageClient, uri: str, text: str) -> None:
 
 
 async def published(client: LanguageClient, uri: str, until) -> list[types.Diagnostic]:
-    """The document's diagnostics once ``until(diagnostics)`` holds."""
+    """The diagnostics published for ``uri`` once ``until(diagnostics)`` holds."""
 
     async def wait():
         while uri not in client.diagnostics or not until(client.diagnostics[uri]):

@@ -283,7 +283,21 @@ class Prefilter:
         pending = list(roots)
         seen = {path for path, _, _ in pending}
         project: list[str] = []
-        while pending:
+        # The system headers a project file includes wait until no project file is
+        # left: the project's own files usually reach Boost.Statechart first, and
+        # <iostream>'s closure alone is some 300 files.
+        system_headers: list[tuple[str, int]] = []
+        while pending or system_headers:
+            if not pending:
+                found, depth = system_headers.pop()
+                key = (found, id(search))
+                walked = self._system_closures.get(key)
+                if walked is None:
+                    walked = self._system_closures[key] = self._walk([(found, depth, True)], search, top=False)
+                if walked[0]:
+                    return walked[0], project
+                project += walked[1]
+                continue
             path, depth, system = pending.pop()
             scanned = self.scan(path)
             if scanned is None:
@@ -311,18 +325,10 @@ class Prefilter:
                     if kind == "boost" or found in seen:
                         continue
                     seen.add(found)
-                    if in_system:
-                        key = (found, id(search))
-                        walked = self._system_closures.get(key)
-                        if walked is None and top:
-                            walked = self._walk([(found, depth + 1, True)], search, top=False)
-                            self._system_closures[key] = walked
-                        if walked is not None:
-                            if walked[0]:
-                                return walked[0], project
-                            project += walked[1]
-                            continue
-                    pending.append((found, depth + 1, in_system))
+                    if in_system and top:
+                        system_headers.append((found, depth + 1))
+                    else:
+                        pending.append((found, depth + 1, in_system))
         return None, project
 
     def resolve(self, includer: str, directive: str, name: str, search: SearchPath, system: bool):

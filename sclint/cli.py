@@ -136,25 +136,34 @@ def add_input_arguments(parser: argparse.ArgumentParser, command: str, merge: bo
         )
 
 
-def build_parser() -> ArgumentParser:
+def build_parser(command: str | None = None) -> ArgumentParser:
+    """The command line's parser; with ``command``, only that command's (``COMMANDS``):
+    the options of all ten cost a start milliseconds of argparse and gettext.  None:
+    every command, for ``sclint --help`` and for a command line that names none."""
     parser = ArgumentParser(prog="sclint", description="Static analyzer for Boost.Statechart state machines.")
     parser.add_argument("--version", action="version", version=f"sclint {__version__}")
     commands = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=ArgumentParser)
+    for add in dict.fromkeys(add for name, (add, _) in COMMANDS.items() if command in (None, name)):
+        add(commands)
+    return parser
+
+
+def add_model_parser(commands) -> None:
     model = commands.add_parser("model", help="print the statechart model as JSON")
     add_input_arguments(model, "model")
     model.add_argument("-o", dest="output", metavar="FILE", default="-", help="write to FILE (default: stdout)")
-    add_table_parser(commands)
-    add_check_parsers(commands)
-    add_diagram_parser(commands)
-    add_diff_parser(commands)
+
+
+def add_facts_parser(commands) -> None:
     facts = commands.add_parser("facts", help="analyse a share of the TUs for a CI matrix; write what it found")
     add_input_arguments(facts, "facts", merge=False)
     facts.add_argument("--shard", type=shard_spec, metavar="K/N", help="analyse the K-th of N shares (default: all)")
     facts.add_argument("-o", dest="output", metavar="FILE", default="-", help="write to FILE (default: stdout)")
-    add_report_parser(commands)
+
+
+def add_lsp_parser(commands) -> None:
     lsp = commands.add_parser("lsp", help="serve the editor as a language server over stdio (docs/editors.md)")
     lsp.add_argument("--stdio", action="store_true", help="accepted for the clients that pass it: stdio is the default")
-    return parser
 
 
 def shard_spec(text: str) -> tuple[int, int]:
@@ -176,13 +185,17 @@ def split_extra_args(argv: list[str]) -> tuple[list[str], list[str]]:
     return argv, []
 
 
-def analyze_showing_progress(request: Request, notes: bool = True):
+def analyze_showing_progress(request: Request, notes: bool = True, then_lint: bool = False):
     """analyze(), with a progress bar on stderr when it is a terminal (nothing otherwise,
     so that CI logs and pre-commit output stay clean).  A run in which no translation
     unit gave facts says so, lest "no findings in 0 files" read as a clean result.
-    ``notes``: first print the includer notes (the caller did, when False)."""
+    ``notes``: first print the includer notes (the caller did, when False).
+    ``then_lint``: the caller lints the model next, so what that imports is imported
+    while the translation units parse."""
     if notes:
         print_includer_notes(request)
+    if then_lint:
+        request.while_parsing = import_linting
     model = analyze_with_progress_bar(request) if sys.stderr.isatty() else analyze(request)
     if model.failures and not model.files:
         units = f"{len(model.failures)} translation unit" + ("" if len(model.failures) == 1 else "s")
@@ -191,6 +204,16 @@ def analyze_showing_progress(request: Request, notes: bool = True):
             file=sys.stderr,
         )
     return model
+
+
+def import_linting() -> None:
+    """Import the rules and networkx, which lint() needs and which take 0.15 s of a
+    start's CPU (networkx alone): done while the first translation units parse, that
+    time is not waited for.  A configuration that turns off every graph rule still
+    pays networkx's import then, where nobody waits for it."""
+    import networkx  # noqa: F401
+
+    import sclint.lint  # noqa: F401
 
 
 def print_includer_notes(request: Request) -> None:
@@ -267,7 +290,7 @@ def run_table(args, extra) -> int:
     from sclint.lint import lint
     from sclint.reporters import table
 
-    model = analyze_showing_progress(request_from(args, extra))
+    model = analyze_showing_progress(request_from(args, extra), then_lint=True)
     findings = lint(model, file_config(args.paths))  # counted as `check` reports them
     write_output(args.output, table.render(model, findings, args.format))
     for failure in model.failures:
@@ -296,7 +319,7 @@ def add_findings_arguments(parser: argparse.ArgumentParser):
     return baseline
 
 
-def add_check_parsers(commands) -> None:
+def add_check_parser(commands) -> None:
     check = commands.add_parser("check", help="report what the rules find")
     add_input_arguments(check, "check")
     check.add_argument("--format", choices=CHECK_FORMATS, default="text", help="output format (default: text)")
@@ -312,6 +335,9 @@ def add_check_parsers(commands) -> None:
         metavar="SARIF",
         help="record today's findings as the baseline for --baseline and exit 0 (2 when a file could not be analysed)",
     )
+
+
+def add_rules_parsers(commands) -> None:
     rules = commands.add_parser("rules", help="list the rules")
     rules.add_argument("--markdown", action="store_true", help="print the rules reference (docs/rules.md)")
     rules.add_argument("-o", dest="output", metavar="FILE", default="-", help="write to FILE (default: stdout)")
@@ -420,7 +446,7 @@ def checked(request: Request, config: Config, baseline) -> tuple[Model, list, li
         return Model(files=reused.files, diagnostics=reused.diagnostics), reused.findings, [REUSED, *reused.verbose]
     from sclint.lint import lint
 
-    model = analyze_showing_progress(request, notes=False)
+    model = analyze_showing_progress(request, notes=False, then_lint=True)
     findings = lint(model, config, in_scope=lambda path: in_scope(path, scope), baseline=baseline)
     verbose = verbose_lines(model, scope)
     if memo and not model.failures:  # a TU that gave no facts is tried again next time
@@ -590,7 +616,7 @@ def run_diagram(args, extra) -> int:
     if args.check and args.output == "-":
         raise UsageError("--check compares diagram files: name them with -o")
     config = file_config(args.paths)  # read before the analysis: a bad file fails fast
-    model = analyze_showing_progress(request_from(args, extra))
+    model = analyze_showing_progress(request_from(args, extra), then_lint=True)
     findings = lint(model, config)  # drawn as `check` reports them
     missing: GraphvizMissing | None = None
     stale: list[str] = []
@@ -676,7 +702,7 @@ def analyse_side(args, extra: list[str], config: Config, top: str, root: str, la
     request.paths, request.build_dir, request.root = paths, build_dir, root
     if config.exclude:
         request.exclude = lambda file: config.excluded(moved(file, root, top))
-    model = analyze_showing_progress(request)
+    model = analyze_showing_progress(request, then_lint=True)
     # a TU clang could not parse whole has machines missing: its diff would be wrong
     broken = [(f.file, f.message) for f in model.failures] + [
         (d.file, f"clang {d.severity}: {d.message}") for d in model.diagnostics if d.severity in ("error", "fatal")
@@ -756,7 +782,7 @@ def run_report(args, extra) -> int:
 
     config, request = check_config(args, extra)
     baseline = load_baseline(args.baseline) if args.baseline else None
-    model = analyze_showing_progress(request)
+    model = analyze_showing_progress(request, then_lint=True)
     scope = report_scope(request)
     findings = lint(model, config, in_scope=lambda path: in_scope(path, scope), baseline=baseline)
     folder = links_from(args.output)
@@ -800,24 +826,26 @@ def run_lsp(args, extra) -> int:
     return EXIT_CLEAN
 
 
+#: Each command: the function that adds its parser, and the one that runs it; in the
+#: order ``sclint --help`` lists them.
 COMMANDS = {
-    "model": run_model,
-    "table": run_table,
-    "check": run_check,
-    "rules": run_rules,
-    "rule": run_rule,
-    "diagram": run_diagram,
-    "diff": run_diff,
-    "facts": run_facts,
-    "report": run_report,
-    "lsp": run_lsp,
+    "model": (add_model_parser, run_model),
+    "table": (add_table_parser, run_table),
+    "check": (add_check_parser, run_check),
+    "rules": (add_rules_parsers, run_rules),
+    "rule": (add_rules_parsers, run_rule),
+    "diagram": (add_diagram_parser, run_diagram),
+    "diff": (add_diff_parser, run_diff),
+    "facts": (add_facts_parser, run_facts),
+    "report": (add_report_parser, run_report),
+    "lsp": (add_lsp_parser, run_lsp),
 }
 
 
 def main(argv: list[str] | None = None) -> int:
     argv = list(sys.argv[1:] if argv is None else argv)
     ours, extra = split_extra_args(argv)
-    parser = build_parser()
+    parser = build_parser(ours[0] if ours and ours[0] in COMMANDS else None)
     previous = signal.signal(signal.SIGTERM, raise_terminated)  # restored for in-process callers
     try:
         args = parser.parse_args(ours)
@@ -826,7 +854,7 @@ def main(argv: list[str] | None = None) -> int:
             raise UsageError("missing command (try 'sclint --help')")
         if getattr(args, "facts", None) and extra:
             raise UsageError("--facts reads what 'sclint facts' found: give the flags after -- to it")
-        return COMMANDS[args.command](args, extra)
+        return COMMANDS[args.command][1](args, extra)
     except (
         UsageError, ConfigError, AnalysisError, DatabaseError, BaselineError, OutputError, CheckoutError, SideFailed
     ) as err:

@@ -49,6 +49,34 @@ def test_a_crashing_or_hanging_worker_loses_only_its_translation_unit():
     assert results["bug"].message == "internal error: ValueError: boom"
 
 
+def parse_slowly(cmd):
+    time.sleep(0.3)
+    return TUFacts(file=cmd.file)
+
+
+def test_the_callers_work_runs_once_while_the_first_worker_parses(tmp_path):
+    seen = []
+
+    def while_waiting():
+        seen.append(time.monotonic())
+
+    started = time.monotonic()
+    results = list(run_parallel([command(n) for n in "abc"], parse_slowly, 1, None, while_waiting))
+    assert [c.file for c, _ in results] == ["a", "b", "c"]
+    assert len(seen) == 1 and seen[0] - started < 0.3  # before the first of the three was done
+    assert list(run_parallel([], parse_slowly, 1, None, while_waiting)) == [] and len(seen) == 1
+
+
+def test_an_analysis_calls_while_parsing_only_when_it_parses(project, tmp_path):
+    calls = []
+    request = Request(paths=[str(project)], cache_dir=tmp_path / "cache", while_parsing=lambda: calls.append(1))
+    analyze(request)
+    assert calls == [1] and request.while_parsing is None  # once, however many TUs
+    request.while_parsing = lambda: calls.append(2)
+    analyze(request)  # every TU from the cache: nothing to wait for
+    assert calls == [1]
+
+
 def killed_mid_parse(cmd):
     """The real analysis, with SIGALRM (whose default action kills) arriving mid-parse."""
     signal.setitimer(signal.ITIMER_REAL, 0.05)

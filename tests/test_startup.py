@@ -84,3 +84,22 @@ def test_a_check_whose_findings_are_reused_imports_no_graph_library_parser_or_ru
     code, modules = modules_after(argv)
     assert code == 0
     assert heavy(modules, ("networkx", "clang", "sclint.analyzer.libclang", "sclint.rules", "sclint.lint")) == []
+
+
+@pytest.mark.parametrize("command", sorted(cli.COMMANDS))
+def test_a_parser_built_for_one_command_reads_and_shows_that_command_as_the_full_one(command, capsys):
+    """main() builds only the parser of the command its argv names (argparse and gettext
+    cost a start milliseconds for each of the others): the help and the options read
+    must be those of the full parser."""
+    helps = []
+    for parser in (cli.build_parser(command), cli.build_parser()):
+        with pytest.raises(SystemExit):
+            parser.parse_args([command, "--help"])
+        helps.append(capsys.readouterr().out)
+    assert helps[0] == helps[1] and f"sclint {command}" in helps[0]
+    argv = {"rule": ["rule", "SC101"], "diff": ["diff", "--base", "HEAD"], "report": ["report", "-o", "r.html"]}.get(
+        command, [command]
+    )
+    assert vars(cli.build_parser(command).parse_args(argv)) == vars(cli.build_parser().parse_args(argv))
+    (built,) = [action.choices for action in cli.build_parser(command)._actions if action.dest == "command"]
+    assert command in built and len(built) <= 2  # "rules" and "rule" come together

@@ -77,6 +77,10 @@ class Request:
     #: file on disk (``sclint lsp``).  A TU that is one of them or includes one is parsed
     #: with their text, neither read from nor written to the cache.
     unsaved: dict[str, str] = field(default_factory=dict)
+    #: The caller's work to do while the first translation units parse: this process
+    #: only waits for its workers then (the CLI imports the rules and networkx that its
+    #: findings need, 0.15 s of a start).  Called once, and only when something is parsed.
+    while_parsing: Callable[[], object] | None = field(default=None, repr=False, compare=False)
 
 
 def collect_sources(paths: list[str], language_given: bool = False) -> list[str]:
@@ -458,7 +462,8 @@ class Analysis:
         jobs = self.request.jobs or default_jobs()
         unsaved = self.request.unsaved
         analyse = partial(analyze_one, unsaved=unsaved) if unsaved else analyze_one
-        for command, result in run_parallel(to_parse, analyse, jobs, self.request.tu_timeout):
+        while_waiting, self.request.while_parsing = self.request.while_parsing, None
+        for command, result in run_parallel(to_parse, analyse, jobs, self.request.tu_timeout, while_waiting):
             results[by_command[id(command)]] = result
             if self.cache and isinstance(result, TUFacts) and not self.reads_unsaved(result):
                 self.cache.put(command, result)

@@ -105,8 +105,10 @@ def run_parallel(
     analyze_one: Callable[[CompileCommand], Result],
     jobs: int,
     timeout: float | None,
+    while_waiting: Callable[[], object] | None = None,
 ) -> Iterator[tuple[CompileCommand, Result]]:
-    """Results in completion order; every command gives exactly one."""
+    """Results in completion order; every command gives exactly one.  ``while_waiting``
+    is called once, when the first workers have started."""
     pending = list(reversed(commands))
     running: list[_Running] = []
     try:
@@ -114,6 +116,9 @@ def run_parallel(
             while pending and len(running) < max(jobs, 1):
                 with interrupts_held():
                     running.append(_Running(pending.pop(), analyze_one))
+            if while_waiting and running:
+                while_waiting()
+                while_waiting = None
             wait_for = None
             if timeout is not None:
                 soonest = min(r.started for r in running) + timeout

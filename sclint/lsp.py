@@ -110,7 +110,9 @@ def text_of(texts: dict[str, str], path: str) -> str:
 def run_analysis(texts: dict[str, str], settings: Settings) -> Analysis:
     """The model and findings of the open documents, as ``sclint check`` on them would
     give, with the editor's text of those that differ from the file on disk."""
-    unsaved = {path: text for path, text in texts.items() if suppress.read_source(path) != text}
+    unsaved = {
+        path: text for path, text in texts.items() if not os.path.isfile(path) or suppress.read_source(path) != text
+    }
     try:
         config = file_config(sorted(texts))
         request = Request(

@@ -136,6 +136,47 @@ def test_unsaved_text_is_parsed_and_kept_out_of_the_cache(project, tmp_path):
     assert "ool::Spare" not in {s.name for s in again.states()}
 
 
+MACHINE = """\
+#include <boost/statechart/state_machine.hpp>
+#include <boost/statechart/simple_state.hpp>
+namespace sc = boost::statechart;
+struct Idle;
+struct Unsaved : sc::state_machine< Unsaved, Idle > {};
+struct Idle : sc::simple_state< Idle, Unsaved > {};
+"""
+
+
+def test_an_unsaved_buffer_never_saved_yet_is_analysed(tmp_path):
+    """A file the editor created but has not saved: there is nothing on disk to read."""
+    source = str(tmp_path / "new.cpp")
+    model = analyze(Request(paths=[source], unsaved={source: MACHINE}))
+    assert model.failures == [] and [m.name for m in model.machines.values()] == ["Unsaved"]
+
+
+def test_the_language_server_analyses_buffers_not_saved_yet_with_the_others(tmp_path):
+    """A file the editor created and has not saved (empty, or with text) must not turn
+    the whole analysis into "no such file": its text is what clang reads."""
+    from sclint.lsp import Settings, run_analysis
+
+    chart = str(tmp_path / "chart.cpp")
+    texts = {chart: MACHINE, str(tmp_path / "empty.cpp"): ""}
+    analysis = run_analysis(texts, Settings())
+    assert analysis.problem == ""
+    assert [m.name for m in analysis.model.machines.values()] == ["Unsaved"]
+    assert analysis.model.failures == []
+
+
+def test_the_pre_filter_reads_an_unsaved_header_as_clang_will(tmp_path):
+    """On disk the header names no Boost.Statechart, so the TU including it would be
+    skipped; the editor's text of it declares a machine."""
+    (tmp_path / "chart.hpp").write_text("// nothing yet\n")
+    (tmp_path / "main.cpp").write_text('#include "chart.hpp"\n')
+    header = str(tmp_path / "chart.hpp")
+    assert analyze(Request(paths=[str(tmp_path / "main.cpp")])).machines == {}
+    model = analyze(Request(paths=[str(tmp_path / "main.cpp")], unsaved={header: MACHINE}))
+    assert [m.name for m in model.machines.values()] == ["Unsaved"] and model.skipped == []
+
+
 def test_touching_one_source_parses_only_that_translation_unit(project, tmp_path):
     cache = tmp_path / "cache"
     run_cached(project, cache)

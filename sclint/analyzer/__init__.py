@@ -83,10 +83,11 @@ class Request:
     while_parsing: Callable[[], object] | None = field(default=None, repr=False, compare=False)
 
 
-def collect_sources(paths: list[str], language_given: bool = False) -> list[str]:
+def collect_sources(paths: list[str], language_given: bool = False, unsaved: dict[str, str] | None = None) -> list[str]:
     """Files named, and the C++ sources below folders named (sorted, each once).  A named
     file must have a C or C++ suffix, unless the language is given (``-x`` after ``--``):
-    a CMakeLists.txt parsed as C++ would give only clang errors."""
+    a CMakeLists.txt parsed as C++ would give only clang errors.  A file of ``unsaved``
+    (an editor's buffer) need not be on disk: it may not be saved yet."""
     found: dict[str, None] = {}
     for item in paths:
         path = Path(item)
@@ -96,7 +97,8 @@ def collect_sources(paths: list[str], language_given: bool = False) -> list[str]
                 for name in sorted(files):
                     if name.endswith(SOURCE_SUFFIXES):
                         found[os.path.abspath(os.path.join(root, name))] = None
-        elif os.path.lexists(path):  # a dangling symlink too: that file's failure, not the run's
+        # a dangling symlink too: that file's failure, not the run's
+        elif os.path.lexists(path) or os.path.abspath(path) in (unsaved or {}):
             if not language_given and not item.endswith(SOURCE_SUFFIXES + HEADER_SUFFIXES + OTHER_CODE_SUFFIXES):
                 raise AnalysisError(
                     f"{item}: not a C or C++ file (its name does not end in .cpp, .hpp, ...); "
@@ -129,7 +131,8 @@ def plan(request: Request) -> list[CompileCommand]:
     known = {entry.file for entry in entries}
     commands = {entry.file: entry for entry in entries}
     through = {} if database else headers_through_includers(request)
-    for path in collect_sources(request.paths, language_given=any(a.startswith("-x") for a in request.extra_args)):
+    language_given = any(a.startswith("-x") for a in request.extra_args)
+    for path in collect_sources(request.paths, language_given, request.unsaved):
         if path in known or (database and path.endswith(HEADER_SUFFIXES)) or path in through:
             continue
         flags = HEADER_FLAGS if path.endswith(HEADER_SUFFIXES) else DEFAULT_FLAGS
@@ -339,13 +342,12 @@ def analyze_one(
         shown = os.fsencode(command.file).decode("utf-8", "backslashreplace")  # text every output can hold
         return Failure(shown, "cannot analyse: its name is not UTF-8, which libclang requires")
     try:
-        if unsaved and command.file in unsaved:
-            pass  # clang reads the editor's text: the file need not be on disk yet
-        # opening a FIFO or a device would block or never end: only regular files are read
-        elif not stat.S_ISREG(os.stat(command.file).st_mode):
-            return Failure(command.file, "cannot read: not a regular file")
-        with open(command.file, "rb"):
-            pass
+        if not unsaved or command.file not in unsaved:  # else clang reads the editor's text: not saved yet, perhaps
+            # opening a FIFO or a device would block or never end: only regular files are read
+            if not stat.S_ISREG(os.stat(command.file).st_mode):
+                return Failure(command.file, "cannot read: not a regular file")
+            with open(command.file, "rb"):
+                pass
     except OSError as err:
         return Failure(command.file, f"cannot read: {err.strerror or err}")
     args = [*without_error_policy(command.args), *boost_include_flags(command.args, boost_headers), *ANALYSIS_FLAGS]
@@ -422,9 +424,9 @@ class Analysis:
                 self.from_cache.append(number)
         todo = [n for n in numbers if n not in results]
         self.report_progress()
-        # an unsaved TU is always parsed: the pre-filter reads the file on disk
+        # an unsaved TU is always parsed; the pre-filter reads the editor's text of the headers
         screened = [n for n in todo if commands[n].file not in unsaved]
-        self.screening = Screening(commands, screened, prefilter) if self.request.prefilter else None
+        self.screening = Screening(commands, screened, prefilter, unsaved) if self.request.prefilter else None
         always = [n for n in todo if commands[n].file in unsaved]
         self.parse(always + self.screening.to_parse if self.screening else todo)
         if self.screening:

@@ -137,8 +137,11 @@ def wheel_resource_folders() -> list[str]:
 class Prefilter:
     """Verdicts for many TUs, each file read and each header looked up once a run."""
 
-    def __init__(self, compiler: list[str] | None = None):
-        """``compiler``: the compiler's own folders (default: ``compiler_folders()``)."""
+    def __init__(self, compiler: list[str] | None = None, unsaved: dict[str, str] | None = None):
+        """``compiler``: the compiler's own folders (default: ``compiler_folders()``);
+        ``unsaved``: an editor's text of files (``Request.unsaved``), read instead of the
+        file on disk, as clang will."""
+        self._unsaved = unsaved or {}
         #: The compiler's folders by sysroot.
         self._compilers: dict[str, list[str]] = {} if compiler is None else {"": compiler}
         self._scanned: dict[str, Scanned | None] = {}  # None: not a readable regular file
@@ -215,8 +218,10 @@ class Prefilter:
             return self._scanned[path]
         scanned = None
         try:
+            if path in self._unsaved:
+                scanned = self._read(self._unsaved[path].encode("utf-8", "surrogateescape"))
             # only regular files: opening a FIFO would block
-            if stat.S_ISREG(os.stat(path).st_mode):
+            elif stat.S_ISREG(os.stat(path).st_mode):
                 with open(path, "rb") as f:
                     scanned = self._read(f.read())
         except OSError:
@@ -391,13 +396,19 @@ class Screening:
     ``to_parse`` first; then, once their facts are known, ``also_to_parse`` the TUs
     that name one of their classes; the rest are ``skipped``."""
 
-    def __init__(self, commands: list[CompileCommand], numbers: list[int], prefilter: Prefilter | None = None):
+    def __init__(
+        self,
+        commands: list[CompileCommand],
+        numbers: list[int],
+        prefilter: Prefilter | None = None,
+        unsaved: dict[str, str] | None = None,
+    ):
         """``prefilter``: one that has read the files already (a shard's, which screened
-        every TU to share them out)."""
+        every TU to share them out); ``unsaved``: as for Prefilter."""
         from sclint.analyzer import boost_include_flags
 
         self.commands = commands
-        self.prefilter = prefilter or Prefilter()
+        self.prefilter = prefilter or Prefilter(unsaved=unsaved)
         verdicts = {n: self.prefilter.verdict(commands[n], boost_include_flags(commands[n].args)) for n in numbers}
         self.to_parse = [n for n, v in verdicts.items() if v.parse]
         self.skipped = [n for n, v in verdicts.items() if not v.parse]

@@ -7,8 +7,8 @@ check shows of a run (``Report``: its findings, the model's translation units an
 clang's diagnostics that the formats count and show, and what ``-v`` says) and is
 found by a hash of everything that decides those, besides the files:
 
-- sclint's version and the code of the sclint package (the rules, the pipeline, the
-  analyzer), and the libclang library (its size and mtime);
+- sclint's version and the sclint package's Python files (the rules, the pipeline,
+  the analyzer), and the libclang library (by size and mtime);
 - the current folder (findings name files relative to it);
 - the planned translation units with their flags (the compile database's, the
   configuration's and the command line's), and the paths reported on;
@@ -75,16 +75,20 @@ class Report:
 _encode_report, _decode_report = codec(Report)
 
 
-def code_digest() -> str:
-    """A hash of the sclint package's Python code: other rules, other findings, even
-    under the same version number (a development checkout, a patched install)."""
-    digest = hashlib.sha1()
+def code_stamps() -> list[list]:
+    """The sclint package's Python files (the rules, the pipeline, the analyzer) by
+    path, size and mtime: other code may make other findings under the same version
+    number (a development checkout, a patched install).  Stamps, as for every file the
+    memo trusts: some 70 stats a start, where hashing the code read 500 KB."""
     package = os.path.dirname(os.path.abspath(__file__))
-    sources = [os.path.join(folder, name) for folder, _, names in os.walk(package) for name in names]
-    for source in sorted(s for s in sources if s.endswith(".py")):
-        with open(source, "rb") as file:
-            digest.update(os.path.relpath(source, package).encode() + b"\0" + file.read() + b"\0")
-    return digest.hexdigest()
+    stamps = []
+    for folder, subfolders, names in os.walk(package):
+        subfolders[:] = sorted(name for name in subfolders if name != "__pycache__")
+        for name in sorted(names):
+            if name.endswith(".py"):
+                stat = os.stat(os.path.join(folder, name))
+                stamps.append([os.path.relpath(os.path.join(folder, name), package), stat.st_size, stat.st_mtime_ns])
+    return stamps
 
 
 def libclang_stamp() -> list:
@@ -119,7 +123,7 @@ class FindingsMemo:
         self.started_ns = time.time_ns()
         run = {
             "format": FORMAT,
-            "sclint": [__version__, code_digest()],
+            "sclint": [__version__, code_stamps()],
             "libclang": libclang_stamp(),
             "folder": self.root,
             "environment": [os.environ.get(name, "") for name in _INCLUDE_ENVIRONMENT],

@@ -195,3 +195,19 @@ def test_a_run_during_which_an_input_changed_is_not_remembered(project, capsys):
     os.utime("chart.hpp", ns=(later, later))
     check(capsys, ".")
     assert memo_entries(project.parent / "cache") == []
+
+
+def test_other_sclint_code_is_another_run(project, capsys, monkeypatch):
+    """A rule edited in a development checkout, or a patched install, under the same
+    version number: the key holds the stamps of the package's Python files."""
+    from sclint import memo
+
+    check(capsys, "-v", ".")
+    assert reused(check(capsys, "-v", ".")[2])
+    stamps = memo.code_stamps()
+    listed = {path for path, _, _ in stamps}
+    assert {"memo.py", os.path.join("rules", "unreachable_state.py"), os.path.join("analyzer", "extract.py")} <= listed
+    assert all(size == os.path.getsize(Path(memo.__file__).parent / path) for path, size, _ in stamps)
+    edited = [[path, size + path.endswith("unreachable_state.py"), mtime] for path, size, mtime in stamps]
+    monkeypatch.setattr(memo, "code_stamps", lambda: edited)
+    assert not reused(check(capsys, "-v", ".")[2])

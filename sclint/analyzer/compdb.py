@@ -53,12 +53,23 @@ def find_database(build_dir: str | None, inputs: list[str]) -> Path | None:
         if base in seen:
             continue
         seen.add(base)
-        subdirs = list(BUILD_DIRS) + sorted(p.name for p in base.glob("cmake-build-*") if p.is_dir())
+        subdirs = list(BUILD_DIRS) + cmake_build_folders(base)
         for sub in subdirs:
             candidate = base / sub / DATABASE
             if candidate.is_file():
                 return candidate
     return None
+
+
+def cmake_build_folders(base: Path) -> list[str]:
+    """The names of base's ``cmake-build-*`` folders (CLion's), sorted; none when base
+    cannot be listed.  (A scandir: Path.glob costs a start 0.2 ms a folder, and the
+    search looks in every folder above the inputs.)"""
+    try:
+        with os.scandir(base) as entries:
+            return sorted(e.name for e in entries if e.name.startswith("cmake-build-") and e.is_dir())
+    except OSError:
+        return []
 
 
 #: What an entry holds, as said to a person who wrote or generated a bad one.

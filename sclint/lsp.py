@@ -40,10 +40,12 @@ from sclint.config import ConfigError
 from sclint.docs import help_uri
 from sclint.findings import Finding
 from sclint.lint import lint
-from sclint.model import Event, Location, Machine, Model, Reaction, State
+from sclint.model import Event, Location, Machine, Model, State
 from sclint.render import GraphvizMissing, RenderError, render
+from sclint.reporters import table
 from sclint.reporters.dot import to_dot
 from sclint.reporters.mermaid import to_mermaid
+from sclint.reporters.names import Namer
 from sclint.rules import find_rule
 
 #: After an edit, the analysis waits this long for the next keystroke (initializationOptions' debounceMs).
@@ -286,42 +288,22 @@ def machine_at(analysis: Analysis, path: str, position: types.Position) -> Machi
 # -- hover --------------------------------------------------------------------------------
 
 
-def cell(text: str) -> str:
-    return text.replace("|", "\\|")
-
-
-def target_of(model: Model, reaction: Reaction) -> str:
-    if not reaction.targets:
-        return "—"
-    history = f" ({reaction.history} history)" if reaction.history else ""
-    return ", ".join(f"`{model.name(usr)}`" for usr in reaction.targets) + history
-
-
-def reactions_table(model: Model, rows: list[tuple[str, Reaction]], first: str) -> str:
-    """A Markdown table of reactions; ``first`` names the first column (event or state)."""
-    lines = [f"| {first} | kind | target | action |", "| --- | --- | --- | --- |"]
-    for label, reaction in rows:
-        action = f"`{reaction.action}`" if reaction.action else "—"
-        lines.append(f"| `{cell(label)}` | {reaction.kind} | {cell(target_of(model, reaction))} | {cell(action)} |")
-    return "\n".join(lines)
-
-
-def hierarchy_of(model: Model, state: State) -> str:
-    machine = model.machines[state.machine]
-    outer = [model.name(usr) for usr in reversed(machine.ancestors(state.usr))]
-    return " › ".join([machine.name, *outer, state.name])
-
-
 def hover_markdown(analysis: Analysis, thing: Machine | State | Event) -> str:
+    """A state: its path in its machine and its reactions; an event: the reactions to
+    it; a machine: its kind and size.  Each with its findings.  The reactions are the
+    rows ``sclint table`` shows, named as every output names them (reporters/names.py)."""
     model = analysis.model
     if isinstance(thing, State):
-        parts = [f"**state** `{hierarchy_of(model, thing)}`"]
-        rows = [(model.name(r.event), r) for r in sorted(thing.reactions, key=lambda r: r.index)]
-        parts.append(reactions_table(model, rows, "event") if rows else "No reactions.")
+        machine = model.machines[thing.machine]
+        parts = [f"**state** `{Namer(model, machine).path(thing.usr)}` of `{machine.name}`"]
+        rows = [row.cells()[2:6] for row in table.machine_rows(model, machine) if row.reaction.state == thing.usr]
+        heading = ("event", "kind", "target", "action")
+        parts.append(table.markdown_table(heading, rows).rstrip() if rows else "No reactions.")
     elif isinstance(thing, Event):
         parts = [f"**event** `{thing.name}`"]
-        rows = [(s.name, r) for s in model.states() for r in s.reactions if r.event == thing.usr]
-        parts.append(reactions_table(model, rows, "state") if rows else "No state reacts to it.")
+        rows = [row.cells()[:2] + row.cells()[3:6] for row in table.rows(model) if row.reaction.event == thing.usr]
+        heading = ("machine", "state", "kind", "target", "action")
+        parts.append(table.markdown_table(heading, rows).rstrip() if rows else "No state reacts to it.")
     else:
         parts = [f"**state machine** `{thing.name}` ({thing.kind}, {len(thing.states)} states)"]
     about = [f for f in analysis.findings if f.subject.usr == thing.usr]

@@ -202,15 +202,14 @@ async def test_hover_on_a_state_shows_its_place_reactions_and_findings(client: L
         types.HoverParams(types.TextDocumentIdentifier(uri), position_of(text, "On : sc::simple_state"))
     )
     markdown = hover.contents.value
-    assert "`no_react::Lamp › no_react::On`" in markdown
-    assert "| `no_react::EvFlip` | transition | `no_react::Off` | — |" in markdown
-    assert "| `no_react::EvCheck` | custom | — | — |" in markdown
+    assert "**state** `On` of `no_react::Lamp`" in markdown  # named as `sclint table` names it
+    assert "| EvFlip | transition | Off |  |\n| EvCheck | custom |  |  |" in markdown
     assert "SC204 custom-reaction-without-react" in markdown
     event = await client.text_document_hover_async(
         types.HoverParams(types.TextDocumentIdentifier(uri), position_of(text, "EvFlip", skip=3))
     )
     assert "**event** `no_react::EvFlip`" in event.contents.value
-    assert "| `no_react::Off` | transition | `no_react::On` | — |" in event.contents.value
+    assert "| no\\_react::Lamp | Off | transition | On |  |" in event.contents.value
     nothing = await client.text_document_hover_async(
         types.HoverParams(types.TextDocumentIdentifier(uri), position_of(text, "typedef"))
     )

@@ -263,13 +263,10 @@ def test_graphviz_draws_every_state_in_its_parent_and_every_transition(in_root, 
                 assert (reaction.state, head) in drawn, f"no arrow {arrow} ({where})"
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="dot hands a cluster's id down to the unnamed clusters inside it (a composite's outline, "
-    "its regions), so the machine's and composites' ids come twice or more in the SVG",
-)
 def test_graphviz_gives_each_part_its_own_id(in_root):
-    """An id names one part of the picture (a page finds a state by it)."""
+    """An id names one part of the picture (a page finds a state by it).  dot hands a
+    cluster's id down to a cluster inside that names none, so a composite's outline and
+    its regions name their own."""
     doubled = {}
     for name in DRAWN:
         model = model_of(drawn_path(name))

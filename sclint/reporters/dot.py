@@ -174,7 +174,9 @@ class MachineDrawing:
             if len(regions) > 1:
                 self.cluster(depth, f"cluster.{dot_id(container)}.region{region.index}")
                 tooltip = f"region {region.index} of {self.display(container)}"
-                self.graph(depth + 1, label="", style="dashed", color=GREY, margin=8, tooltip=tooltip)
+                # an id of its own: a cluster that names none takes the enclosing one's
+                ident = f"{dot_id(container)}.region{region.index}"
+                self.graph(depth + 1, label="", style="dashed", color=GREY, margin=8, tooltip=tooltip, id=ident)
                 inner = depth + 1
             bullet = self.bullet_id(container, region.index)
             if region.initial_declared:
@@ -240,7 +242,8 @@ class MachineDrawing:
         if node.initial:
             self.cluster(depth, f"cluster.{dot_id(node.usr)}.outline")
             color = self.style(node).get("color", "black")
-            self.graph(depth + 1, label="", style="rounded", margin=4, color=color, **link)
+            ident = f"{dot_id(node.usr)}.outline"  # its own, as for a region
+            self.graph(depth + 1, label="", style="rounded", margin=4, color=color, id=ident, **link)
             depth += 1
         self.cluster(depth, f"cluster.{dot_id(node.usr)}")
         self.graph(depth + 1, label=self.label(node), margin=10, id=dot_id(node.usr), **self.style(node), **link)

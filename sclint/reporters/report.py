@@ -123,7 +123,7 @@ class Page:
 
 def interactive_svg(svg: str, page: Page, drawing: MachineDiagram) -> str:
     """dot's SVG of one machine, ready for the page: each state's node or cluster
-    (found by its <title>, as dot copies cluster ids to inner clusters) says which state
+    (found by its <title>) says which state
     it is and takes the keyboard focus; each reaction's edge says which states it joins;
     links and ids are dropped (a click selects, the details give the source link)."""
     root = parse_svg(svg)
@@ -208,8 +208,8 @@ def parse_svg(svg: str) -> ET.Element:
 
 
 def without_links(root: ET.Element) -> str:
-    """The SVG as text, without dot's ids (doubled in clusters, and the page's own ids
-    must stay unique) and links (the page selects on a click instead)."""
+    """The SVG as text, without dot's ids (the page's own ids must stay unique) and
+    links (the page selects on a click instead)."""
     for element in root.iter():
         element.attrib.pop("id", None)
         element.attrib.pop(f"{{{XLINK_NS}}}href", None)

@@ -1,18 +1,23 @@
 """The Boost.Statechart examples analysed one folder per invocation, as a user or a hook would.
 
-    python bench/folders.py [--repeat 3]
+    python bench/folders.py [--repeat 3] [--against DIR]
 
 Each round, for each example folder in turn: ``clang++ -fsyntax-only`` on each of its
 sources, ``sclint check FOLDER --jobs 1 --no-cache`` (cold) and ``sclint check FOLDER``
 with that folder's cache filled (warm, nothing changed).  Totals over the folders are
 compared (medians of the rounds; wall time and CPU time, user + system), the cold and
-the warm runs to clang.  Benchmarks are not tests: nothing here asserts a time.
+the warm runs to clang.  ``--against DIR`` (a checkout of another commit, e.g.
+``git worktree add /tmp/before HEAD~3``) also times the sclint package in DIR, in the
+same rounds (the same sclint script, with PYTHONPATH=DIR): this machine's speed drifts
+by more between two runs than a change of start-up moves it.  Benchmarks are not tests:
+nothing here asserts a time.
 """
 
 from __future__ import annotations
 
 import argparse
 import compileall
+import os
 import shutil
 import statistics
 import subprocess
@@ -28,40 +33,52 @@ def main() -> None:
     parser.add_argument("--repeat", type=int, default=3)
     parser.add_argument("--clang", default=shutil.which("clang++") or "clang++")
     parser.add_argument("--sclint", default=str(Path(sys.executable).with_name("sclint")))
+    parser.add_argument("--against", metavar="DIR", help="also time the sclint package of this checkout")
     args = parser.parse_args()
 
-    compileall.compile_dir(ROOT / "sclint", quiet=1)  # as pip leaves an installed sclint
+    #: Each sclint timed: its name's suffix, and the environment it runs in.
+    packages = {"": None}
+    if args.against:
+        packages[f" ({args.against})"] = {**os.environ, "PYTHONPATH": os.path.abspath(args.against)}
+    for checkout in [ROOT, *([args.against] if args.against else [])]:
+        compileall.compile_dir(Path(checkout) / "sclint", quiet=1)  # as pip leaves an installed sclint
     scratch = Path(tempfile.mkdtemp(prefix="sclint-folders-"))
     folders = sorted(p for p in EXAMPLES.iterdir() if p.is_dir() and any(p.glob("*.cpp")))
     check = [args.sclint, "check", "--exit-zero"]
-    for folder in folders:  # fill each folder's cache
-        fill = [*check, "--cache-dir", str(scratch / folder.name), str(folder)]
-        subprocess.run(fill, capture_output=True, check=False)
-    wall = {"clang": [], "cold -j1": [], "warm": []}
+    for (suffix, env), folder in ((package, folder) for package in packages.items() for folder in folders):
+        fill = [*check, "--cache-dir", str(scratch / f"{folder.name}{suffix}"), str(folder)]
+        subprocess.run(fill, capture_output=True, check=False, env=env)  # fill each folder's cache
+    wall = {"clang": [], **{f"{kind}{suffix}": [] for suffix in packages for kind in ("cold -j1", "warm")}}
     cpu = {name: [] for name in wall}
     for _ in range(args.repeat):
         totals = {name: [0.0, 0.0] for name in wall}
         for folder in folders:
-            runs = {
-                "clang": [[args.clang, "-fsyntax-only", "-std=c++17", str(c)] for c in sorted(folder.glob("*.cpp"))],
-                "cold -j1": [[*check, "--jobs", "1", "--no-cache", str(folder)]],
-                "warm": [[*check, "--cache-dir", str(scratch / folder.name), str(folder)]],
-            }
+            sources = sorted(folder.glob("*.cpp"))
+            runs = {"clang": [([args.clang, "-fsyntax-only", "-std=c++17", str(c)], None) for c in sources]}
+            for suffix, env in packages.items():
+                runs[f"cold -j1{suffix}"] = [([*check, "--jobs", "1", "--no-cache", str(folder)], env)]
+                warm = [*check, "--cache-dir", str(scratch / f"{folder.name}{suffix}"), str(folder)]
+                runs[f"warm{suffix}"] = [(warm, env)]
             for name, argvs in runs.items():
-                for argv in argvs:
-                    elapsed, used = seconds(argv)
+                for argv, env in argvs:
+                    elapsed, used = seconds(argv, env)
                     totals[name][0] += elapsed
                     totals[name][1] += used
         for name, (elapsed, used) in totals.items():
             wall[name].append(elapsed)
             cpu[name].append(used)
     print(f"{len(folders)} folders of {EXAMPLES}, one invocation each; medians of {args.repeat} rounds")
-    print(f"{'':9} {'wall s':>8} {'ratio':>6} {'CPU s':>8} {'ratio':>6}   (wall of each round)")
+    width = max(map(len, wall))
+    print(f"{'':{width}} {'wall s':>8} {'ratio':>6} {'CPU s':>8} {'ratio':>6}   (wall of each round)")
     for name in wall:
         w, c = statistics.median(wall[name]), statistics.median(cpu[name])
         ratio_w, ratio_c = w / statistics.median(wall["clang"]), c / statistics.median(cpu["clang"])
         rounds = " ".join(f"{t:.2f}" for t in wall[name])
-        print(f"{name:9} {w:8.2f} {ratio_w:6.3f} {c:8.2f} {ratio_c:6.3f}   ({rounds})")
+        print(f"{name:{width}} {w:8.2f} {ratio_w:6.3f} {c:8.2f} {ratio_c:6.3f}   ({rounds})")
+    for suffix in packages:  # the warm target is a share of the cold run
+        warm, cold = (statistics.median(wall[f"{kind}{suffix}"]) for kind in ("warm", "cold -j1"))
+        warm_cpu, cold_cpu = (statistics.median(cpu[f"{kind}{suffix}"]) for kind in ("warm", "cold -j1"))
+        print(f"warm{suffix} is {warm / cold:.1%} of cold{suffix} (wall), {warm_cpu / cold_cpu:.1%} (CPU)")
     shutil.rmtree(scratch, ignore_errors=True)
 
 

@@ -33,10 +33,10 @@ ROOT = Path(__file__).resolve().parents[1]
 EXAMPLES = Path("/usr/share/doc/libboost1.74-doc/examples/libs/statechart/example")
 
 
-def seconds(argv: list[str]) -> tuple[float, float]:
+def seconds(argv: list[str], env: dict[str, str] | None = None) -> tuple[float, float]:
     """(wall seconds, CPU seconds: user + system of the process and its children)."""
     start = time.perf_counter()
-    process = subprocess.Popen(argv, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    process = subprocess.Popen(argv, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, env=env)
     _, _, usage = os.wait4(process.pid, 0)
     return time.perf_counter() - start, usage.ru_utime + usage.ru_stime
 

@@ -177,6 +177,17 @@ def test_the_pre_filter_reads_an_unsaved_header_as_clang_will(tmp_path):
     assert [m.name for m in model.machines.values()] == ["Unsaved"] and model.skipped == []
 
 
+def test_another_libclang_or_other_bindings_key_other_entries(project, tmp_path, monkeypatch):
+    from sclint.analyzer import libclang
+
+    assert libclang.version().startswith("clang version ") and ", bindings " in libclang.version()
+    command = plan(Request(paths=[str(project / "a.cpp")]))[0]
+    keys = {FactsCache(tmp_path / "cache").key(command)}
+    monkeypatch.setattr(libclang, "version", lambda: "clang version 99.0.0, bindings 0")
+    keys.add(FactsCache(tmp_path / "cache").key(command))
+    assert len(keys) == 2 and None not in keys
+
+
 def test_touching_one_source_parses_only_that_translation_unit(project, tmp_path):
     cache = tmp_path / "cache"
     run_cached(project, cache)

@@ -8,9 +8,9 @@ breaks parsing against the libstdc++ that Debian's Boost is built for: we turn t
 from __future__ import annotations
 
 import ctypes
+import hashlib
 import os
 import sys
-from importlib import metadata
 
 from clang import cindex
 
@@ -42,8 +42,13 @@ def index() -> cindex.Index:
 
 
 def version() -> str:
-    """The libclang wheel's version (part of the cache key: another clang, other facts)."""
-    return metadata.version("libclang-ng")
+    """The library's version ("clang version 22.1.4") and a hash of its bindings' code
+    (cindex.py), part of the cache key: another clang or other bindings may give other
+    facts.  Asked of them, not of the wheel's metadata: importlib.metadata takes 40 ms
+    to import, which a run would pay before its first worker starts."""
+    with open(cindex.__file__, "rb") as bindings:
+        digest = hashlib.sha1(bindings.read()).hexdigest()[:16]
+    return f"{cindex._CXString.from_result(_clang_version())}, bindings {digest}"
 
 
 def parse(
@@ -103,6 +108,7 @@ _file_address = _prototype(
     ctypes.c_void_p,
 )
 _file_name = _prototype("clang_getFileName", cindex._CXString, ctypes.c_void_p)
+_clang_version = _prototype("clang_getClangVersion", cindex._CXString)
 _inclusions = _prototype(
     "clang_getInclusions",
     None,

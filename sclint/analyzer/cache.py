@@ -1,9 +1,10 @@
 """Per-translation-unit facts cache, so that a warm run re-parses nothing.
 
 An entry is found by a hash of the TU's path, content and flags, of the sclint and
-libclang versions (the library's and its bindings') and of the analyzer's code; it holds the facts and the files the TU
-included, each with its size, mtime and content hash, and it is used only while every
-one of them still matches (a changed header invalidates exactly the TUs that include it).
+libclang versions (the library's and its bindings') and of the analyzer's code; it holds
+the facts and the files the TU included, each with its size, mtime and content hash, and
+it is used only while every one of them still matches (a changed header invalidates
+exactly the TUs that include it).
 
 The cache lives in the analysed tree, so it is read as a stranger's data: an entry is
 JSON (``sclint-cache/1``, the facts in ``factsdata``'s ``sclint-facts/1``), never

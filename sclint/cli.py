@@ -287,10 +287,10 @@ def add_table_parser(commands) -> None:
 
 def run_table(args, extra) -> int:
     """Informational, so never exit 1; files that gave no facts make the table partial: exit 2."""
-    from sclint.lint import lint
     from sclint.reporters import table
 
     model = analyze_showing_progress(request_from(args, extra), then_lint=True)
+    from sclint.lint import lint  # imported while the TUs parsed: see import_linting
     findings = lint(model, file_config(args.paths))  # counted as `check` reports them
     write_output(args.output, table.render(model, findings, args.format))
     for failure in model.failures:
@@ -444,9 +444,9 @@ def checked(request: Request, config: Config, baseline) -> tuple[Model, list, li
     reused = memo.get() if memo else None
     if reused is not None:
         return Model(files=reused.files, diagnostics=reused.diagnostics), reused.findings, [REUSED, *reused.verbose]
-    from sclint.lint import lint
 
     model = analyze_showing_progress(request, notes=False, then_lint=True)
+    from sclint.lint import lint  # imported while the TUs parsed: see import_linting
     findings = lint(model, config, in_scope=lambda path: in_scope(path, scope), baseline=baseline)
     verbose = verbose_lines(model, scope)
     if memo and not model.failures:  # a TU that gave no facts is tried again next time
@@ -607,7 +607,6 @@ def run_diagram(args, extra) -> int:
 
     With ``--check`` nothing is written: each file that differs from what would be
     written (or is missing) is named in one line, and the exit code is 1."""
-    from sclint.lint import lint
     from sclint.render import GraphvizMissing, RenderError, render
     from sclint.reporters.dot import to_dot
     from sclint.reporters.mermaid import to_mermaid
@@ -617,6 +616,7 @@ def run_diagram(args, extra) -> int:
         raise UsageError("--check compares diagram files: name them with -o")
     config = file_config(args.paths)  # read before the analysis: a bad file fails fast
     model = analyze_showing_progress(request_from(args, extra), then_lint=True)
+    from sclint.lint import lint  # imported while the TUs parsed: see import_linting
     findings = lint(model, config)  # drawn as `check` reports them
     missing: GraphvizMissing | None = None
     stale: list[str] = []
@@ -689,7 +689,6 @@ def analyse_side(args, extra: list[str], config: Config, top: str, root: str, la
     itself for the working tree); SideFailed when a TU gave no facts."""
     from sclint.diff import Side
     from sclint.fingerprint import fingerprints
-    from sclint.lint import lint
 
     build_dir = args.build_dir or config.compile_commands
     paths = list(args.paths) or ([] if find_database(build_dir, []) else ["."])  # default: this folder
@@ -703,6 +702,7 @@ def analyse_side(args, extra: list[str], config: Config, top: str, root: str, la
     if config.exclude:
         request.exclude = lambda file: config.excluded(moved(file, root, top))
     model = analyze_showing_progress(request, then_lint=True)
+    from sclint.lint import lint  # imported while the TUs parsed: see import_linting
     # a TU clang could not parse whole has machines missing: its diff would be wrong
     broken = [(f.file, f.message) for f in model.failures] + [
         (d.file, f"clang {d.severity}: {d.message}") for d in model.diagnostics if d.severity in ("error", "fatal")
@@ -774,7 +774,6 @@ def run_report(args, extra) -> int:
     """The findings are check's (configuration, --select/--ignore, suppressions, scope,
     baseline), the diagrams diagram's SVG.  Exit 0 when written; 2 when it could not be,
     or when some file gave no facts (the report names them, as its summary's "failed")."""
-    from sclint.lint import lint
     from sclint.render import GraphvizMissing, RenderError, render
     from sclint.reporters.dot import dot_of, to_dot
     from sclint.reporters.report import render as html_report
@@ -783,6 +782,7 @@ def run_report(args, extra) -> int:
     config, request = check_config(args, extra)
     baseline = load_baseline(args.baseline) if args.baseline else None
     model = analyze_showing_progress(request, then_lint=True)
+    from sclint.lint import lint  # imported while the TUs parsed: see import_linting
     scope = report_scope(request)
     findings = lint(model, config, in_scope=lambda path: in_scope(path, scope), baseline=baseline)
     folder = links_from(args.output)

@@ -17,6 +17,11 @@ from clang import cindex
 from sclint.model import Location
 
 cindex.Config.libcxx_dir = None
+_WHEEL_LIBRARY = os.path.join(cindex.Config.library_path or "", "libclang.so")
+if cindex.Config.library_file is None and sys.platform.startswith("linux") and os.path.isfile(_WHEEL_LIBRARY):
+    # the file the bindings would load, named for them: finding it, they import
+    # platform (5 ms of a start) to learn the system's name
+    cindex.Config.library_file = _WHEEL_LIBRARY
 
 #: CXTranslationUnit_KeepGoing (not exposed by cindex): a missing project header does
 #: not stop the parse, so the rest of the file is still analysed.

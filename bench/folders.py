@@ -75,6 +75,15 @@ def main() -> None:
         ratio_w, ratio_c = w / statistics.median(wall["clang"]), c / statistics.median(cpu["clang"])
         rounds = " ".join(f"{t:.2f}" for t in wall[name])
         print(f"{name:{width}} {w:8.2f} {ratio_w:6.3f} {c:8.2f} {ratio_c:6.3f}   ({rounds})")
+    # each round's own ratios too: the machine's speed drifts from round to round, and a
+    # round's runs share its speed
+    print("medians of each round's ratio:", end="")
+    for name in wall:
+        if name != "clang":
+            within = statistics.median(t / base for t, base in zip(wall[name], wall["clang"]))
+            within_cpu = statistics.median(t / base for t, base in zip(cpu[name], cpu["clang"]))
+            print(f"  {name} {within:.3f} wall, {within_cpu:.3f} CPU;", end="")
+    print()
     for suffix in packages:  # the warm target is a share of the cold run
         warm, cold = (statistics.median(wall[f"{kind}{suffix}"]) for kind in ("warm", "cold -j1"))
         warm_cpu, cold_cpu = (statistics.median(cpu[f"{kind}{suffix}"]) for kind in ("warm", "cold -j1"))

@@ -308,6 +308,35 @@ def test_a_project_header_body_is_never_lost_to_skipping(tmp_path, monkeypatch):
     assert seen == ("custom", ["B"], {"transit"})
 
 
+def test_an_unsaved_header_body_is_never_lost_to_skipping(tmp_path, monkeypatch):
+    """The editor's text of the header holds the react() body; the file on disk only
+    declares it.  The extractor's check of a skipped body reads the editor's text, as
+    clang did: a check of the file on disk would keep the facts of the skipped parse."""
+    from sclint.analyzer import SKIPPING_PAYS_FROM, libclang
+
+    header = tmp_path / "machine.hpp"
+    header.write_text(HEADER_WITH_REACT_BODY.replace("{ return transit< B >(); }", ";"))
+    events = "m.process_event( EvGo() ); " * SKIPPING_PAYS_FROM
+    (tmp_path / "main.cpp").write_text(f"#include <machine.hpp>\nvoid run() {{ M m; m.initiate(); {events}}}\n")
+    skipped = []
+    parse = libclang.parse
+
+    def parse_noting_skips(path, args, skip_preamble_bodies=False, unsaved=None):
+        skipped.append(skip_preamble_bodies)
+        return parse(path, args, skip_preamble_bodies, unsaved)
+
+    monkeypatch.setattr(libclang, "parse", parse_noting_skips)
+    (command,) = plan(Request(paths=[str(tmp_path / "main.cpp")], extra_args=[f"-I{tmp_path}"]))
+    facts = analyze_one(command, unsaved={str(header): HEADER_WITH_REACT_BODY})
+    assert skipped == [True, False]
+    merger = Merger()
+    merger.add(facts)
+    model = merger.build()
+    (reaction,) = model.reactions()
+    seen = (reaction.kind, [model.name(t) for t in reaction.targets], reaction.results)
+    assert seen == ("custom", ["B"], {"transit"})
+
+
 # -- entries from a stranger: the cache is data ---------------------------------------
 
 

@@ -257,17 +257,23 @@ _INSTANTIATES = re.compile(
 SKIPPING_PAYS_FROM = 20
 
 
-def project_sources(command: CompileCommand, limit: int = 200) -> Iterator[tuple[str, bytes]]:
+def project_sources(
+    command: CompileCommand, unsaved: dict[str, str] | None = None, limit: int = 200
+) -> Iterator[tuple[str, bytes]]:
     """(path, text) of the TU's main file and of the headers it includes with ``"..."``,
-    followed through the headers they so include (each once, at most ``limit``)."""
+    followed through the headers they so include (each once, at most ``limit``); the
+    text of a file of ``unsaved`` is the editor's."""
     folders = [os.path.dirname(command.file)]
     folders += [value for _, value in flag_values(command.args, ("-I", "-iquote"))]
     pending, seen = [command.file], {command.file}
     while pending:
         path = pending.pop()
         try:
-            with open(path, "rb") as f:
-                text = f.read()
+            if unsaved and path in unsaved:
+                text = unsaved[path].encode("utf-8", "surrogateescape")
+            else:
+                with open(path, "rb") as f:
+                    text = f.read()
         except OSError:
             continue
         yield path, text
@@ -275,21 +281,21 @@ def project_sources(command: CompileCommand, limit: int = 200) -> Iterator[tuple
             name = os.fsdecode(name)
             for folder in [os.path.dirname(path), *folders]:
                 candidate = os.path.normpath(os.path.join(folder, name))
-                if os.path.isfile(candidate):
+                if os.path.isfile(candidate) or candidate in (unsaved or {}):
                     if candidate not in seen and len(seen) < limit:
                         seen.add(candidate)
                         pending.append(candidate)
                     break
 
 
-def skipping_preamble_bodies_pays(command: CompileCommand) -> bool:
+def skipping_preamble_bodies_pays(command: CompileCommand, unsaved: dict[str, str] | None = None) -> bool:
     """Whether to parse first without the preamble's function bodies: when no header
     the TU includes with ``"..."`` holds a function body (a project body would be
     skipped, and the TU parsed twice) and the project's code gives clang enough to
     instantiate.  Only a prediction of speed: the extractor's check after the parse is
     what keeps the facts whole."""
     instantiations = 0
-    for path, text in project_sources(command):
+    for path, text in project_sources(command, unsaved):
         if path != command.file and _BODY.search(text):
             return False
         instantiations += len(_INSTANTIATES.findall(text))
@@ -328,9 +334,8 @@ def analyze_one(
     """Facts of one translation unit, or a Failure; never raises.  ``boost_headers``:
     see ``boost_include_flags``; ``skip_preamble_bodies``: whether to try skipping the
     preamble's bodies first (None: when ``skipping_preamble_bodies_pays``; tests
-    compare both ways); ``unsaved``: see ``Request.unsaved``.  With unsaved files the
-    preamble's bodies are never skipped: whether that pays, and whether a skipped body
-    was the project's, is read from the files on disk."""
+    compare both ways); ``unsaved``: see ``Request.unsaved``, whose text the prediction
+    and the extractor's check of a skipped body read instead of the file on disk."""
     import stat
 
     from sclint.analyzer import libclang
@@ -354,10 +359,8 @@ def analyze_one(
     try:
         # Without the preamble's function bodies when that pays; again in full when a
         # project body was among them (see libclang.SKIP_PREAMBLE_BODIES).
-        if unsaved:
-            skip_preamble_bodies = False
-        elif skip_preamble_bodies is None:
-            skip_preamble_bodies = skipping_preamble_bodies_pays(command)
+        if skip_preamble_bodies is None:
+            skip_preamble_bodies = skipping_preamble_bodies_pays(command, unsaved)
         # A parse that builds a preamble drops clang's word on the flags, so it is asked
         # then anyway; else only when some flag may be one clang does not know.
         flag_diagnostics, ignored = [], []
@@ -368,7 +371,7 @@ def analyze_one(
         attempts = (True, False) if skip_preamble_bodies else (False,)
         for skip in attempts:
             tu = libclang.parse(command.file, args, skip_preamble_bodies=skip, unsaved=unsaved)
-            extractor = Extractor(tu, bodies_skipped_in_preamble=skip)
+            extractor = Extractor(tu, bodies_skipped_in_preamble=skip, unsaved=unsaved)
             facts = extractor.run()
             del tu
             if extractor.missed_project_bodies:

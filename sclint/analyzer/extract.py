@@ -36,8 +36,12 @@ FUNCTION_KINDS = {
 
 
 class Extractor:
-    def __init__(self, tu: ci.TranslationUnit, bodies_skipped_in_preamble: bool = False):
+    def __init__(
+        self, tu: ci.TranslationUnit, bodies_skipped_in_preamble: bool = False, unsaved: dict[str, str] | None = None
+    ):
+        """``unsaved``: the editor's text of files the TU was parsed with (Request.unsaved)."""
         self.tu = tu
+        self._unsaved = unsaved or {}
         self.facts = TUFacts(file=os.path.abspath(tu.spelling))
         self._project_cache: dict[int, bool] = {}  # by file handle
         self._bodies_skipped_in_preamble = bodies_skipped_in_preamble
@@ -124,6 +128,8 @@ class Extractor:
         if os.path.abspath(path) == self.facts.file:
             return False  # the main file is not the preamble: its bodies are all parsed
         source = self._sources.get(path)
+        if source is None and os.path.abspath(path) in self._unsaved:  # clang's offsets are into that text
+            source = self._sources[path] = self._unsaved[os.path.abspath(path)].encode("utf-8", "surrogateescape")
         if source is None:
             try:
                 with open(path, "rb") as f:

@@ -281,14 +281,14 @@ struct A : sc::simple_state< A, M > {
 """
 
 
-def test_a_project_header_body_is_never_lost_to_skipping(tmp_path, monkeypatch):
-    """A react() body in a header reached through <...>, which the prediction does not
-    follow: the first parse skips it, the extractor notices, the full parse reads it."""
+def parsed_through_skipping(folder, monkeypatch, unsaved=None):
+    """analyze_one of a main.cpp that posts enough to make skipping the preamble's
+    bodies pay, with ``-I folder`` (where machine.hpp is): (whether each parse skipped,
+    the one reaction of its facts as (kind, targets, results))."""
     from sclint.analyzer import SKIPPING_PAYS_FROM, libclang
 
-    (tmp_path / "machine.hpp").write_text(HEADER_WITH_REACT_BODY)
     events = "m.process_event( EvGo() ); " * SKIPPING_PAYS_FROM
-    (tmp_path / "main.cpp").write_text(f"#include <machine.hpp>\nvoid run() {{ M m; m.initiate(); {events}}}\n")
+    (folder / "main.cpp").write_text(f"#include <machine.hpp>\nvoid run() {{ M m; m.initiate(); {events}}}\n")
     skipped = []
     parse = libclang.parse
 
@@ -297,44 +297,32 @@ def test_a_project_header_body_is_never_lost_to_skipping(tmp_path, monkeypatch):
         return parse(path, args, skip_preamble_bodies, unsaved)
 
     monkeypatch.setattr(libclang, "parse", parse_noting_skips)
-    (command,) = plan(Request(paths=[str(tmp_path / "main.cpp")], extra_args=[f"-I{tmp_path}"]))
-    facts = analyze_one(command)
-    assert skipped == [True, False]
+    (command,) = plan(Request(paths=[str(folder / "main.cpp")], extra_args=[f"-I{folder}"]))
     merger = Merger()
-    merger.add(facts)
+    merger.add(analyze_one(command, unsaved=unsaved))
     model = merger.build()
     (reaction,) = model.reactions()
-    seen = (reaction.kind, [model.name(t) for t in reaction.targets], reaction.results)
-    assert seen == ("custom", ["B"], {"transit"})
+    return skipped, (reaction.kind, [model.name(t) for t in reaction.targets], reaction.results)
+
+
+def test_a_project_header_body_is_never_lost_to_skipping(tmp_path, monkeypatch):
+    """A react() body in a header reached through <...>, which the prediction does not
+    follow: the first parse skips it, the extractor notices, the full parse reads it."""
+    (tmp_path / "machine.hpp").write_text(HEADER_WITH_REACT_BODY)
+    skipped, reaction = parsed_through_skipping(tmp_path, monkeypatch)
+    assert skipped == [True, False]
+    assert reaction == ("custom", ["B"], {"transit"})
 
 
 def test_an_unsaved_header_body_is_never_lost_to_skipping(tmp_path, monkeypatch):
     """The editor's text of the header holds the react() body; the file on disk only
     declares it.  The extractor's check of a skipped body reads the editor's text, as
     clang did: a check of the file on disk would keep the facts of the skipped parse."""
-    from sclint.analyzer import SKIPPING_PAYS_FROM, libclang
-
     header = tmp_path / "machine.hpp"
     header.write_text(HEADER_WITH_REACT_BODY.replace("{ return transit< B >(); }", ";"))
-    events = "m.process_event( EvGo() ); " * SKIPPING_PAYS_FROM
-    (tmp_path / "main.cpp").write_text(f"#include <machine.hpp>\nvoid run() {{ M m; m.initiate(); {events}}}\n")
-    skipped = []
-    parse = libclang.parse
-
-    def parse_noting_skips(path, args, skip_preamble_bodies=False, unsaved=None):
-        skipped.append(skip_preamble_bodies)
-        return parse(path, args, skip_preamble_bodies, unsaved)
-
-    monkeypatch.setattr(libclang, "parse", parse_noting_skips)
-    (command,) = plan(Request(paths=[str(tmp_path / "main.cpp")], extra_args=[f"-I{tmp_path}"]))
-    facts = analyze_one(command, unsaved={str(header): HEADER_WITH_REACT_BODY})
+    skipped, reaction = parsed_through_skipping(tmp_path, monkeypatch, {str(header): HEADER_WITH_REACT_BODY})
     assert skipped == [True, False]
-    merger = Merger()
-    merger.add(facts)
-    model = merger.build()
-    (reaction,) = model.reactions()
-    seen = (reaction.kind, [model.name(t) for t in reaction.targets], reaction.results)
-    assert seen == ("custom", ["B"], {"transit"})
+    assert reaction == ("custom", ["B"], {"transit"})
 
 
 # -- entries from a stranger: the cache is data ---------------------------------------

@@ -14,7 +14,8 @@ sentence saying what is wrong where.
 The codec is derived from the dataclasses of facts.py (their fields and annotations),
 so a field added there is stored and checked without a change here; a field of a type
 this module does not know fails at import, in every test.  ``codec`` gives the same
-strict codec for sclint's other data kept on disk (the findings memo's findings).
+strict codec for sclint's other data kept on disk (the findings memo's findings, the
+records of a shard file, whose TUFacts fields are stored in this format).
 """
 
 from __future__ import annotations
@@ -329,13 +330,6 @@ def from_data(data: object) -> TUFacts:
         shown = repr(found)[:80] if isinstance(found, str) else "no format"
         raise FactsDataError(f"not {FORMAT} data ({shown})")
     return _decode_facts({key: value for key, value in data.items() if key != "format"})
-
-
-def record_codec(cls: type) -> tuple[Encoder, Decoder]:
-    """(encode, decode) of another dataclass made of the types this module stores (the
-    records of a shard file, shards.py), its TUFacts fields in this format: data read
-    back is checked as strictly as facts are."""
-    return _record(cls)
 
 
 def files_named(facts: TUFacts) -> set[str]:

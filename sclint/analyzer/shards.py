@@ -89,7 +89,7 @@ class Shard:
     units: list[Unit]
 
 
-_encode, _decode = factsdata.record_codec(Shard)
+_encode, _decode = factsdata.codec(Shard)
 
 
 def identity() -> str:

@@ -257,6 +257,14 @@ _INSTANTIATES = re.compile(
 SKIPPING_PAYS_FROM = 20
 
 
+def unsaved_bytes(unsaved: dict[str, str] | None, path: str) -> bytes | None:
+    """The editor's text of ``path`` (``Request.unsaved``) as the bytes clang parses, or
+    None when the editor holds none.  (surrogateescape: a buffer that is no valid UTF-8
+    still gives bytes, not an exception.)"""
+    text = unsaved.get(path) if unsaved else None
+    return None if text is None else text.encode("utf-8", "surrogateescape")
+
+
 def project_sources(
     command: CompileCommand, unsaved: dict[str, str] | None = None, limit: int = 200
 ) -> Iterator[tuple[str, bytes]]:
@@ -269,9 +277,8 @@ def project_sources(
     while pending:
         path = pending.pop()
         try:
-            if unsaved and path in unsaved:
-                text = unsaved[path].encode("utf-8", "surrogateescape")
-            else:
+            text = unsaved_bytes(unsaved, path)
+            if text is None:
                 with open(path, "rb") as f:
                     text = f.read()
         except OSError:

@@ -13,7 +13,7 @@ import os
 
 from clang import cindex as ci
 
-from sclint.analyzer import libclang
+from sclint.analyzer import libclang, unsaved_bytes
 from sclint.analyzer.bodies import BodyVisitor
 from sclint.analyzer.classes import ClassVisitor
 from sclint.analyzer.facts import TUFacts
@@ -125,17 +125,19 @@ class Extractor:
         only costs a second parse."""
         end = function.extent.end
         path = end.file.name if end.file else ""
-        if os.path.abspath(path) == self.facts.file:
+        absolute = os.path.abspath(path)
+        if absolute == self.facts.file:
             return False  # the main file is not the preamble: its bodies are all parsed
         source = self._sources.get(path)
-        if source is None and os.path.abspath(path) in self._unsaved:  # clang's offsets are into that text
-            source = self._sources[path] = self._unsaved[os.path.abspath(path)].encode("utf-8", "surrogateescape")
         if source is None:
-            try:
-                with open(path, "rb") as f:
-                    source = self._sources[path] = f.read()
-            except OSError:
-                return True
+            source = unsaved_bytes(self._unsaved, absolute)  # clang's offsets are into the editor's text
+            if source is None:
+                try:
+                    with open(path, "rb") as f:
+                        source = f.read()
+                except OSError:
+                    return True
+            self._sources[path] = source
         rest = source[end.offset :]
         brace, semicolon = rest.find(b"{"), rest.find(b";")
         return brace != -1 and (semicolon == -1 or brace < semicolon)

@@ -216,10 +216,13 @@ class Prefilter:
     def scan(self, path: str) -> Scanned | None:
         if path in self._scanned:
             return self._scanned[path]
+        from sclint.analyzer import unsaved_bytes
+
         scanned = None
         try:
-            if path in self._unsaved:
-                scanned = self._read(self._unsaved[path].encode("utf-8", "surrogateescape"))
+            text = unsaved_bytes(self._unsaved, path)
+            if text is not None:
+                scanned = self._read(text)
             # only regular files: opening a FIFO would block
             elif stat.S_ISREG(os.stat(path).st_mode):
                 with open(path, "rb") as f:

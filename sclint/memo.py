@@ -36,7 +36,6 @@ from __future__ import annotations
 
 import dataclasses
 import hashlib
-import importlib.util
 import json
 import os
 import time
@@ -46,6 +45,7 @@ from pathlib import Path
 from stat import S_ISREG
 
 from sclint import __version__
+from sclint.analyzer import wheel_native_folders
 from sclint.analyzer.cache import CacheFolder
 from sclint.analyzer.compdb import CompileCommand
 from sclint.analyzer.factsdata import FactsDataError, codec, decode_paths, dumps, json_name, loads
@@ -95,10 +95,10 @@ def libclang_stamp() -> list:
     """The libclang library the bindings load (clang/native/, beside cindex.py), by path,
     size and mtime: another library, other facts.  Found without importing the bindings,
     which a run whose findings are reused does not need."""
-    spec = importlib.util.find_spec("clang")
-    if spec is None or not spec.submodule_search_locations:
+    folders = wheel_native_folders()
+    if not folders:
         return []
-    library = os.path.join(spec.submodule_search_locations[0], "native", "libclang.so")
+    library = os.path.join(folders[0], "libclang.so")
     try:
         stat = os.stat(library)
     except OSError:

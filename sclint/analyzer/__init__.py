@@ -257,6 +257,15 @@ _INSTANTIATES = re.compile(
 SKIPPING_PAYS_FROM = 20
 
 
+def wheel_native_folders() -> list[str]:
+    """The libclang wheel's ``native/`` folders (libclang.so, clang's resource headers),
+    found without importing the bindings, which a start that parses nothing need not load."""
+    from importlib.util import find_spec
+
+    spec = find_spec("clang")
+    return [os.path.join(p, "native") for p in spec.submodule_search_locations or []] if spec else []
+
+
 def unsaved_bytes(unsaved: dict[str, str] | None, path: str) -> bytes | None:
     """The editor's text of ``path`` (``Request.unsaved``) as the bytes clang parses, or
     None when the editor holds none.  (surrogateescape: a buffer that is no valid UTF-8

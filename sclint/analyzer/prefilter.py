@@ -127,11 +127,9 @@ def compiler_folders(sysroot: str = "") -> list[str]:
 
 def wheel_resource_folders() -> list[str]:
     """The libclang wheel's resource headers (stddef.h, ...), found without importing it."""
-    from importlib.util import find_spec
+    from sclint.analyzer import wheel_native_folders
 
-    spec = find_spec("clang")
-    locations = list(spec.submodule_search_locations or []) if spec else []
-    return [os.path.join(p, "native", "resource", "include") for p in locations]
+    return [os.path.join(folder, "resource", "include") for folder in wheel_native_folders()]
 
 
 class Prefilter:

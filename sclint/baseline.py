@@ -11,11 +11,12 @@ from __future__ import annotations
 
 import json
 
+from sclint import UserError
 from sclint.findings import Finding
 from sclint.fingerprint import Fingerprint, fingerprints
 
 
-class BaselineError(Exception):
+class BaselineError(UserError):
     """A baseline file that cannot be read as sclint's SARIF output."""
 
 

@@ -20,6 +20,7 @@ import os
 from collections.abc import Iterator
 from pathlib import Path
 
+from sclint import UserError
 from sclint.analyzer.cache import relocate_text
 from sclint.analyzer.compdb import find_database, load_database
 
@@ -27,7 +28,7 @@ from sclint.analyzer.compdb import find_database, load_database
 MAPPED_BUILD = ".sclint-diff-build"
 
 
-class CheckoutError(Exception):
+class CheckoutError(UserError):
     """Not a git repository, an unknown revision, a tree git cannot give: one line, exit 2."""
 
 

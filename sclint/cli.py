@@ -14,42 +14,28 @@ import sys
 from pathlib import Path
 from typing import TYPE_CHECKING
 
-# Only what building the parser and reporting errors need: each command imports the rest
-# (networkx, libclang, the reporters) when it runs, so that `sclint --version`, `rules`
-# and a warm `check` do not pay for what they do not use.
-from sclint import __version__
-from sclint.analyzer import (
-    AnalysisError,
-    DatabaseError,
-    Request,
-    analyze,
-    headers_through_includers,
-    in_scope,
-    plan,
-    report_scope,
-)
-from sclint.analyzer.cache import CACHE_ENV, DEFAULT_DIR, relocate
-from sclint.analyzer.cache import default_dir as default_cache_dir
-from sclint.analyzer.compdb import find_database
-from sclint.baseline import BaselineError, load_baseline
-from sclint.checkout import CheckoutError, checked_out, mapped_database, mapped_paths, moved, resolve, toplevel
-from sclint.config import Config, ConfigError, check_selectors, find_config, load_config
-from sclint.findings import SEVERITIES
-from sclint.model import Failure, Model, project_errors
+# Only what building the parser and reporting errors need: each function imports what it
+# runs (the analyzer, the configuration, networkx, libclang, the reporters), so that
+# `sclint --version`, `--help` and `rules` load none of sclint's own modules but this
+# one, and a warm `check` only those it uses.
+from sclint import UserError, __version__
 
 if TYPE_CHECKING:
+    from sclint.analyzer import Request
+    from sclint.config import Config
     from sclint.diff import Side
+    from sclint.model import Model
 
 EXIT_CLEAN = 0
 EXIT_FINDINGS = 1
 EXIT_FAILURE = 2
 
 
-class UsageError(Exception):
+class UsageError(UserError):
     """Bad command-line use: reported in one line, exit 2."""
 
 
-class OutputError(Exception):
+class OutputError(UserError):
     """An output file that cannot be written (a full disk, a folder in the way): one line, exit 2."""
 
 
@@ -104,6 +90,11 @@ def existing_mode(path: str) -> int:
         return 0o666 & ~umask
 
 
+#: The facts cache's environment variable and folder, as cache.py reads them (named here
+#: so that building the parser imports no analyzer: tests/test_startup.py holds them equal).
+CACHE_ENV = "SCLINT_CACHE_DIR"
+CACHE_DEFAULT = ".sclint_cache"
+
 #: Said under every command that parses code: argparse cannot show what follows ``--``.
 CLANG_FLAGS_HELP = (
     "Flags after -- go to clang, after the compile database's or the defaults (-x c++ -std=c++17), "
@@ -128,7 +119,7 @@ def add_input_arguments(parser: argparse.ArgumentParser, command: str, merge: bo
     parser.add_argument(
         "--no-cache", action="store_true", help="parse everything again; neither read nor write the cache"
     )
-    parser.add_argument("--cache-dir", metavar="DIR", help=f"facts cache (default: ${CACHE_ENV} or {DEFAULT_DIR})")
+    parser.add_argument("--cache-dir", metavar="DIR", help=f"facts cache (default: ${CACHE_ENV} or {CACHE_DEFAULT})")
     if merge:
         parser.add_argument(
             "--facts", nargs="+", metavar="FILE",
@@ -137,32 +128,38 @@ def add_input_arguments(parser: argparse.ArgumentParser, command: str, merge: bo
 
 
 def build_parser(command: str | None = None) -> ArgumentParser:
-    """The command line's parser; with ``command``, only that command's (``COMMANDS``):
-    the options of all ten cost a start milliseconds of argparse and gettext.  None:
-    every command, for ``sclint --help`` and for a command line that names none."""
+    """The command line's parser: every command's name and help line, and the options of
+    ``command`` only (``COMMANDS``), for the options of all ten cost a start 25 ms of
+    argparse and gettext.  None: no command's options, for ``sclint --help``,
+    ``--version`` and a command line that names no command."""
     parser = ArgumentParser(prog="sclint", description="Static analyzer for Boost.Statechart state machines.")
     parser.add_argument("--version", action="version", version=f"sclint {__version__}")
     commands = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=ArgumentParser)
-    for add in dict.fromkeys(add for name, (add, _) in COMMANDS.items() if command in (None, name)):
-        add(commands)
+    for name, (summary, add_arguments, _) in COMMANDS.items():
+        subparser = commands.add_parser(name, help=summary)
+        if name == command:
+            add_arguments(subparser)
     return parser
 
 
-def add_model_parser(commands) -> None:
-    model = commands.add_parser("model", help="print the statechart model as JSON")
+def parse_arguments(argv: list[str]) -> argparse.Namespace:
+    """The options of a command line (without what follows ``--``), read by the parser of
+    the command it names."""
+    return build_parser(argv[0] if argv and argv[0] in COMMANDS else None).parse_args(argv)
+
+
+def add_model_arguments(model: argparse.ArgumentParser) -> None:
     add_input_arguments(model, "model")
     model.add_argument("-o", dest="output", metavar="FILE", default="-", help="write to FILE (default: stdout)")
 
 
-def add_facts_parser(commands) -> None:
-    facts = commands.add_parser("facts", help="analyse a share of the TUs for a CI matrix; write what it found")
+def add_facts_arguments(facts: argparse.ArgumentParser) -> None:
     add_input_arguments(facts, "facts", merge=False)
     facts.add_argument("--shard", type=shard_spec, metavar="K/N", help="analyse the K-th of N shares (default: all)")
     facts.add_argument("-o", dest="output", metavar="FILE", default="-", help="write to FILE (default: stdout)")
 
 
-def add_lsp_parser(commands) -> None:
-    lsp = commands.add_parser("lsp", help="serve the editor as a language server over stdio (docs/editors.md)")
+def add_lsp_arguments(lsp: argparse.ArgumentParser) -> None:
     lsp.add_argument("--stdio", action="store_true", help="accepted for the clients that pass it: stdio is the default")
 
 
@@ -194,6 +191,8 @@ def analyze_showing_progress(request: Request, notes: bool = True, then_lint: bo
     while the translation units parse."""
     if notes:
         print_includer_notes(request)
+    from sclint.analyzer import analyze
+
     if then_lint:
         request.while_parsing = import_linting
     model = analyze_with_progress_bar(request) if sys.stderr.isatty() else analyze(request)
@@ -218,6 +217,7 @@ def import_linting() -> None:
 
 def print_includer_notes(request: Request) -> None:
     """One note on stderr for each named header analysed through the sources that include it."""
+    from sclint.analyzer import headers_through_includers
     from sclint.analyzer.merge import display_path
 
     for header, (sources, folders) in headers_through_includers(request).items():
@@ -234,6 +234,8 @@ def analyze_with_progress_bar(request: Request):
     from rich.console import Console
     from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn
 
+    from sclint.analyzer import analyze
+
     columns = (TextColumn("analysing"), BarColumn(), MofNCompleteColumn(), TimeElapsedColumn())
     with Progress(*columns, console=Console(stderr=True), transient=True) as bar:
         task = bar.add_task("analysing", total=None)
@@ -248,6 +250,9 @@ def positive_int(text: str) -> int:
 
 
 def request_from(args, extra: list[str]) -> Request:
+    from sclint.analyzer import Request
+    from sclint.analyzer.cache import default_dir as default_cache_dir
+
     cache = None if args.no_cache else Path(args.cache_dir) if args.cache_dir else default_cache_dir()
     return Request(
         paths=list(args.paths),
@@ -278,8 +283,7 @@ def run_model(args, extra) -> int:
 TABLE_FORMATS = ("text", "markdown", "csv", "json")
 
 
-def add_table_parser(commands) -> None:
-    parser = commands.add_parser("table", help="print the transition table and the statistics of each machine")
+def add_table_arguments(parser: argparse.ArgumentParser) -> None:
     add_input_arguments(parser, "table")
     parser.add_argument("--format", choices=TABLE_FORMATS, default="text", help="output format (default: text)")
     parser.add_argument("-o", dest="output", metavar="FILE", default="-", help="write to FILE (default: stdout)")
@@ -319,8 +323,9 @@ def add_findings_arguments(parser: argparse.ArgumentParser):
     return baseline
 
 
-def add_check_parser(commands) -> None:
-    check = commands.add_parser("check", help="report what the rules find")
+def add_check_arguments(check: argparse.ArgumentParser) -> None:
+    from sclint.findings import SEVERITIES
+
     add_input_arguments(check, "check")
     check.add_argument("--format", choices=CHECK_FORMATS, default="text", help="output format (default: text)")
     check.add_argument("-o", dest="output", metavar="FILE", default="-", help="write to FILE (default: stdout)")
@@ -337,24 +342,29 @@ def add_check_parser(commands) -> None:
     )
 
 
-def add_rules_parsers(commands) -> None:
-    rules = commands.add_parser("rules", help="list the rules")
+def add_rules_arguments(rules: argparse.ArgumentParser) -> None:
     rules.add_argument("--markdown", action="store_true", help="print the rules reference (docs/rules.md)")
     rules.add_argument("-o", dest="output", metavar="FILE", default="-", help="write to FILE (default: stdout)")
-    one = commands.add_parser("rule", help="print a rule's documentation")
-    one.add_argument(
+
+
+def add_rule_arguments(rule: argparse.ArgumentParser) -> None:
+    rule.add_argument(
         "key", metavar="ID|NAME", help="a rule's id (SC101) or name (unreachable-state), as 'sclint rules' lists them"
     )
 
 
 def file_config(paths: list[str]) -> Config:
     """The configuration file's settings for these inputs (the defaults without one)."""
+    from sclint.config import Config, find_config, load_config
+
     found = find_config(paths)
     return load_config(found) if found else Config()
 
 
 def check_config(args, extra: list[str]) -> tuple[Config, Request]:
     """The configuration file's settings with the command line's on top, and what to analyse."""
+    from sclint.config import check_selectors
+
     config = file_config(args.paths)
     if args.select is not None:
         config.select = check_selectors(args.select, "--select")
@@ -365,6 +375,8 @@ def check_config(args, extra: list[str]) -> tuple[Config, Request]:
 
 def analysis_request(args, extra: list[str], config: Config) -> Request:
     """What to analyse, with the configuration's flags, database and exclusions."""
+    from sclint.analyzer import plan
+
     request = request_from(args, config.extra_args + extra)  # the command line's flags last, so they win
     request.build_dir = args.build_dir or config.compile_commands
     if config.exclude and not request.facts:  # the shards' files are of the TUs left
@@ -378,6 +390,7 @@ def run_facts(args, extra) -> int:
     """Exit 0 once the file is written, with the TUs that gave no facts in it: those are
     ``check --facts``'s to report, as one run reports them (exit 2)."""
     from sclint.analyzer.shards import analyse_shard, shard_document
+    from sclint.model import Failure
 
     shard = args.shard or (1, 1)
     analysis, owned = analyse_shard(analysis_request(args, extra, file_config(args.paths)), shard)
@@ -402,6 +415,8 @@ def render_findings(output_format: str, model, findings) -> str:
 def run_check(args, extra) -> int:
     """Exit 2 when some file gave no facts, else 1 when a finding reaches --fail-on
     (never with --write-baseline)."""
+    from sclint.baseline import load_baseline
+    from sclint.findings import SEVERITIES
     from sclint.reporters.text import summary as findings_summary
 
     if args.write_baseline:  # recording is not checking: today's findings are the baseline, not a failure
@@ -434,7 +449,9 @@ def checked(request: Request, config: Config, baseline) -> tuple[Model, list, li
     run when no input changed since (``sclint.memo``: the model then holds only what
     the formats show of it, its translation units and clang's diagnostics), else
     analysed and linted now, and remembered for the next run."""
+    from sclint.analyzer import in_scope, plan, report_scope
     from sclint.memo import FindingsMemo, Report
+    from sclint.model import Model
 
     scope = report_scope(request)  # the model may be the whole database's; report on the paths given
     print_includer_notes(request)
@@ -458,6 +475,9 @@ def verbose_lines(model, scope: list[str] | None) -> list[str]:
     """What ``check -v`` prints on stderr: what sclint could not resolve or did not
     parse, its notes on the parse (each once, with how many translation units it
     concerns) and every error clang reported in a project file, also those SC001 sums up."""
+    from sclint.analyzer import in_scope
+    from sclint.model import project_errors
+
     lines = []
     for machine in model.machines.values():
         if not machine.states:
@@ -521,8 +541,7 @@ def run_rule(args, extra) -> int:
 DIAGRAM_FORMATS = {".dot": "dot", ".svg": "svg", ".png": "png", ".pdf": "pdf", ".mmd": "mermaid"}
 
 
-def add_diagram_parser(commands) -> None:
-    parser = commands.add_parser("diagram", help="draw the machines: dot, SVG, PNG, PDF or Mermaid")
+def add_diagram_arguments(parser: argparse.ArgumentParser) -> None:
     add_input_arguments(parser, "diagram")
     parser.add_argument("--machine", metavar="NAME", help="draw only this machine (qualified or unqualified name)")
     parser.add_argument(
@@ -670,13 +689,12 @@ def updating_command(argv: list[str]) -> str:
 DIFF_FORMATS = ("text", "json", "markdown", "svg", "png", "dot")
 
 
-class SideFailed(Exception):
+class SideFailed(UserError):
     """A TU that gave no facts on one side: a diff without it would show its machines as
     added or removed, so none is shown."""
 
 
-def add_diff_parser(commands) -> None:
-    parser = commands.add_parser("diff", help="what changed in the machines since a git revision")
+def add_diff_arguments(parser: argparse.ArgumentParser) -> None:
     add_input_arguments(parser, "diff", merge=False)  # two revisions' analyses: no one run's shards
     parser.add_argument("--base", required=True, metavar="REV", help="the git revision to compare with")
     parser.add_argument("--head", metavar="REV", help="the revision compared (default: the working tree)")
@@ -687,8 +705,13 @@ def add_diff_parser(commands) -> None:
 def analyse_side(args, extra: list[str], config: Config, top: str, root: str, label: str) -> Side:
     """One revision's model, findings and fingerprints, its tree at ``root`` (``top``
     itself for the working tree); SideFailed when a TU gave no facts."""
+    from sclint.analyzer import in_scope, report_scope
+    from sclint.analyzer.cache import relocate
+    from sclint.analyzer.compdb import find_database
+    from sclint.checkout import mapped_database, mapped_paths, moved
     from sclint.diff import Side
     from sclint.fingerprint import fingerprints
+    from sclint.model import Model
 
     build_dir = args.build_dir or config.compile_commands
     paths = list(args.paths) or ([] if find_database(build_dir, []) else ["."])  # default: this folder
@@ -725,6 +748,7 @@ def analyse_side(args, extra: list[str], config: Config, top: str, root: str, la
 
 def run_diff(args, extra) -> int:
     """Exit 0 when the diff was made (changes or not), 2 when it could not be."""
+    from sclint.checkout import checked_out, resolve, toplevel
     from sclint.diff import compare
     from sclint.render import GraphvizMissing, RenderError, render
     from sclint.reporters import diff as diff_reporter
@@ -761,8 +785,7 @@ def run_diff(args, extra) -> int:
     return EXIT_CLEAN
 
 
-def add_report_parser(commands) -> None:
-    parser = commands.add_parser("report", help="write an interactive HTML report: diagrams, tables, findings")
+def add_report_arguments(parser: argparse.ArgumentParser) -> None:
     add_input_arguments(parser, "report")
     parser.add_argument(
         "-o", dest="output", metavar="FILE", required=True, help="the HTML file to write (- writes to stdout)"
@@ -774,6 +797,8 @@ def run_report(args, extra) -> int:
     """The findings are check's (configuration, --select/--ignore, suppressions, scope,
     baseline), the diagrams diagram's SVG.  Exit 0 when written; 2 when it could not be,
     or when some file gave no facts (the report names them, as its summary's "failed")."""
+    from sclint.analyzer import in_scope, report_scope
+    from sclint.baseline import load_baseline
     from sclint.render import GraphvizMissing, RenderError, render
     from sclint.reporters.dot import dot_of, to_dot
     from sclint.reporters.report import render as html_report
@@ -826,38 +851,35 @@ def run_lsp(args, extra) -> int:
     return EXIT_CLEAN
 
 
-#: Each command: the function that adds its parser, and the one that runs it; in the
-#: order ``sclint --help`` lists them.
+#: Each command: its line in ``sclint --help``, the function that adds its options and
+#: the one that runs it, in the order ``sclint --help`` lists them.
 COMMANDS = {
-    "model": (add_model_parser, run_model),
-    "table": (add_table_parser, run_table),
-    "check": (add_check_parser, run_check),
-    "rules": (add_rules_parsers, run_rules),
-    "rule": (add_rules_parsers, run_rule),
-    "diagram": (add_diagram_parser, run_diagram),
-    "diff": (add_diff_parser, run_diff),
-    "facts": (add_facts_parser, run_facts),
-    "report": (add_report_parser, run_report),
-    "lsp": (add_lsp_parser, run_lsp),
+    "model": ("print the statechart model as JSON", add_model_arguments, run_model),
+    "table": ("print the transition table and the statistics of each machine", add_table_arguments, run_table),
+    "check": ("report what the rules find", add_check_arguments, run_check),
+    "rules": ("list the rules", add_rules_arguments, run_rules),
+    "rule": ("print a rule's documentation", add_rule_arguments, run_rule),
+    "diagram": ("draw the machines: dot, SVG, PNG, PDF or Mermaid", add_diagram_arguments, run_diagram),
+    "diff": ("what changed in the machines since a git revision", add_diff_arguments, run_diff),
+    "facts": ("analyse a share of the TUs for a CI matrix; write what it found", add_facts_arguments, run_facts),
+    "report": ("write an interactive HTML report: diagrams, tables, findings", add_report_arguments, run_report),
+    "lsp": ("serve the editor as a language server over stdio (docs/editors.md)", add_lsp_arguments, run_lsp),
 }
 
 
 def main(argv: list[str] | None = None) -> int:
     argv = list(sys.argv[1:] if argv is None else argv)
     ours, extra = split_extra_args(argv)
-    parser = build_parser(ours[0] if ours and ours[0] in COMMANDS else None)
     previous = signal.signal(signal.SIGTERM, raise_terminated)  # restored for in-process callers
     try:
-        args = parser.parse_args(ours)
+        args = parse_arguments(ours)
         args.argv = argv  # for the commands that show how to run them again
         if args.command is None:
             raise UsageError("missing command (try 'sclint --help')")
         if getattr(args, "facts", None) and extra:
             raise UsageError("--facts reads what 'sclint facts' found: give the flags after -- to it")
-        return COMMANDS[args.command][1](args, extra)
-    except (
-        UsageError, ConfigError, AnalysisError, DatabaseError, BaselineError, OutputError, CheckoutError, SideFailed
-    ) as err:
+        return COMMANDS[args.command][2](args, extra)
+    except UserError as err:
         print(f"sclint: error: {err}", file=sys.stderr)
         return EXIT_FAILURE
     except KeyboardInterrupt:

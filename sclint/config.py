@@ -23,6 +23,7 @@ from dataclasses import dataclass, field, replace
 from pathlib import Path, PurePosixPath
 from typing import TYPE_CHECKING
 
+from sclint import UserError
 from sclint.findings import SEVERITIES, Finding
 
 if TYPE_CHECKING:
@@ -32,7 +33,7 @@ FILE_NAMES = (".sclint.toml", "pyproject.toml")
 KEYS = ("select", "ignore", "severity", "per-file-ignores", "exclude", "compile-commands", "extra-args")
 
 
-class ConfigError(Exception):
+class ConfigError(UserError):
     """A configuration sclint cannot use; the message names the offending key."""
 
 

@@ -10,6 +10,7 @@ import shutil
 
 import pytest
 
+import sclint.analyzer
 from conftest import FIXTURES, model_of
 from sclint import cli
 from sclint.config import Config
@@ -143,7 +144,7 @@ def with_facts(monkeypatch, change):
     it with --no-cache, lest the findings memo show (or keep) another run's findings."""
     model = copy.deepcopy(model_of(FIXTURES / "rules" / "duplicate-reaction" / "duplicate.cpp"))
     change(model)
-    monkeypatch.setattr(cli, "analyze", lambda request: model)
+    monkeypatch.setattr(sclint.analyzer, "analyze", lambda request: model)  # as cli imports it
 
 
 def test_failed_translation_units_exit_2_and_the_rest_is_still_reported(in_root, monkeypatch, capsys):

@@ -15,7 +15,7 @@ from lsprotocol import types
 from pytest_lsp import client_capabilities, make_test_lsp_client
 
 from conftest import ROOT
-from sclint.cli import build_parser
+from sclint.cli import parse_arguments
 from sclint.lsp import OPTIONS
 
 EDITORS = ROOT / "docs" / "editors.md"
@@ -42,7 +42,7 @@ def lua_strings(table: str) -> list[str]:
 
 def assert_sclint_lsp(words: list[str]) -> None:
     assert Path(words[0]).name == "sclint", words
-    args = build_parser().parse_args(words[1:])
+    args = parse_arguments(words[1:])
     assert args.command == "lsp", words
 
 

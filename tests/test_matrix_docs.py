@@ -48,7 +48,7 @@ def parsed(command: str, **values: str):
     """The command line as sclint's own parser reads it, its shell variables given."""
     words = shlex.split(command)
     assert words[0] == "sclint"
-    args = cli.build_parser().parse_args([re.sub(r"\$(\w+)", lambda m: values[m[1]], w) for w in words[1:]])
+    args = cli.parse_arguments([re.sub(r"\$(\w+)", lambda m: values[m[1]], w) for w in words[1:]])
     return args
 
 

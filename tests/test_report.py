@@ -13,6 +13,7 @@ from pathlib import Path
 
 import pytest
 
+import sclint.analyzer
 from conftest import FACTS_CACHE, FIXTURES, ROOT, model_of
 from sclint import cli
 from sclint.findings import Finding, Subject
@@ -149,7 +150,7 @@ def test_without_graphviz_nothing_is_written_and_the_old_report_stays(in_root, c
 def test_a_unit_that_gave_no_facts_is_in_the_report_and_exits_2(in_root, capsys, tmp_path, monkeypatch):
     model = copy.deepcopy(model_of(FIXTURES / "document" / "traffic_light.cpp"))
     model.failures.append(Failure("broken.cpp", "cannot read: Permission denied"))
-    monkeypatch.setattr(cli, "analyze", lambda request: model)
+    monkeypatch.setattr(sclint.analyzer, "analyze", lambda request: model)  # as cli imports it
     code, err, out = make_report(capsys, tmp_path, TRAFFIC)
     assert code == cli.EXIT_FAILURE
     assert err.splitlines()[0] == "sclint: error: broken.cpp: cannot read: Permission denied"
@@ -214,7 +215,7 @@ def test_the_readmes_report_commands_parse_and_the_first_runs(capsys, tmp_path, 
     commands = [shlex.split(line.split("  #")[0]) for line in block.splitlines()]
     assert len(commands) == 3 and all(words[:2] == ["sclint", "report"] for words in commands)
     for words in commands:
-        cli.build_parser().parse_args(words[1:])  # argparse's error would raise UsageError
+        cli.parse_arguments(words[1:])  # argparse's error would raise UsageError
     (tmp_path / "src").mkdir()
     shutil.copy(FIXTURES / "document" / "traffic_light.cpp", tmp_path / "src")
     monkeypatch.chdir(tmp_path)

@@ -86,20 +86,43 @@ def test_a_check_whose_findings_are_reused_imports_no_graph_library_parser_or_ru
     assert heavy(modules, ("networkx", "clang", "sclint.analyzer.libclang", "sclint.rules", "sclint.lint")) == []
 
 
+def test_the_version_and_the_help_import_no_module_of_sclint_but_the_command_line():
+    for argv in (["--version"], ["--help"], []):
+        modules = modules_after(argv)[1]
+        assert [m for m in modules if m.startswith("sclint")] == ["sclint", "sclint.cli"], argv
+
+
+def test_the_parser_of_no_command_lists_every_command_and_adds_no_command_options(capsys):
+    """``sclint --help`` and ``--version`` build no command's options (all ten cost a
+    start 25 ms of argparse and gettext), but list each command with its help line."""
+    parser = cli.build_parser()
+    (commands,) = [action for action in parser._actions if action.dest == "command"]
+    assert list(commands.choices) == list(cli.COMMANDS)
+    assert all(len(sub._actions) == 1 for sub in commands.choices.values())  # -h only
+    with pytest.raises(SystemExit):
+        parser.parse_args(["--help"])
+    listed = " ".join(capsys.readouterr().out.split())
+    for name, (summary, _, _) in cli.COMMANDS.items():
+        assert f"{name} {summary}" in listed
+
+
 @pytest.mark.parametrize("command", sorted(cli.COMMANDS))
-def test_a_parser_built_for_one_command_reads_and_shows_that_command_as_the_full_one(command, capsys):
-    """main() builds only the parser of the command its argv names (argparse and gettext
-    cost a start milliseconds for each of the others): the help and the options read
-    must be those of the full parser."""
-    helps = []
-    for parser in (cli.build_parser(command), cli.build_parser()):
-        with pytest.raises(SystemExit):
-            parser.parse_args([command, "--help"])
-        helps.append(capsys.readouterr().out)
-    assert helps[0] == helps[1] and f"sclint {command}" in helps[0]
+def test_a_command_line_is_read_with_the_options_of_the_command_it_names(command, capsys):
     argv = {"rule": ["rule", "SC101"], "diff": ["diff", "--base", "HEAD"], "report": ["report", "-o", "r.html"]}.get(
         command, [command]
     )
-    assert vars(cli.build_parser(command).parse_args(argv)) == vars(cli.build_parser().parse_args(argv))
-    (built,) = [action.choices for action in cli.build_parser(command)._actions if action.dest == "command"]
-    assert command in built and len(built) <= 2  # "rules" and "rule" come together
+    args = cli.parse_arguments(argv)
+    assert args.command == command
+    parser = cli.build_parser(command)
+    (commands,) = [action for action in parser._actions if action.dest == "command"]
+    options = {action.dest for action in commands.choices[command]._actions} - {"help"}
+    assert options and options <= set(vars(args))
+    with pytest.raises(SystemExit):
+        cli.parse_arguments([command, "--help"])
+    assert capsys.readouterr().out.startswith(f"usage: sclint {command} ")
+
+
+def test_the_cache_settings_the_help_names_are_the_caches():
+    from sclint.analyzer import cache
+
+    assert (cli.CACHE_ENV, cli.CACHE_DEFAULT) == (cache.CACHE_ENV, cache.DEFAULT_DIR)

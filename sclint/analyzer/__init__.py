@@ -13,6 +13,7 @@ from dataclasses import dataclass, field, replace
 from functools import partial
 from pathlib import Path
 
+from sclint import UserError
 from sclint.analyzer.compdb import (
     ANALYSIS_FLAGS,
     DEFAULT_FLAGS,
@@ -49,7 +50,7 @@ __all__ = [
 ]
 
 
-class AnalysisError(Exception):
+class AnalysisError(UserError):
     """Inputs that cannot be analysed at all (missing paths, no C++ input)."""
 
 

@@ -9,6 +9,8 @@ import shlex
 from dataclasses import dataclass
 from pathlib import Path
 
+from sclint import UserError
+
 DATABASE = "compile_commands.json"
 #: Build folders looked in, below the current directory and below each input's parents.
 BUILD_DIRS = ("", "build", "out")
@@ -22,7 +24,7 @@ DROPPED_WITH_VALUE = ("-o", "-MF", "-MT", "-MQ")
 DROPPED = ("-c", "-MD", "-MMD", "-MP", "-M", "-MM")
 
 
-class DatabaseError(Exception):
+class DatabaseError(UserError):
     """A compile database that cannot be used (missing, malformed, empty)."""
 
 

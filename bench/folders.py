@@ -6,11 +6,13 @@ Each round, for each example folder in turn: ``clang++ -fsyntax-only`` on each o
 sources, ``sclint check FOLDER --jobs 1 --no-cache`` (cold) and ``sclint check FOLDER``
 with that folder's cache filled (warm, nothing changed).  Totals over the folders are
 compared (medians of the rounds; wall time and CPU time, user + system), the cold and
-the warm runs to clang.  ``--against DIR`` (a checkout of another commit, e.g.
-``git worktree add /tmp/before HEAD~3``) also times the sclint package in DIR, in the
-same rounds (the same sclint script, with PYTHONPATH=DIR): this machine's speed drifts
-by more between two runs than a change of start-up moves it.  Benchmarks are not tests:
-nothing here asserts a time.
+the warm runs to clang.  The sclint timed is this checkout installed anew as pip
+installs it for a user (startup.installed), unless ``--sclint`` names another.
+``--against DIR`` (a checkout of another commit, e.g. ``git worktree add /tmp/before
+HEAD~3``) also times the sclint package in DIR, in the same rounds (the same sclint
+script, with PYTHONPATH=DIR): this machine's speed drifts by more between two runs
+than a change of start-up moves it.  Benchmarks are not tests: nothing here asserts a
+time.
 """
 
 from __future__ import annotations
@@ -21,18 +23,17 @@ import os
 import shutil
 import statistics
 import subprocess
-import sys
 import tempfile
 from pathlib import Path
 
-from startup import EXAMPLES, ROOT, seconds
+from startup import EXAMPLES, installed, seconds
 
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--repeat", type=int, default=3)
     parser.add_argument("--clang", default=shutil.which("clang++") or "clang++")
-    parser.add_argument("--sclint", default=str(Path(sys.executable).with_name("sclint")))
+    parser.add_argument("--sclint", help="the sclint script to time (default: this checkout, installed anew)")
     parser.add_argument("--against", metavar="DIR", help="also time the sclint package of this checkout")
     args = parser.parse_args()
 
@@ -40,11 +41,12 @@ def main() -> None:
     packages = {"": None}
     if args.against:
         packages[f" ({args.against})"] = {**os.environ, "PYTHONPATH": os.path.abspath(args.against)}
-    for checkout in [ROOT, *([args.against] if args.against else [])]:
-        compileall.compile_dir(Path(checkout) / "sclint", quiet=1)  # as pip leaves an installed sclint
+    if args.against:
+        compileall.compile_dir(Path(args.against) / "sclint", quiet=1)  # as pip leaves an installed sclint
     scratch = Path(tempfile.mkdtemp(prefix="sclint-folders-"))
+    sclint = args.sclint or str(installed(scratch))
     folders = sorted(p for p in EXAMPLES.iterdir() if p.is_dir() and any(p.glob("*.cpp")))
-    check = [args.sclint, "check", "--exit-zero"]
+    check = [sclint, "check", "--exit-zero"]
     for (suffix, env), folder in ((package, folder) for package in packages.items() for folder in folders):
         fill = [*check, "--cache-dir", str(scratch / f"{folder.name}{suffix}"), str(folder)]
         subprocess.run(fill, capture_output=True, check=False, env=env)  # fill each folder's cache

@@ -1,19 +1,24 @@
 """Time sclint's start against a bare ``python -c pass``, round robin, in one run.
 
-    python bench/startup.py [--repeat 20] [--example StopWatch]
+    python bench/startup.py [--repeat 20] [--example StopWatch] [--against DIR]
 
 Each round runs, one after the other:
 
-    python       python -c pass (the interpreter sclint runs on)
+    python       python -c pass (the interpreter sclint runs on, in sclint's venv)
     version      sclint --version
     warm check   sclint check of one Boost.Statechart example folder with a filled
                  cache, nothing changed since
 
-and the medians are compared (ratios to ``python``), of the wall time and of the CPU
+(with ``--against DIR``, the last two again with the sclint package of the checkout in
+DIR, as bench/folders.py does), and the medians are compared (ratios to ``python``), of the wall time and of the CPU
 time (user + system), which a machine loaded by other work inflates less.  Round
 robin because this machine's speed drifts more than the gaps.  With ``--hyperfine`` (Debian: apt-get
 install hyperfine) the same three commands are also handed to hyperfine, whose
-summary is printed as it gives it.  Benchmarks are not tests: nothing here asserts a time.
+summary is printed as it gives it.
+
+The sclint timed is this checkout installed as pip installs it for a user or a
+pre-commit hook (``installed()``), not ``make``'s editable install, unless ``--sclint``
+names another.  Benchmarks are not tests: nothing here asserts a time.
 """
 
 from __future__ import annotations
@@ -33,6 +38,20 @@ ROOT = Path(__file__).resolve().parents[1]
 EXAMPLES = Path("/usr/share/doc/libboost1.74-doc/examples/libs/statechart/example")
 
 
+def installed(scratch: Path) -> Path:
+    """The sclint script of a new venv in ``scratch`` that holds this checkout as pip
+    installs it for a user or a pre-commit hook: from a wheel, its .pyc files compiled.
+    Not ``make``'s editable install: every start of that venv's Python imports the
+    editable finder (pathlib, re, importlib.util...), 13 ms of a 25 ms bare start on this
+    machine, which no user's sclint pays, and which inflates the bare start the ratios
+    divide by more than sclint's own start."""
+    venv = scratch / "venv"
+    subprocess.run([sys.executable, "-m", "venv", str(venv)], check=True)
+    pip = [str(venv / "bin" / "python"), "-m", "pip", "install", "--quiet", "--disable-pip-version-check"]
+    subprocess.run([*pip, str(ROOT)], check=True)  # the pinned dependencies, from pip's cache when it has them
+    return venv / "bin" / "sclint"
+
+
 def seconds(argv: list[str], env: dict[str, str] | None = None) -> tuple[float, float]:
     """(wall seconds, CPU seconds: user + system of the process and its children)."""
     start = time.perf_counter()
@@ -45,37 +64,44 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--repeat", type=int, default=20)
     parser.add_argument("--example", default="StopWatch", help="folder of the Boost examples to check warm")
-    parser.add_argument("--sclint", default=str(Path(sys.executable).with_name("sclint")))
+    parser.add_argument("--sclint", help="the sclint script to time (default: this checkout, installed anew)")
+    parser.add_argument("--against", metavar="DIR", help="also time the sclint package of this checkout")
     parser.add_argument("--hyperfine", action="store_true", help="also run the commands through hyperfine")
     args = parser.parse_args()
 
-    compileall.compile_dir(ROOT / "sclint", quiet=1)  # as pip leaves an installed sclint
-    cache = Path(tempfile.mkdtemp(prefix="sclint-startup-"))
-    warm = [args.sclint, "check", "--exit-zero", "--cache-dir", str(cache), str(EXAMPLES / args.example)]
-    subprocess.run(warm, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, check=False)  # fill the cache
-    commands = {
-        "python": [sys.executable, "-c", "pass"],
-        "version": [args.sclint, "--version"],
-        "warm check": warm,
-    }
+    scratch = Path(tempfile.mkdtemp(prefix="sclint-startup-"))
+    sclint = Path(args.sclint) if args.sclint else installed(scratch)
+    #: Each sclint timed: its name's suffix, and the environment it runs in.
+    packages = {"": None}
+    if args.against:
+        compileall.compile_dir(Path(args.against) / "sclint", quiet=1)  # as pip leaves an installed sclint
+        packages[f" ({args.against})"] = {**os.environ, "PYTHONPATH": os.path.abspath(args.against)}
+    commands = {"python": ([str(sclint.with_name("python")), "-c", "pass"], None)}
+    for suffix, env in packages.items():
+        cache = scratch / f"cache{suffix}"
+        warm = [str(sclint), "check", "--exit-zero", "--cache-dir", str(cache), str(EXAMPLES / args.example)]
+        subprocess.run(warm, capture_output=True, check=False, env=env)  # fill the cache
+        commands[f"version{suffix}"] = ([str(sclint), "--version"], env)
+        commands[f"warm check{suffix}"] = (warm, env)
     wall: dict[str, list[float]] = {name: [] for name in commands}
     cpu: dict[str, list[float]] = {name: [] for name in commands}
     for _ in range(args.repeat):
-        for name, argv in commands.items():
-            elapsed, used = seconds(argv)
+        for name, (argv, env) in commands.items():
+            elapsed, used = seconds(argv, env)
             wall[name].append(elapsed)
             cpu[name].append(used)
     print(f"medians of {args.repeat} rounds; warm check of {EXAMPLES / args.example}")
-    print(f"{'':11} {'wall ms':>8} {'ratio':>6} {'CPU ms':>8} {'ratio':>6}   (wall min .. max ms)")
+    width = max(map(len, commands))
+    print(f"{'':{width}} {'wall ms':>8} {'ratio':>6} {'CPU ms':>8} {'ratio':>6}   (wall min .. max ms)")
     wall_base, cpu_base = statistics.median(wall["python"]), statistics.median(cpu["python"])
     for name in commands:
         w, c = statistics.median(wall[name]), statistics.median(cpu[name])
         span = f"{min(wall[name]) * 1000:.1f} .. {max(wall[name]) * 1000:.1f}"
-        print(f"{name:11} {w * 1000:8.1f} {w / wall_base:6.2f} {c * 1000:8.1f} {c / cpu_base:6.2f}   ({span})")
+        print(f"{name:{width}} {w * 1000:8.1f} {w / wall_base:6.2f} {c * 1000:8.1f} {c / cpu_base:6.2f}   ({span})")
     if args.hyperfine and shutil.which("hyperfine"):
-        quoted = [" ".join(argv) for argv in commands.values()]
+        quoted = [" ".join(argv) for argv, env in commands.values() if env is None]
         subprocess.run(["hyperfine", "--warmup", "3", "--runs", str(args.repeat), "-N", *quoted], check=False)
-    shutil.rmtree(cache, ignore_errors=True)
+    shutil.rmtree(scratch, ignore_errors=True)
 
 
 if __name__ == "__main__":

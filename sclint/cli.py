@@ -49,7 +49,34 @@ def raise_terminated(signum, frame):
     raise Terminated
 
 
+class HelpFormatter(argparse.HelpFormatter):
+    """argparse's, given the terminal's width: argparse makes a formatter for each option
+    it adds and would ask shutil for the width, and importing shutil (with zlib, bz2 and
+    lzma) is 2.5 ms of every start."""
+
+    def __init__(self, prog: str) -> None:
+        super().__init__(prog, width=terminal_columns() - 2)  # argparse's margin
+
+
+def terminal_columns() -> int:
+    """The terminal's width as ``shutil.get_terminal_size()`` gives it: ``$COLUMNS``,
+    else stdout's terminal's, else 80."""
+    try:
+        columns = int(os.environ["COLUMNS"])
+    except (KeyError, ValueError):
+        columns = 0
+    if columns > 0:
+        return columns
+    try:
+        return os.get_terminal_size(sys.__stdout__.fileno()).columns or 80
+    except (AttributeError, ValueError, OSError):  # no stdout, or not a terminal
+        return 80
+
+
 class ArgumentParser(argparse.ArgumentParser):
+    def __init__(self, *args, **kwargs) -> None:
+        super().__init__(*args, formatter_class=HelpFormatter, **kwargs)
+
     def error(self, message):  # argparse would exit itself; we want one line and exit 2
         raise UsageError(message)
 
@@ -128,17 +155,18 @@ def add_input_arguments(parser: argparse.ArgumentParser, command: str, merge: bo
 
 
 def build_parser(command: str | None = None) -> ArgumentParser:
-    """The command line's parser: every command's name and help line, and the options of
-    ``command`` only (``COMMANDS``), for the options of all ten cost a start 25 ms of
-    argparse and gettext.  None: no command's options, for ``sclint --help``,
-    ``--version`` and a command line that names no command."""
+    """The command line's parser, with ``command`` (of ``COMMANDS``) and its options only:
+    the options of all ten cost a start 25 ms of argparse and gettext, and each command's
+    own parser half a millisecond.  None: every command's name and help line but none of
+    their options, for ``sclint --help``, ``--version`` and a command line naming none."""
     parser = ArgumentParser(prog="sclint", description="Static analyzer for Boost.Statechart state machines.")
     parser.add_argument("--version", action="version", version=f"sclint {__version__}")
     commands = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=ArgumentParser)
     for name, (summary, add_arguments, _) in COMMANDS.items():
-        subparser = commands.add_parser(name, help=summary)
-        if name == command:
-            add_arguments(subparser)
+        if command is None:
+            commands.add_parser(name, help=summary)
+        elif name == command:
+            add_arguments(commands.add_parser(name, help=summary))
     return parser
 
 

@@ -10,6 +10,7 @@ in bench/startup.py, never asserted here.)
 
 from __future__ import annotations
 
+import argparse
 import json
 import subprocess
 import sys
@@ -115,6 +116,7 @@ def test_a_command_line_is_read_with_the_options_of_the_command_it_names(command
     assert args.command == command
     parser = cli.build_parser(command)
     (commands,) = [action for action in parser._actions if action.dest == "command"]
+    assert list(commands.choices) == [command]
     options = {action.dest for action in commands.choices[command]._actions} - {"help"}
     assert options and options <= set(vars(args))
     with pytest.raises(SystemExit):
@@ -126,3 +128,23 @@ def test_the_cache_settings_the_help_names_are_the_caches():
     from sclint.analyzer import cache
 
     assert (cli.CACHE_ENV, cli.CACHE_DEFAULT) == (cache.CACHE_ENV, cache.DEFAULT_DIR)
+
+
+@pytest.mark.parametrize("columns", ["50", "200", "", "junk"])
+def test_the_help_is_as_wide_as_argparse_makes_it(columns, monkeypatch, capsys):
+    """The formatter that spares a start shutil's import wraps the help where argparse's
+    own would ($COLUMNS, else the terminal, which tests have not: 80)."""
+    monkeypatch.setenv("COLUMNS", columns)
+    helps = []
+    for formatter in (cli.HelpFormatter, argparse.HelpFormatter):
+        monkeypatch.setattr(cli, "HelpFormatter", formatter)
+        with pytest.raises(SystemExit):
+            cli.parse_arguments(["check", "--help"])
+        helps.append(capsys.readouterr().out)
+    assert helps[0] == helps[1]
+    wrapped = helps[0].splitlines()[1:]  # the usage line is sclint's own
+    assert max(map(len, wrapped)) <= (int(columns) - 2 if columns.isdigit() else 78) < len(" ".join(wrapped))
+
+
+def test_a_start_imports_no_shutil_for_the_width_of_its_help():
+    assert "shutil" not in modules_after(["--version"])[1]

@@ -39,6 +39,8 @@ class ConfigError(UserError):
 
 @dataclass
 class Config:
+    """The settings of a configuration file ([tool.sclint] or .sclint.toml), or the defaults."""
+
     select: list[str] = field(default_factory=lambda: ["SC"])
     ignore: list[str] = field(default_factory=list)
     severity: dict[str, str] = field(default_factory=dict)  # rule id -> severity

@@ -21,6 +21,8 @@ SUBJECT_KINDS = ("machine", "state", "event", "file", "code")
 
 @dataclass(frozen=True)
 class Subject:
+    """What a finding is about: a machine, state, event, file or piece of code."""
+
     kind: str  # one of SUBJECT_KINDS
     usr: str  # the model's identity: a USR; for "file" the path, for "code" the code
     name: str  # the display name, as messages say it
@@ -61,6 +63,8 @@ class Related:
 
 @dataclass(frozen=True)
 class Finding:
+    """One thing a rule reports: where, about what, and the notes that explain it."""
+
     rule: str  # the rule's id, e.g. "SC101"
     message: str
     location: Location

@@ -30,6 +30,8 @@ RESULT_KINDS = ("transit", "discard", "forward", "defer", "terminate")
 
 @dataclass(frozen=True, order=True)
 class Location:
+    """A place in a source file: 1-based line and column, as clang counts them."""
+
     file: str
     line: int
     column: int
@@ -76,6 +78,8 @@ class MisnamedReactions:
 
 @dataclass
 class State:
+    """A state class of a machine, with its place in the hierarchy and its reactions."""
+
     usr: str
     name: str
     machine: str  # USR of the machine
@@ -122,6 +126,8 @@ class State:
 
 @dataclass
 class Machine:
+    """A state_machine or asynchronous_state_machine class and the states in it."""
+
     usr: str
     name: str
     kind: str  # "sync" or "async"
@@ -175,6 +181,8 @@ class Machine:
 
 @dataclass
 class Event:
+    """An event class defined in a project file, and where it is posted."""
+
     usr: str
     name: str
     location: Location
@@ -250,6 +258,8 @@ class Unplaced:
 
 @dataclass
 class Model:
+    """What the analysis saw of the project: its machines and events, and what it could not see."""
+
     machines: dict[str, Machine] = field(default_factory=dict)  # by USR, sorted by name
     events: dict[str, Event] = field(default_factory=dict)  # event types defined in project files
     #: Display names of every USR the model mentions, including targets that are no state.

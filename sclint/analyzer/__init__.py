@@ -56,6 +56,8 @@ class AnalysisError(UserError):
 
 @dataclass
 class Request:
+    """What to analyse and how: the inputs, the flags, the cache and the parallelism."""
+
     paths: list[str] = field(default_factory=list)
     build_dir: str | None = None  # -p
     extra_args: list[str] = field(default_factory=list)  # after --

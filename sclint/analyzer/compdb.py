@@ -30,6 +30,8 @@ class DatabaseError(UserError):
 
 @dataclass(frozen=True)
 class CompileCommand:
+    """One translation unit to parse, with the flags libclang parses it with."""
+
     file: str  # absolute path of the translation unit
     directory: str
     args: tuple[str, ...]  # parse flags: no compiler, no -c/-o, no source file

@@ -33,6 +33,8 @@ class TypeArg:
 
 @dataclass
 class ReactionFact:
+    """One entry of a state's ``reactions`` list, as the types say it."""
+
     kind: str
     event: str | None  # USR
     location: Location
@@ -44,6 +46,8 @@ class ReactionFact:
 
 @dataclass
 class ReactionsTypedef:
+    """A state's ``reactions`` typedef (or a misspelling of it) and what it lists."""
+
     member: str  # the member's name: "reactions", or a misspelling of it
     location: Location
     reactions: list[ReactionFact] = field(default_factory=list)
@@ -52,12 +56,16 @@ class ReactionsTypedef:
 
 @dataclass
 class ReactDecl:
+    """A react() member a state declares, by the event it takes."""
+
     event: str | None  # USR of the parameter's event type
     location: Location
 
 
 @dataclass
 class StateFact:
+    """A state class as one TU sees it: its base, context, initial states and reactions."""
+
     usr: str
     name: str
     location: Location
@@ -81,6 +89,8 @@ class StateFact:
 
 @dataclass
 class MachineFact:
+    """A machine class as one TU sees it."""
+
     usr: str
     name: str
     location: Location
@@ -91,6 +101,8 @@ class MachineFact:
 
 @dataclass
 class EventFact:
+    """An event class one TU defines in a project file."""
+
     usr: str
     name: str
     location: Location
@@ -98,6 +110,8 @@ class EventFact:
 
 @dataclass
 class Transit:
+    """One ``transit<>()`` call in a react() body."""
+
     target: str | None  # USR
     history: str | None
     action: str | None
@@ -119,12 +133,16 @@ class ReactBody:
 
 @dataclass
 class PostFact:
+    """A class handed to a call that sends events (post_event(), a timer...), and where."""
+
     event: str  # USR of a class handed to a call; merge keeps those that are events
     location: Location
 
 
 @dataclass
 class TUFacts:
+    """Everything one translation unit gave, as plain data: what merge.py joins by USR."""
+
     file: str
     machines: list[MachineFact] = field(default_factory=list)
     states: list[StateFact] = field(default_factory=list)

@@ -82,6 +82,8 @@ class Unit:
 
 @dataclass
 class Shard:
+    """What ``sclint facts --shard K/N`` writes: one share of the plan's facts."""
+
     sclint: str  # the sclint that wrote it: another one's facts are other facts
     shard: list[int]  # [K, N]
     planned: int  # TUs in the whole run's plan

@@ -57,6 +57,8 @@ def marks_by_usr(findings: list[Finding]) -> dict[str, Mark]:
 
 @dataclass(frozen=True)
 class Node:
+    """A state or pseudo-state (initial, history) as a diagram draws it."""
+
     kind: str  # one of NODE_KINDS
     #: States: the state's USR.  Pseudo-states: the USR of their container.
     usr: str
@@ -77,6 +79,8 @@ class Node:
 
 @dataclass(frozen=True)
 class Region:
+    """One orthogonal region of a machine or composite state, as a diagram draws it."""
+
     container: str  # USR of the machine or composite state
     index: int
     initial_declared: bool  # the container names an initial state for this region
@@ -113,6 +117,8 @@ class Edge:
 
 @dataclass
 class MachineDiagram:
+    """A machine as every diagram format draws it: its nodes, regions and edges."""
+
     usr: str
     name: str  # qualified
     display: str  # by the naming rule, as inner names are shown

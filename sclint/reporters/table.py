@@ -34,6 +34,8 @@ OUTCOMES_BESIDES_TRANSIT = ("defer", "discard", "forward", "terminate")
 
 @dataclass(frozen=True)
 class Row:
+    """One line of the transition table: a state's reaction to an event."""
+
     machine: str
     state: str  # path from the machine, e.g. "Shooting/Focusing"
     event: str

@@ -29,6 +29,8 @@ PHASES = ("model", "suppressions")
 
 @dataclass(frozen=True)
 class Rule:
+    """A rule: its id, name, severity and documentation, and the check that finds what it reports."""
+
     id: str
     name: str  # kebab-case, names the bad pattern
     severity: str  # default severity

@@ -27,7 +27,6 @@ sclint itself does not.  Benchmarks are not tests: nothing here asserts a time.
 from __future__ import annotations
 
 import argparse
-import compileall
 import fnmatch
 import json
 import os
@@ -43,6 +42,7 @@ ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
 from sclint.analyzer.compdb import load_database  # noqa: E402
+from startup import installed  # noqa: E402
 
 #: CPU seconds (user + system) of every timed process and the children it waited for:
 #: a machine loaded by other work inflates them less than the wall time.
@@ -98,19 +98,16 @@ def main() -> None:
     parser.add_argument("--repeat", type=int, default=3)
     parser.add_argument("--baseline", default="*", metavar="GLOB", help="time clang on these TUs only (file names)")
     parser.add_argument("--clang", default=shutil.which("clang++") or "clang++")
-    parser.add_argument("--sclint", default=str(Path(sys.executable).with_name("sclint")))
+    parser.add_argument("--sclint", help="the sclint script to time (default: this checkout, installed anew)")
     parser.add_argument("--warm-only", action="store_true", help="time the warm run alone")
     parser.add_argument("--cache", type=Path, help="with --warm-only: a cache already filled for PROJECT")
     args = parser.parse_args()
 
-    # As pip leaves an installed sclint: byte-compiled.  A checkout run under
-    # PYTHONDONTWRITEBYTECODE (as on this project's machines) would otherwise compile its
-    # 40 modules on every run, 40 ms that are a sixth of a warm run.
-    compileall.compile_dir(ROOT / "sclint", quiet=1)
     scratch = Path(tempfile.mkdtemp(prefix="sclint-bench-"))
+    sclint = args.sclint or str(installed(scratch))  # as a user's: from a wheel, byte-compiled
     project = database_for_sources(args.sources, scratch / "db") if args.sources else args.project.resolve()
     commands = load_database(project / "compile_commands.json")
-    check = [args.sclint, "check", "-p", str(project), "--exit-zero"]
+    check = [sclint, "check", "-p", str(project), "--exit-zero"]
     cache = args.cache or scratch / "cache"
     rows = []
 

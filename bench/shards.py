@@ -23,6 +23,7 @@ from pathlib import Path
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 
 from run import CPU, clang_total, timed  # noqa: E402
+from startup import installed  # noqa: E402
 
 
 def main() -> None:
@@ -32,10 +33,11 @@ def main() -> None:
     parser.add_argument("--repeat", type=int, default=3)
     parser.add_argument("--baseline", default="*", metavar="GLOB", help="time clang on these TUs only (file names)")
     parser.add_argument("--clang", default=shutil.which("clang++") or "clang++")
-    parser.add_argument("--sclint", default=str(Path(sys.executable).with_name("sclint")))
+    parser.add_argument("--sclint", help="the sclint script to time (default: this checkout, installed anew)")
     args = parser.parse_args()
     project, count = args.project.resolve(), args.shards
     scratch = Path(tempfile.mkdtemp(prefix="sclint-shards-"))
+    sclint = args.sclint or str(installed(scratch))
     files = [str(scratch / f"facts-{k}.json") for k in range(1, count + 1)]
     rows: dict[str, list[tuple[float, float]]] = {}
 
@@ -44,14 +46,14 @@ def main() -> None:
         wall = run()
         rows.setdefault(name, []).append((wall, sum(CPU)))
 
-    whole = [args.sclint, "check", "-p", str(project), "--exit-zero", "--jobs", "1", "--no-cache", "--format", "json"]
+    whole = [sclint, "check", "-p", str(project), "--exit-zero", "--jobs", "1", "--no-cache", "--format", "json"]
     for _ in range(args.repeat):
         measure("clang", lambda: clang_total(project, args.clang, args.baseline))
         measure("whole", lambda: timed(whole + ["-o", str(scratch / "whole.json")], project)[0])
         for k in range(1, count + 1):
-            shard = [args.sclint, "facts", "-p", str(project), "--jobs", "1", "--no-cache", f"--shard={k}/{count}"]
+            shard = [sclint, "facts", "-p", str(project), "--jobs", "1", "--no-cache", f"--shard={k}/{count}"]
             measure(f"shard {k}", lambda: timed(shard + ["-o", files[k - 1]], project)[0])
-        merge = [args.sclint, "check", "--facts", *files, "--exit-zero", "--no-cache", "--format", "json"]
+        merge = [sclint, "check", "--facts", *files, "--exit-zero", "--no-cache", "--format", "json"]
         measure("merge", lambda: timed(merge + ["-o", str(scratch / "merged.json")], project)[0])
         if (scratch / "whole.json").read_bytes() != (scratch / "merged.json").read_bytes():
             raise SystemExit("the merge's report differs from the whole run's")

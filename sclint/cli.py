@@ -245,8 +245,7 @@ def import_linting() -> None:
 
 def print_includer_notes(request: Request) -> None:
     """One note on stderr for each named header analysed through the sources that include it."""
-    from sclint.analyzer import headers_through_includers
-    from sclint.analyzer.merge import display_path
+    from sclint.analyzer import display_path, headers_through_includers
 
     for header, (sources, folders) in headers_through_includers(request).items():
         here = os.getcwd()

@@ -45,11 +45,10 @@ from pathlib import Path
 from stat import S_ISREG
 
 from sclint import __version__
-from sclint.analyzer import wheel_native_folders
+from sclint.analyzer import display_path, wheel_native_folders
 from sclint.analyzer.cache import CacheFolder
 from sclint.analyzer.compdb import CompileCommand
 from sclint.analyzer.factsdata import FactsDataError, codec, decode_paths, dumps, json_name, loads
-from sclint.analyzer.merge import display_path
 from sclint.config import Config
 from sclint.findings import Finding
 from sclint.fingerprint import Fingerprint

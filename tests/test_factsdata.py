@@ -4,7 +4,9 @@ and a clear refusal of anything else."""
 from __future__ import annotations
 
 import copy
+import dataclasses
 import json
+import typing
 
 import pytest
 
@@ -153,3 +155,27 @@ def test_text_that_is_not_json_is_refused_without_another_exception(text, messag
     with pytest.raises(FactsDataError) as refused:
         loads(text)
     assert message in str(refused.value)
+
+
+def stored_classes(hint, found: dict[str, type] | None = None) -> dict[str, type]:
+    """The dataclasses a codec of ``hint`` stores, by name: it and those its fields hold."""
+    found = {} if found is None else found
+    if dataclasses.is_dataclass(hint) and hint.__name__ not in found:
+        found[hint.__name__] = hint
+        hints = typing.get_type_hints(hint)
+        for field in dataclasses.fields(hint):
+            stored_classes(hints[field.name], found)
+    for argument in typing.get_args(hint):  # list[X], X | None, dict[str, X], tuple[X, ...]
+        stored_classes(argument, found)
+    return found
+
+
+def test_every_field_held_to_choices_or_paths_is_a_field_the_codecs_store():
+    """The two tables name classes by name (so that reading findings imports no facts):
+    a renamed class or field would leave its values unchecked, silently."""
+    from sclint.memo import Report
+
+    classes = stored_classes(TUFacts) | stored_classes(Report)
+    assert len(set(map(id, classes.values()))) == len(classes)  # no two stored classes share a name
+    for name, field in [*factsdata.CHOICES, *factsdata.PATHS]:
+        assert field in {f.name for f in dataclasses.fields(classes[name])}, (name, field)

@@ -2,8 +2,9 @@
 
 pre-commit and editors start sclint again and again: ``--version``, ``--help``,
 ``rules`` and ``rule`` must not load networkx (150 ms of imports), libclang or the
-reporters, and a check whose findings are reused (tests/test_findings_memo.py) must
-not load networkx nor libclang either.  Each case runs in a fresh interpreter, where
+reporters (``--version`` and ``--help`` no module of sclint's but the command line),
+and a check whose findings are reused (tests/test_findings_memo.py) must not load
+networkx, libclang, the facts' classes nor the merge either.  Each case runs in a fresh interpreter, where
 ``sys.modules`` shows what the command imported.  (How long a start takes is measured
 in bench/startup.py, never asserted here.)
 """
@@ -84,7 +85,8 @@ def test_a_check_whose_findings_are_reused_imports_no_graph_library_parser_or_ru
     assert heavy(modules_after(argv)[1]) != []  # the first run analyses
     code, modules = modules_after(argv)
     assert code == 0
-    assert heavy(modules, ("networkx", "clang", "sclint.analyzer.libclang", "sclint.rules", "sclint.lint")) == []
+    unused = ("networkx", "clang", "sclint.analyzer.libclang", "sclint.analyzer.facts", "sclint.analyzer.merge")
+    assert heavy(modules, (*unused, "sclint.rules", "sclint.lint")) == []
 
 
 def test_the_version_and_the_help_import_no_module_of_sclint_but_the_command_line():

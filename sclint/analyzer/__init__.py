@@ -12,6 +12,7 @@ from collections.abc import Callable, Iterator
 from dataclasses import dataclass, field, replace
 from functools import partial
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 from sclint import UserError
 from sclint.analyzer.compdb import (
@@ -26,10 +27,12 @@ from sclint.analyzer.compdb import (
     unknown_flags,
     without_error_policy,
 )
-from sclint.analyzer.facts import TUFacts
 from sclint.analyzer.includers import includers
 from sclint.analyzer.statechart import holds_boost_statechart
 from sclint.model import Diagnostic, Failure, Model
+
+if TYPE_CHECKING:  # the facts' classes load with the parse: a run whose findings are reused needs none
+    from sclint.analyzer.facts import TUFacts
 
 SOURCE_SUFFIXES = (".cpp", ".cc", ".cxx", ".c++", ".C", ".cp")
 HEADER_SUFFIXES = (".hpp", ".h", ".hh", ".hxx", ".h++", ".ipp", ".inl", ".tpp", ".txx")
@@ -48,6 +51,14 @@ __all__ = [
     "in_scope",
     "headers_through_includers",
 ]
+
+
+def display_path(path: str, root: str) -> str:
+    """Relative to the current directory when below it, as editors and SARIF want."""
+    if not path:
+        return path
+    rel = os.path.relpath(path, root)
+    return path if rel.startswith("..") else rel
 
 
 class AnalysisError(UserError):
@@ -459,6 +470,8 @@ class Analysis:
     def parse_named_and_skip(self) -> None:
         """After the pre-filter's TUs: those that name a class of the results (they may post
         its event), then the others are skipped, with no facts."""
+        from sclint.analyzer.facts import TUFacts
+
         self.parse(self.screening.also_to_parse(self.results.values()))
         for number in self.screening.skipped:
             self.results[number] = TUFacts(self.commands[number].file)
@@ -489,7 +502,7 @@ class Analysis:
         while_waiting, self.request.while_parsing = self.request.while_parsing, None
         for command, result in run_parallel(to_parse, analyse, jobs, self.request.tu_timeout, while_waiting):
             results[by_command[id(command)]] = result
-            if self.cache and isinstance(result, TUFacts) and not self.reads_unsaved(result):
+            if self.cache and not isinstance(result, Failure) and not self.reads_unsaved(result):
                 self.cache.put(command, result)
             self.report_progress()
 
@@ -515,7 +528,7 @@ class Analysis:
         # every file the run read, for the findings memo's stamps
         inputs = set(self.screening.prefilter.files_read()) if self.screening else set()
         for result in self.results.values():
-            if isinstance(result, TUFacts):
+            if not isinstance(result, Failure):
                 inputs.update((result.file, *result.includes), files_named(result))
         model.inputs = sorted(inputs - {""})
         return model

@@ -30,13 +30,15 @@ from collections.abc import Callable, Iterator
 from dataclasses import fields, is_dataclass, replace
 from pathlib import Path
 from stat import S_ISREG
-from typing import NamedTuple, TypeVar
+from typing import TYPE_CHECKING, NamedTuple, TypeVar
 
 from sclint import __version__
 from sclint.analyzer import factsdata
 from sclint.analyzer.compdb import CompileCommand
-from sclint.analyzer.facts import TUFacts
 from sclint.analyzer.factsdata import FactsDataError
+
+if TYPE_CHECKING:
+    from sclint.analyzer.facts import TUFacts
 
 CACHE_ENV = "SCLINT_CACHE_DIR"
 DEFAULT_DIR = ".sclint_cache"

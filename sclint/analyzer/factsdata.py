@@ -28,9 +28,11 @@ import types
 import typing
 from collections.abc import Callable
 
-from sclint.analyzer.facts import MachineFact, ReactBody, ReactionFact, StateFact, Transit, TUFacts
-from sclint.findings import SEVERITIES, SUBJECT_KINDS, Finding, Subject
+from sclint.findings import SEVERITIES, SUBJECT_KINDS
 from sclint.model import DIAGNOSTIC_SEVERITIES, HISTORY_MODES, REACTION_KINDS, RESULT_KINDS, Diagnostic, Location
+
+if typing.TYPE_CHECKING:
+    from sclint.analyzer.facts import TUFacts
 
 FORMAT = "sclint-facts/1"
 
@@ -40,21 +42,23 @@ MAX_TEXT = 64 * 1024  # characters in one string
 MAX_ITEMS = 1_000_000  # items in one list or mapping
 INT_BOUND = 2**63  # integers are line and column numbers, sizes, times in ns
 
-#: The values the extractor gives these fields; anything else is not its data.
-CHOICES: dict[tuple[type, str], tuple[str, ...]] = {
-    (MachineFact, "kind"): ("sync", "async"),
-    (StateFact, "base"): ("simple_state", "state"),
-    (StateFact, "history"): HISTORY_MODES,
-    (ReactionFact, "kind"): REACTION_KINDS,
-    (ReactionFact, "history"): ("shallow", "deep"),
-    (Transit, "history"): ("shallow", "deep"),
-    (ReactBody, "results"): RESULT_KINDS,
-    (Diagnostic, "severity"): DIAGNOSTIC_SEVERITIES,
-    (Finding, "severity"): SEVERITIES,
-    (Subject, "kind"): SUBJECT_KINDS,
+#: The values the extractor gives these fields; anything else is not its data.  By the
+#: class's name: the facts' classes are imported where facts are read or written, which a
+#: run whose findings are reused (``sclint.memo``) does not do.
+CHOICES: dict[tuple[str, str], tuple[str, ...]] = {
+    ("MachineFact", "kind"): ("sync", "async"),
+    ("StateFact", "base"): ("simple_state", "state"),
+    ("StateFact", "history"): HISTORY_MODES,
+    ("ReactionFact", "kind"): REACTION_KINDS,
+    ("ReactionFact", "history"): ("shallow", "deep"),
+    ("Transit", "history"): ("shallow", "deep"),
+    ("ReactBody", "results"): RESULT_KINDS,
+    ("Diagnostic", "severity"): DIAGNOSTIC_SEVERITIES,
+    ("Finding", "severity"): SEVERITIES,
+    ("Subject", "kind"): SUBJECT_KINDS,
 }
 #: Fields that name files: absolute normalized paths ("" where clang gave no file).
-PATHS = {(Location, "file"), (Diagnostic, "file"), (TUFacts, "file"), (TUFacts, "includes")}
+PATHS = {("Location", "file"), ("Diagnostic", "file"), ("TUFacts", "file"), ("TUFacts", "includes")}
 
 
 class FactsDataError(ValueError):
@@ -263,9 +267,9 @@ def _value(cls: type, names: tuple[str, ...], codecs: list) -> tuple[Encoder, De
 
 
 def _field_codec(cls: type, name: str, hint) -> tuple[Encoder, Decoder]:
-    if (cls, name) in CHOICES:
-        return _codec(hint, leaf=_choice(CHOICES[cls, name]))
-    if (cls, name) in PATHS:
+    if (cls.__name__, name) in CHOICES:
+        return _codec(hint, leaf=_choice(CHOICES[cls.__name__, name]))
+    if (cls.__name__, name) in PATHS:
         return _codec(hint, leaf=decode_path)
     return _codec(hint)
 
@@ -315,21 +319,24 @@ def codec(cls: type) -> tuple[Encoder, Decoder]:
     return _record(cls)
 
 
-_encode_facts, _decode_facts = _record(TUFacts)
-
-
 def to_data(facts: TUFacts) -> dict:
     """The facts as JSON-ready data (dicts, lists, strings, numbers), with their format."""
-    return {"format": FORMAT, **_encode_facts(facts)}
+    from sclint.analyzer.facts import TUFacts
+
+    encode, _ = _record(TUFacts)
+    return {"format": FORMAT, **encode(facts)}
 
 
 def from_data(data: object) -> TUFacts:
     """The facts ``data`` holds; FactsDataError when it is not exactly ``to_data``'s form."""
+    from sclint.analyzer.facts import TUFacts
+
     if type(data) is not dict or data.get("format") != FORMAT:
         found = data.get("format") if type(data) is dict else None
         shown = repr(found)[:80] if isinstance(found, str) else "no format"
         raise FactsDataError(f"not {FORMAT} data ({shown})")
-    return _decode_facts({key: value for key, value in data.items() if key != "format"})
+    _, decode = _record(TUFacts)
+    return decode({key: value for key, value in data.items() if key != "format"})
 
 
 def files_named(facts: TUFacts) -> set[str]:

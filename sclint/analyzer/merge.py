@@ -9,6 +9,7 @@ from __future__ import annotations
 import os
 from dataclasses import replace
 
+from sclint.analyzer import display_path
 from sclint.analyzer.facts import RECOVERED_USR, ReactBody, ReactionsTypedef, StateFact, TUFacts
 from sclint.model import (
     Diagnostic,
@@ -23,14 +24,6 @@ from sclint.model import (
     State,
     Unplaced,
 )
-
-
-def display_path(path: str, root: str) -> str:
-    """Relative to the current directory when below it, as editors and SARIF want."""
-    if not path:
-        return path
-    rel = os.path.relpath(path, root)
-    return path if rel.startswith("..") else rel
 
 
 class Merger:

@@ -42,9 +42,9 @@ import stat
 from collections.abc import Iterable
 from dataclasses import dataclass
 
+from sclint.analyzer import display_path
 from sclint.analyzer.compdb import CompileCommand
 from sclint.analyzer.facts import TUFacts
-from sclint.analyzer.merge import display_path
 from sclint.analyzer.statechart import holds_boost_statechart
 from sclint.model import Failure
 

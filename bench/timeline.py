@@ -4,9 +4,10 @@
 
 Runs the command in this process, the way the ``sclint`` script does, and prints the
 milliseconds since the script started at which: the command line's modules were
-imported, the plan was made, each worker was forked and gave its result, the work done
-while the workers parse (``Request.while_parsing``) began and ended, the model was
-merged, the findings were made, and the command returned.  The interpreter's own start
+imported (then the analyzer's and the findings memo's, which the command would import
+later), the plan was made, the findings memo was read, each worker was forked and gave
+its result, the work done while the workers parse (``Request.while_parsing``) began
+and ended, the model was merged, and the command returned.  The interpreter's own start
 (``python -c pass``, bench/startup.py) comes before the first mark.  Benchmarks are not
 tests: nothing here asserts a time.
 """
@@ -47,10 +48,12 @@ def timeline(argv: list[str]) -> None:
 
     mark("the command line's modules imported")
     import sclint.analyzer
+    from sclint import memo
     from sclint.analyzer import runner
 
-    marked(cli, "plan", "plan made")
+    mark("the analyzer's and the findings memo's modules imported")
     marked(sclint.analyzer, "plan", "plan made")
+    marked(memo.FindingsMemo, "get", "findings memo read")
     marked(runner._Running, "__init__", "worker forked", before=True)
     marked(runner._Running, "collect", "worker's result read")
     marked(sclint.analyzer.Analysis, "model", "model merged")

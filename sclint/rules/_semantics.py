@@ -67,9 +67,9 @@ def _initial_closure(initials: nx.DiGraph, usr: str) -> set[str]:
 def entry_graph(machine: Machine) -> nx.DiGraph:
     """Edge A -> B when B can become active because A was: the machine enters its initial
     configuration, and a state's reactions enter their targets whenever the state is
-    active, i.e. whenever any of its inner states is.  History targets enter their default
-    (what a history restores was active before, so it is reached already).  Each edge
-    carries the ``reactions`` that cause it (none for the machine's initial entry)."""
+    active, i.e. whenever any of its inner states is.  History targets enter their default,
+    or what their history restores (``_add_restores``).  Each edge carries the
+    ``reactions`` that cause it (none for the machine's initial entry)."""
     import networkx as nx  # here, not above: see the module docstring
 
     initials = initial_graph(machine)
@@ -89,7 +89,52 @@ def entry_graph(machine: Machine) -> nx.DiGraph:
                     if not graph.has_edge(state.usr, usr):
                         graph.add_edge(state.usr, usr, reactions=[])
                     graph.edges[state.usr, usr]["reactions"].append(reaction)
+    _add_restores(machine, graph, initials)
     return graph
+
+
+def _add_restores(machine: Machine, graph: nx.DiGraph, initials: nx.DiGraph) -> None:
+    """Edges from each state with a shallow-history transition to what its restore may
+    enter that was never active: the stored inner state was, but Boost enters that
+    state's own initial inner states anew (a state first entered as the outer state of
+    a deeper target never had them active).  What may be stored is every reachable inner
+    state of the history's region, and what is reachable grows with these edges: they
+    are added until no restore enters anything new.  A deep history restores only what
+    was active: Boost allows it only above states of one region each, so a restored path
+    leaves no other region to enter."""
+    import networkx as nx  # here, not above: see the module docstring
+
+    restoring = [
+        (state.usr, reaction, machine.states[target])
+        for state in machine.states.values()
+        for reaction in state.effective_reactions()
+        if reaction.history == "shallow"
+        for target in reaction.targets
+        if target in machine.states and _stores_shallow_history(machine, machine.states[target].parent)
+    ]
+    while restoring:
+        reached = nx.descendants(graph, machine.usr)
+        entered_anew = False
+        for source, reaction, default in restoring:
+            stored = [
+                inner.usr
+                for inner in machine.states.values()
+                if inner.parent == default.parent and inner.region == default.region and inner.usr in reached
+            ]
+            for usr in set().union(*(_initial_closure(initials, inner) for inner in stored)):
+                if not graph.has_edge(source, usr):
+                    graph.add_edge(source, usr, reactions=[])
+                    entered_anew = entered_anew or usr not in reached
+                if reaction not in graph.edges[source, usr]["reactions"]:
+                    graph.edges[source, usr]["reactions"].append(reaction)
+        if not entered_anew:
+            return
+
+
+def _stores_shallow_history(machine: Machine, usr: str) -> bool:
+    """Whether the state stores its inner states for shallow_history<> (else a shallow
+    history target enters its default: the machine's own, or history-not-enabled)."""
+    return usr in machine.states and machine.states[usr].history in ("shallow", "full")
 
 
 def reachable_states(machine: Machine, graph: nx.DiGraph | None = None) -> set[str]:

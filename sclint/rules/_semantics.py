@@ -94,24 +94,32 @@ def entry_graph(machine: Machine) -> nx.DiGraph:
 
 
 def _add_restores(machine: Machine, graph: nx.DiGraph, initials: nx.DiGraph) -> None:
-    """Edges from each state with a shallow-history transition to what its restore may
-    enter that was never active: the stored inner state was, but Boost enters that
-    state's own initial inner states anew (a state first entered as the outer state of
-    a deeper target never had them active).  What may be stored is every reachable inner
-    state of the history's region, and what is reachable grows with these edges: they
-    are added until no restore enters anything new.  A deep history restores only what
-    was active: Boost allows it only above states of one region each, so a restored path
-    leaves no other region to enter."""
+    """Edges to what a shallow history's restore may enter that was never active: the
+    stored inner state was, but Boost enters that state's own initial inner states anew
+    (a state first entered as the outer state of a deeper target never had them active).
+    A restore comes from a transition to ``shallow_history<>`` (the edge from its state,
+    with the reaction) or from entering a state whose inner initial state is one (the
+    edge from that state).  What may be stored is every reachable inner state of the
+    history's region, and what is reachable grows with these edges: they are added until
+    no restore enters anything new.  A deep history restores only what was active: Boost
+    allows it only above states of one region each, so a restored path leaves no other
+    region to enter."""
     import networkx as nx  # here, not above: see the module docstring
 
-    restoring = [
+    restoring = [  # (the state the restore comes from, its reaction or None, the default)
         (state.usr, reaction, machine.states[target])
         for state in machine.states.values()
         for reaction in state.effective_reactions()
         if reaction.history == "shallow"
         for target in reaction.targets
-        if target in machine.states and _stores_shallow_history(machine, machine.states[target].parent)
+        if target in machine.states
+    ] + [
+        (state.usr, None, machine.states[initial])
+        for state in machine.states.values()
+        for initial, history in zip(state.initial, state.initial_history)
+        if history == "shallow" and initial in machine.states
     ]
+    restoring = [entry for entry in restoring if _stores_shallow_history(machine, entry[2].parent)]
     while restoring:
         reached = nx.descendants(graph, machine.usr)
         entered_anew = False
@@ -125,7 +133,7 @@ def _add_restores(machine: Machine, graph: nx.DiGraph, initials: nx.DiGraph) -> 
                 if not graph.has_edge(source, usr):
                     graph.add_edge(source, usr, reactions=[])
                     entered_anew = entered_anew or usr not in reached
-                if reaction not in graph.edges[source, usr]["reactions"]:
+                if reaction is not None and reaction not in graph.edges[source, usr]["reactions"]:
                     graph.edges[source, usr]["reactions"].append(reaction)
         if not entered_anew:
             return

@@ -210,19 +210,15 @@ def split_extra_args(argv: list[str]) -> tuple[list[str], list[str]]:
     return argv, []
 
 
-def analyze_showing_progress(request: Request, notes: bool = True, then_lint: bool = False):
+def analyze_showing_progress(request: Request, notes: bool = True):
     """analyze(), with a progress bar on stderr when it is a terminal (nothing otherwise,
     so that CI logs and pre-commit output stay clean).  A run in which no translation
     unit gave facts says so, lest "no findings in 0 files" read as a clean result.
-    ``notes``: first print the includer notes (the caller did, when False).
-    ``then_lint``: the caller lints the model next, so what that imports is imported
-    while the translation units parse."""
+    ``notes``: first print the includer notes (the caller did, when False)."""
     if notes:
         print_includer_notes(request)
     from sclint.analyzer import analyze
 
-    if then_lint:
-        request.while_parsing = import_linting
     model = analyze_with_progress_bar(request) if sys.stderr.isatty() else analyze(request)
     if model.failures and not model.files:
         units = f"{len(model.failures)} translation unit" + ("" if len(model.failures) == 1 else "s")
@@ -231,6 +227,16 @@ def analyze_showing_progress(request: Request, notes: bool = True, then_lint: bo
             file=sys.stderr,
         )
     return model
+
+
+def analyze_for_linting(request: Request, notes: bool = True):
+    """(model, lint): the model as analyze_showing_progress() gives it, and lint(), which
+    the caller applies to it next, imported while the translation units parse."""
+    request.while_parsing = import_linting
+    model = analyze_showing_progress(request, notes)
+    from sclint.lint import lint
+
+    return model, lint
 
 
 def import_linting() -> None:
@@ -320,8 +326,7 @@ def run_table(args, extra) -> int:
     """Informational, so never exit 1; files that gave no facts make the table partial: exit 2."""
     from sclint.reporters import table
 
-    model = analyze_showing_progress(request_from(args, extra), then_lint=True)
-    from sclint.lint import lint  # imported while the TUs parsed: see import_linting
+    model, lint = analyze_for_linting(request_from(args, extra))
     findings = lint(model, file_config(args.paths))  # counted as `check` reports them
     write_output(args.output, table.render(model, findings, args.format))
     for failure in model.failures:
@@ -489,8 +494,7 @@ def checked(request: Request, config: Config, baseline) -> tuple[Model, list, li
     if reused is not None:
         return Model(files=reused.files, diagnostics=reused.diagnostics), reused.findings, [REUSED, *reused.verbose]
 
-    model = analyze_showing_progress(request, notes=False, then_lint=True)
-    from sclint.lint import lint  # imported while the TUs parsed: see import_linting
+    model, lint = analyze_for_linting(request, notes=False)
     findings = lint(model, config, in_scope=lambda path: in_scope(path, scope), baseline=baseline)
     verbose = verbose_lines(model, scope)
     if memo and not model.failures:  # a TU that gave no facts is tried again next time
@@ -661,8 +665,7 @@ def run_diagram(args, extra) -> int:
     if args.check and args.output == "-":
         raise UsageError("--check compares diagram files: name them with -o")
     config = file_config(args.paths)  # read before the analysis: a bad file fails fast
-    model = analyze_showing_progress(request_from(args, extra), then_lint=True)
-    from sclint.lint import lint  # imported while the TUs parsed: see import_linting
+    model, lint = analyze_for_linting(request_from(args, extra))
     findings = lint(model, config)  # drawn as `check` reports them
     missing: GraphvizMissing | None = None
     stale: list[str] = []
@@ -751,8 +754,7 @@ def analyse_side(args, extra: list[str], config: Config, top: str, root: str, la
     request.paths, request.build_dir, request.root = paths, build_dir, root
     if config.exclude:
         request.exclude = lambda file: config.excluded(moved(file, root, top))
-    model = analyze_showing_progress(request, then_lint=True)
-    from sclint.lint import lint  # imported while the TUs parsed: see import_linting
+    model, lint = analyze_for_linting(request)
     # a TU clang could not parse whole has machines missing: its diff would be wrong
     broken = [(f.file, f.message) for f in model.failures] + [
         (d.file, f"clang {d.severity}: {d.message}") for d in model.diagnostics if d.severity in ("error", "fatal")
@@ -833,8 +835,7 @@ def run_report(args, extra) -> int:
 
     config, request = check_config(args, extra)
     baseline = load_baseline(args.baseline) if args.baseline else None
-    model = analyze_showing_progress(request, then_lint=True)
-    from sclint.lint import lint  # imported while the TUs parsed: see import_linting
+    model, lint = analyze_for_linting(request)
     scope = report_scope(request)
     findings = lint(model, config, in_scope=lambda path: in_scope(path, scope), baseline=baseline)
     folder = links_from(args.output)

@@ -42,7 +42,7 @@ import stat
 from collections.abc import Iterable
 from dataclasses import dataclass
 
-from sclint.analyzer import display_path
+from sclint.analyzer import boost_include_flags, display_path, flag_values, unsaved_bytes, wheel_native_folders
 from sclint.analyzer.compdb import CompileCommand
 from sclint.analyzer.facts import TUFacts
 from sclint.analyzer.statechart import holds_boost_statechart
@@ -127,8 +127,6 @@ def compiler_folders(sysroot: str = "") -> list[str]:
 
 def wheel_resource_folders() -> list[str]:
     """The libclang wheel's resource headers (stddef.h, ...), found without importing it."""
-    from sclint.analyzer import wheel_native_folders
-
     return [os.path.join(folder, "resource", "include") for folder in wheel_native_folders()]
 
 
@@ -163,8 +161,6 @@ class Prefilter:
         return known
 
     def _search_path(self, args: tuple[str, ...]) -> SearchPath | str:
-        from sclint.analyzer import flag_values
-
         for arg in args:
             if arg.startswith(DOUBTFUL_FLAGS):
                 return f"its flags include {arg}, which changes what it includes in a way sclint does not follow"
@@ -214,8 +210,6 @@ class Prefilter:
     def scan(self, path: str) -> Scanned | None:
         if path in self._scanned:
             return self._scanned[path]
-        from sclint.analyzer import unsaved_bytes
-
         scanned = None
         try:
             text = unsaved_bytes(self._unsaved, path)
@@ -387,8 +381,6 @@ def shown(path: str) -> str:
 
 
 def _forced(args: tuple[str, ...]):
-    from sclint.analyzer import flag_values
-
     return [(flag, value) for flag, value in flag_values(args, ("-include", "-imacros"))]
 
 
@@ -406,8 +398,6 @@ class Screening:
     ):
         """``prefilter``: one that has read the files already (a shard's, which screened
         every TU to share them out); ``unsaved``: as for Prefilter."""
-        from sclint.analyzer import boost_include_flags
-
         self.commands = commands
         self.prefilter = prefilter or Prefilter(unsaved=unsaved)
         verdicts = {n: self.prefilter.verdict(commands[n], boost_include_flags(commands[n].args)) for n in numbers}

@@ -123,9 +123,9 @@ class Page:
 
 def interactive_svg(svg: str, page: Page, drawing: MachineDiagram) -> str:
     """dot's SVG of one machine, ready for the page: each state's node or cluster
-    (found by its <title>) says which state
-    it is and takes the keyboard focus; each reaction's edge says which states it joins;
-    links and ids are dropped (a click selects, the details give the source link)."""
+    (found by its <title>) says which state it is and takes the keyboard focus; each
+    reaction's edge says which states it joins; links and ids are dropped (a click
+    selects, the details give the source link)."""
     root = parse_svg(svg)
     titles = {}
     for usr, node in drawing.states.items():

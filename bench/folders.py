@@ -18,15 +18,13 @@ time.
 from __future__ import annotations
 
 import argparse
-import compileall
-import os
 import shutil
 import statistics
 import subprocess
 import tempfile
 from pathlib import Path
 
-from startup import EXAMPLES, installed, seconds
+from startup import EXAMPLES, installed, packages_timed, seconds
 
 
 def main() -> None:
@@ -37,12 +35,7 @@ def main() -> None:
     parser.add_argument("--against", metavar="DIR", help="also time the sclint package of this checkout")
     args = parser.parse_args()
 
-    #: Each sclint timed: its name's suffix, and the environment it runs in.
-    packages = {"": None}
-    if args.against:
-        packages[f" ({args.against})"] = {**os.environ, "PYTHONPATH": os.path.abspath(args.against)}
-    if args.against:
-        compileall.compile_dir(Path(args.against) / "sclint", quiet=1)  # as pip leaves an installed sclint
+    packages = packages_timed(args.against)
     scratch = Path(tempfile.mkdtemp(prefix="sclint-folders-"))
     sclint = args.sclint or str(installed(scratch))
     folders = sorted(p for p in EXAMPLES.iterdir() if p.is_dir() and any(p.glob("*.cpp")))

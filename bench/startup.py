@@ -9,12 +9,12 @@ Each round runs, one after the other:
     warm check   sclint check of one Boost.Statechart example folder with a filled
                  cache, nothing changed since
 
-(with ``--against DIR``, the last two again with the sclint package of the checkout in
-DIR, as bench/folders.py does), and the medians are compared (ratios to ``python``), of the wall time and of the CPU
-time (user + system), which a machine loaded by other work inflates less.  Round
-robin because this machine's speed drifts more than the gaps.  With ``--hyperfine`` (Debian: apt-get
-install hyperfine) the same three commands are also handed to hyperfine, whose
-summary is printed as it gives it.
+(with ``--against DIR``, the last two again with the sclint package of the checkout
+in DIR, as bench/folders.py does), and the medians are compared (ratios to
+``python``), of the wall time and of the CPU time (user + system), which a machine
+loaded by other work inflates less.  Round robin because this machine's speed drifts
+more than the gaps.  With ``--hyperfine`` (Debian: apt-get install hyperfine) the same
+three commands are also handed to hyperfine, whose summary is printed as it gives it.
 
 The sclint timed is this checkout installed as pip installs it for a user or a
 pre-commit hook (``installed()``), not ``make``'s editable install, unless ``--sclint``
@@ -52,6 +52,18 @@ def installed(scratch: Path) -> Path:
     return venv / "bin" / "sclint"
 
 
+def packages_timed(against: str | None) -> dict[str, dict[str, str] | None]:
+    """Each sclint package timed, by the suffix of its rows' names: this one (the
+    installed script's own environment, None), and with ``--against DIR`` DIR's, run
+    through the same script with PYTHONPATH=DIR and byte-compiled as pip leaves a
+    package."""
+    packages: dict[str, dict[str, str] | None] = {"": None}
+    if against:
+        compileall.compile_dir(Path(against) / "sclint", quiet=1)
+        packages[f" ({against})"] = {**os.environ, "PYTHONPATH": os.path.abspath(against)}
+    return packages
+
+
 def seconds(argv: list[str], env: dict[str, str] | None = None) -> tuple[float, float]:
     """(wall seconds, CPU seconds: user + system of the process and its children)."""
     start = time.perf_counter()
@@ -71,13 +83,8 @@ def main() -> None:
 
     scratch = Path(tempfile.mkdtemp(prefix="sclint-startup-"))
     sclint = Path(args.sclint) if args.sclint else installed(scratch)
-    #: Each sclint timed: its name's suffix, and the environment it runs in.
-    packages = {"": None}
-    if args.against:
-        compileall.compile_dir(Path(args.against) / "sclint", quiet=1)  # as pip leaves an installed sclint
-        packages[f" ({args.against})"] = {**os.environ, "PYTHONPATH": os.path.abspath(args.against)}
     commands = {"python": ([str(sclint.with_name("python")), "-c", "pass"], None)}
-    for suffix, env in packages.items():
+    for suffix, env in packages_timed(args.against).items():
         cache = scratch / f"cache{suffix}"
         warm = [str(sclint), "check", "--exit-zero", "--cache-dir", str(cache), str(EXAMPLES / args.example)]
         subprocess.run(warm, capture_output=True, check=False, env=env)  # fill the cache

@@ -288,6 +288,15 @@ def machine_at(analysis: Analysis, path: str, position: types.Position) -> Machi
 # -- hover --------------------------------------------------------------------------------
 
 
+def reactions_markdown(rows: list[table.Row], columns: tuple[str, ...]) -> str:
+    """The table's ``columns`` (by ``table.COLUMNS``' names) of ``rows``, as a Markdown
+    table headed by the table's own headings; "" for no rows."""
+    at = [table.COLUMNS.index(name) for name in columns]
+    heading = tuple(table.HEADINGS[i].lower() for i in at)
+    cells = [tuple(row.cells()[i] for i in at) for row in rows]
+    return table.markdown_table(heading, cells).rstrip() if rows else ""
+
+
 def hover_markdown(analysis: Analysis, thing: Machine | State | Event) -> str:
     """A state: its path in its machine and its reactions; an event: the reactions to
     it; a machine: its kind and size.  Each with its findings.  The reactions are the
@@ -296,14 +305,13 @@ def hover_markdown(analysis: Analysis, thing: Machine | State | Event) -> str:
     if isinstance(thing, State):
         machine = model.machines[thing.machine]
         parts = [f"**state** `{Namer(model, machine).path(thing.usr)}` of `{machine.name}`"]
-        rows = [row.cells()[2:6] for row in table.machine_rows(model, machine) if row.reaction.state == thing.usr]
-        heading = ("event", "kind", "target", "action")
-        parts.append(table.markdown_table(heading, rows).rstrip() if rows else "No reactions.")
+        rows = [row for row in table.machine_rows(model, machine) if row.reaction.state == thing.usr]
+        parts.append(reactions_markdown(rows, ("event", "kind", "targets", "action")) or "No reactions.")
     elif isinstance(thing, Event):
         parts = [f"**event** `{thing.name}`"]
-        rows = [row.cells()[:2] + row.cells()[3:6] for row in table.rows(model) if row.reaction.event == thing.usr]
-        heading = ("machine", "state", "kind", "target", "action")
-        parts.append(table.markdown_table(heading, rows).rstrip() if rows else "No state reacts to it.")
+        rows = [row for row in table.rows(model) if row.reaction.event == thing.usr]
+        columns = ("machine", "state", "kind", "targets", "action")
+        parts.append(reactions_markdown(rows, columns) or "No state reacts to it.")
     else:
         parts = [f"**state machine** `{thing.name}` ({thing.kind}, {len(thing.states)} states)"]
     about = [f for f in analysis.findings if f.subject.usr == thing.usr]

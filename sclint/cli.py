@@ -447,7 +447,6 @@ def render_findings(output_format: str, model, findings) -> str:
 def run_check(args, extra) -> int:
     """Exit 2 when some file gave no facts, else 1 when a finding reaches --fail-on
     (never with --write-baseline)."""
-    from sclint.baseline import load_baseline
     from sclint.findings import SEVERITIES
     from sclint.reporters.text import summary as findings_summary
 
@@ -456,8 +455,7 @@ def run_check(args, extra) -> int:
             raise UsageError("--write-baseline writes SARIF to its own file: leave out -o and --format")
         args.output, args.format, args.exit_zero = args.write_baseline, "sarif", True
     config, request = check_config(args, extra)
-    baseline = load_baseline(args.baseline) if args.baseline else None  # before the analysis: fail fast
-    model, findings, verbose = checked(request, config, baseline)
+    model, findings, verbose = checked(request, config, baseline_of(args))
     write_output(args.output, render_findings(args.format, model, findings))
     for failure in model.failures:
         print(f"sclint: error: {failure.file}: {failure.message}", file=sys.stderr)
@@ -470,6 +468,17 @@ def run_check(args, extra) -> int:
     threshold = SEVERITIES.index(args.fail_on)
     failing = any(SEVERITIES.index(f.severity) >= threshold for f in findings)
     return EXIT_FINDINGS if failing and not args.exit_zero else EXIT_CLEAN
+
+
+def baseline_of(args):
+    """The fingerprints --baseline names, read before the analysis (a bad file fails
+    fast); None without --baseline, and then the baseline's module, with the hashlib
+    that fingerprints need (OpenSSL, 3 ms), is not loaded."""
+    if not args.baseline:
+        return None
+    from sclint.baseline import load_baseline
+
+    return load_baseline(args.baseline)
 
 
 #: What ``check -v`` says first when nothing was analysed because no input changed.
@@ -827,14 +836,13 @@ def run_report(args, extra) -> int:
     baseline), the diagrams diagram's SVG.  Exit 0 when written; 2 when it could not be,
     or when some file gave no facts (the report names them, as its summary's "failed")."""
     from sclint.analyzer import in_scope, report_scope
-    from sclint.baseline import load_baseline
     from sclint.render import GraphvizMissing, RenderError, render
     from sclint.reporters.dot import dot_of, to_dot
     from sclint.reporters.report import render as html_report
     from sclint.reporters.text import summary as findings_summary
 
     config, request = check_config(args, extra)
-    baseline = load_baseline(args.baseline) if args.baseline else None
+    baseline = baseline_of(args)
     model, lint = analyze_for_linting(request)
     scope = report_scope(request)
     findings = lint(model, config, in_scope=lambda path: in_scope(path, scope), baseline=baseline)

@@ -35,7 +35,6 @@ full and remembered again.
 from __future__ import annotations
 
 import dataclasses
-import hashlib
 import json
 import os
 import time
@@ -43,6 +42,7 @@ from collections.abc import Callable
 from dataclasses import dataclass, replace
 from pathlib import Path
 from stat import S_ISREG
+from typing import TYPE_CHECKING
 
 from sclint import __version__
 from sclint.analyzer import display_path, wheel_native_folders
@@ -51,8 +51,15 @@ from sclint.analyzer.compdb import CompileCommand
 from sclint.analyzer.factsdata import FactsDataError, codec, decode_paths, dumps, json_name, loads
 from sclint.config import Config
 from sclint.findings import Finding
-from sclint.fingerprint import Fingerprint
 from sclint.model import Diagnostic, Location
+
+try:  # the interpreter's own BLAKE2, which hashlib wraps too, after loading OpenSSL (3 ms a start)
+    from _blake2 import blake2b
+except ImportError:  # a Python built without it
+    from hashlib import blake2b
+
+if TYPE_CHECKING:  # a check without --baseline loads no fingerprints
+    from sclint.fingerprint import Fingerprint
 
 FORMAT = "sclint-findings/1"
 #: The stamp of each file a run read, by column, with the JSON type of each column's items.
@@ -133,7 +140,7 @@ class FindingsMemo:
         }
         # surrogateescape: a file name or flag that is not UTF-8 is still its own bytes
         text = json.dumps(run, sort_keys=True, ensure_ascii=False).encode("utf-8", "surrogateescape")
-        self.key = hashlib.sha256(text).hexdigest()
+        self.key = blake2b(text, digest_size=32).hexdigest()
 
     def get(self) -> Report | None:
         """The previous run's report, when every file it read is unchanged."""

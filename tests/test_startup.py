@@ -87,6 +87,8 @@ def test_a_check_whose_findings_are_reused_imports_no_graph_library_parser_or_ru
     assert code == 0
     unused = ("networkx", "clang", "sclint.analyzer.libclang", "sclint.analyzer.facts", "sclint.analyzer.merge")
     assert heavy(modules, (*unused, "sclint.rules", "sclint.lint")) == []
+    # without --baseline no fingerprints, and no OpenSSL: the memo's key is BLAKE2's own
+    assert heavy(modules, ("sclint.baseline", "sclint.fingerprint", "hashlib", "_hashlib")) == []
 
 
 def test_the_version_and_the_help_import_no_module_of_sclint_but_the_command_line():
@@ -150,3 +152,4 @@ def test_the_help_is_as_wide_as_argparse_makes_it(columns, monkeypatch, capsys):
 
 def test_a_start_imports_no_shutil_for_the_width_of_its_help():
     assert "shutil" not in modules_after(["--version"])[1]
+

@@ -23,7 +23,6 @@ ruff's and pytest's do, so that it is neither committed nor backed up.
 from __future__ import annotations
 
 import contextlib
-import hashlib
 import os
 import re
 from collections.abc import Callable, Iterator
@@ -112,6 +111,8 @@ def default_dir() -> Path:
 def analyzer_digest() -> str:
     """A hash of the analyzer's own code: facts made by other code are other facts, even
     under the same version number (a development checkout, a patched install)."""
+    import hashlib  # here and in FactsCache, not at the top: see CacheFolder
+
     digest = hashlib.sha1()
     for source in sorted(Path(__file__).parent.glob("*.py")) + [Path(__file__).parent.parent / "model.py"]:
         digest.update(source.read_bytes())
@@ -130,7 +131,9 @@ Entry = TypeVar("Entry")
 class CacheFolder:
     """The cache folder's entries, each ``<key>.json`` in the sub-folder named by the
     key's first two digits, read and written never through a symlink, bounded in size.
-    The facts cache keeps its entries here, and so does the findings memo (sclint.memo)."""
+    The facts cache keeps its entries here, and so does the findings memo (sclint.memo),
+    whose warm runs import neither hashlib nor the OpenSSL it loads (3 ms a start): the
+    facts cache imports it where it hashes."""
 
     def __init__(self, folder: Path, limit: int = DEFAULT_LIMIT):
         self.folder = Path(folder)
@@ -285,6 +288,8 @@ class FactsCache(CacheFolder):
         key = (path, stat.st_size, stat.st_mtime_ns)
         digest = self._digests.get(key)
         if digest is None:
+            import hashlib
+
             with open(path, "rb") as f:
                 digest = hashlib.sha1(f.read()).hexdigest()
             self._digests[key] = digest
@@ -323,6 +328,8 @@ class FactsCache(CacheFolder):
             args = tuple(relocate_text(arg, self.root, ROOT_MARK) for arg in args)
         # surrogateescape: a file name or flag that is not UTF-8 is still its own bytes
         text = "\0".join((file, source.digest, *args)).encode("utf-8", "surrogateescape")
+        import hashlib
+
         return hashlib.sha256(self._salt + b"\0" + text).hexdigest()
 
     # -- entries --------------------------------------------------------------------------

@@ -1,5 +1,3 @@
-import sys
+from sclint.cli import entry_point
 
-from sclint.cli import main
-
-sys.exit(main())
+entry_point()

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import argparse
 import contextlib
+import gc
 import importlib
 import json
 import os
@@ -12,7 +13,7 @@ import shlex
 import signal
 import sys
 from pathlib import Path
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, NoReturn
 
 # Only what building the parser and reporting errors need: each function imports what it
 # runs (the analyzer, the configuration, networkx, libclang, the reporters), so that
@@ -932,5 +933,30 @@ def main(argv: list[str] | None = None) -> int:
         signal.signal(signal.SIGTERM, previous)
 
 
+#: How many new objects the collector lets a start make before it runs (Python's default
+#: is 700): a warm check's start makes some 16,000 that live until exit, and walking
+#: them 22 times cost it 3 ms of 75.  Garbage is still collected, in fewer passes.
+START_COLLECTION_THRESHOLD = 50_000
+
+
+def entry_point() -> NoReturn:
+    """The ``sclint`` script and ``python -m sclint``: main() in a process of its own,
+    which may start and end faster than a program that calls main() can let it.  It
+    collects garbage less often (START_COLLECTION_THRESHOLD), and a run that completed
+    (exit 0 or 1: every worker joined, every output written and closed) ends without
+    freeing its objects one by one, as mypy's does: that interpreter shutdown cost a
+    warm check 9 ms.  An error or an interrupt exits as Python does, with its clean-up."""
+    gc.set_threshold(START_COLLECTION_THRESHOLD)
+    code = main()
+    if code not in (EXIT_CLEAN, EXIT_FINDINGS):
+        sys.exit(code)
+    try:
+        sys.stdout.flush()
+        sys.stderr.flush()
+    except BrokenPipeError:  # the reader left before the buffered end of the output: as in main()
+        code = 128 + signal.SIGPIPE
+    os._exit(code)
+
+
 if __name__ == "__main__":
-    sys.exit(main())
+    entry_point()

@@ -12,14 +12,21 @@ in bench/startup.py, never asserted here.)
 from __future__ import annotations
 
 import argparse
+import gc
 import json
+import os
+import signal
 import subprocess
 import sys
+from functools import partial
+from pathlib import Path
 
 import pytest
 
 from sclint import cli
 from sclint.reporters import table
+
+ROOT = Path(__file__).resolve().parent.parent
 
 #: Modules whose import a command that parses nothing, or builds no graph, must not pay.
 HEAVY = ("networkx", "clang", "sclint.analyzer.libclang", "sclint.reporters")
@@ -153,3 +160,57 @@ def test_the_help_is_as_wide_as_argparse_makes_it(columns, monkeypatch, capsys):
 def test_a_start_imports_no_shutil_for_the_width_of_its_help():
     assert "shutil" not in modules_after(["--version"])[1]
 
+
+#: The environment with stdout buffered as Python buffers a pipe (PYTHONUNBUFFERED unset).
+BUFFERED = {name: value for name, value in os.environ.items() if name != "PYTHONUNBUFFERED"}
+
+
+class Exited(Exception):
+    """os._exit(code), made to return to the test instead of ending it."""
+
+
+@pytest.mark.parametrize("code", [cli.EXIT_CLEAN, cli.EXIT_FINDINGS, cli.EXIT_FAILURE, 130])
+def test_the_script_ends_a_completed_run_at_once_and_any_other_as_python_does(code, monkeypatch):
+    """Exit 0 or 1: main() completed, so the process ends without the interpreter's
+    shutdown (os._exit, after the output's flush); an error or an interrupt keeps
+    Python's exit, with its clean-up.  Either way with main()'s code, and the collector
+    set to run less often for the whole run."""
+
+    def hard_exit(status):
+        raise Exited(status)
+
+    monkeypatch.setattr(cli, "main", lambda: code)
+    monkeypatch.setattr(cli.os, "_exit", hard_exit)
+    before = gc.get_threshold()
+    try:
+        with pytest.raises((Exited, SystemExit)) as ended:
+            cli.entry_point()
+        assert gc.get_threshold()[0] == cli.START_COLLECTION_THRESHOLD
+    finally:
+        gc.set_threshold(*before)
+    assert ended.type is (Exited if code in (cli.EXIT_CLEAN, cli.EXIT_FINDINGS) else SystemExit)
+    assert ended.value.args == (code,)
+
+
+def test_the_script_writes_all_its_output_before_it_ends():
+    """The end without shutdown flushes what stdout buffers: all of a long output, as
+    main() in a process that exits as Python does writes it."""
+    argv = ["model", "--no-cache", "fixtures/document"]
+    run = partial(subprocess.run, cwd=ROOT, capture_output=True, check=True, env=BUFFERED)
+    script = run([sys.executable, "-m", "sclint", *argv])
+    through_main = "import sys; from sclint.cli import main; sys.exit(main(sys.argv[1:]))"
+    shut_down = run([sys.executable, "-c", through_main, *argv])
+    assert len(script.stdout) > 8192  # more than one buffer's worth
+    assert script.stdout == shut_down.stdout
+
+
+def test_a_reader_gone_before_the_output_s_flush_gets_a_sigpipe_exit_and_no_traceback():
+    """`sclint rule SC101 | true`: the whole output waits in stdout's buffer until the
+    end, when the reader is long gone.  (Python's own exit said "Exception ignored in:
+    <_io.TextIOWrapper...> BrokenPipeError" and exited 120.)"""
+    argv = [sys.executable, "-m", "sclint", "rule", "SC101"]
+    process = subprocess.Popen(argv, stdout=subprocess.PIPE, stderr=subprocess.PIPE, env=BUFFERED)
+    process.stdout.close()
+    stderr = process.stderr.read().decode()
+    assert process.wait() == 128 + signal.SIGPIPE
+    assert stderr == ""

@@ -9,9 +9,9 @@ compared (medians of the rounds; wall time and CPU time, user + system), the col
 the warm runs to clang.  The sclint timed is this checkout installed anew as pip
 installs it for a user (startup.installed), unless ``--sclint`` names another.
 ``--against DIR`` (a checkout of another commit, e.g. ``git worktree add /tmp/before
-HEAD~3``) also times the sclint package in DIR, in the same rounds (the same sclint
-script, with PYTHONPATH=DIR): this machine's speed drifts by more between two runs
-than a change of start-up moves it.  Benchmarks are not tests: nothing here asserts a
+HEAD~3``) also times DIR's sclint, installed the same way in a venv of its own, in the
+same rounds: this machine's speed drifts by more between two runs than a change of
+start-up moves it.  Benchmarks are not tests: nothing here asserts a
 time.
 """
 
@@ -24,7 +24,7 @@ import subprocess
 import tempfile
 from pathlib import Path
 
-from startup import EXAMPLES, installed, packages_timed, seconds
+from startup import EXAMPLES, installed, scripts_timed, seconds
 
 
 def main() -> None:
@@ -35,28 +35,27 @@ def main() -> None:
     parser.add_argument("--against", metavar="DIR", help="also time the sclint package of this checkout")
     args = parser.parse_args()
 
-    packages = packages_timed(args.against)
     scratch = Path(tempfile.mkdtemp(prefix="sclint-folders-"))
-    sclint = args.sclint or str(installed(scratch))
+    scripts = scripts_timed(Path(args.sclint) if args.sclint else installed(scratch), args.against, scratch)
     folders = sorted(p for p in EXAMPLES.iterdir() if p.is_dir() and any(p.glob("*.cpp")))
-    check = [sclint, "check", "--exit-zero"]
-    for (suffix, env), folder in ((package, folder) for package in packages.items() for folder in folders):
-        fill = [*check, "--cache-dir", str(scratch / f"{folder.name}{suffix}"), str(folder)]
-        subprocess.run(fill, capture_output=True, check=False, env=env)  # fill each folder's cache
-    wall = {"clang": [], **{f"{kind}{suffix}": [] for suffix in packages for kind in ("cold -j1", "warm")}}
+    for (suffix, script), folder in ((item, folder) for item in scripts.items() for folder in folders):
+        cache = scratch / f"{folder.name}{suffix}"
+        fill = [str(script), "check", "--exit-zero", "--cache-dir", str(cache), str(folder)]
+        subprocess.run(fill, capture_output=True, check=False)  # fill each folder's cache
+    wall = {"clang": [], **{f"{kind}{suffix}": [] for suffix in scripts for kind in ("cold -j1", "warm")}}
     cpu = {name: [] for name in wall}
     for _ in range(args.repeat):
         totals = {name: [0.0, 0.0] for name in wall}
         for folder in folders:
             sources = sorted(folder.glob("*.cpp"))
-            runs = {"clang": [([args.clang, "-fsyntax-only", "-std=c++17", str(c)], None) for c in sources]}
-            for suffix, env in packages.items():
-                runs[f"cold -j1{suffix}"] = [([*check, "--jobs", "1", "--no-cache", str(folder)], env)]
-                warm = [*check, "--cache-dir", str(scratch / f"{folder.name}{suffix}"), str(folder)]
-                runs[f"warm{suffix}"] = [(warm, env)]
+            runs = {"clang": [[args.clang, "-fsyntax-only", "-std=c++17", str(c)] for c in sources]}
+            for suffix, script in scripts.items():
+                check = [str(script), "check", "--exit-zero"]
+                runs[f"cold -j1{suffix}"] = [[*check, "--jobs", "1", "--no-cache", str(folder)]]
+                runs[f"warm{suffix}"] = [[*check, "--cache-dir", str(scratch / f"{folder.name}{suffix}"), str(folder)]]
             for name, argvs in runs.items():
-                for argv, env in argvs:
-                    elapsed, used = seconds(argv, env)
+                for argv in argvs:
+                    elapsed, used = seconds(argv)
                     totals[name][0] += elapsed
                     totals[name][1] += used
         for name, (elapsed, used) in totals.items():
@@ -79,7 +78,7 @@ def main() -> None:
             within_cpu = statistics.median(t / base for t, base in zip(cpu[name], cpu["clang"]))
             print(f"  {name} {within:.3f} wall, {within_cpu:.3f} CPU;", end="")
     print()
-    for suffix in packages:  # the warm target is a share of the cold run
+    for suffix in scripts:  # the warm target is a share of the cold run
         warm, cold = (statistics.median(wall[f"{kind}{suffix}"]) for kind in ("warm", "cold -j1"))
         warm_cpu, cold_cpu = (statistics.median(cpu[f"{kind}{suffix}"]) for kind in ("warm", "cold -j1"))
         print(f"warm{suffix} is {warm / cold:.1%} of cold{suffix} (wall), {warm_cpu / cold_cpu:.1%} (CPU)")

@@ -9,8 +9,8 @@ Each round runs, one after the other:
     warm check   sclint check of one Boost.Statechart example folder with a filled
                  cache, nothing changed since
 
-(with ``--against DIR``, the last two again with the sclint package of the checkout
-in DIR, as bench/folders.py does), and the medians are compared (ratios to
+(with ``--against DIR``, the last two again with the sclint of the checkout in DIR,
+installed in a venv of its own as bench/folders.py does), and the medians are compared (ratios to
 ``python``), of the wall time and of the CPU time (user + system), which a machine
 loaded by other work inflates less.  Round robin because this machine's speed drifts
 more than the gaps.  With ``--hyperfine`` (Debian: apt-get install hyperfine) the same
@@ -24,7 +24,6 @@ names another.  Benchmarks are not tests: nothing here asserts a time.
 from __future__ import annotations
 
 import argparse
-import compileall
 import os
 import shutil
 import statistics
@@ -38,9 +37,10 @@ ROOT = Path(__file__).resolve().parents[1]
 EXAMPLES = Path("/usr/share/doc/libboost1.74-doc/examples/libs/statechart/example")
 
 
-def installed(scratch: Path) -> Path:
-    """The sclint script of a new venv in ``scratch`` that holds this checkout as pip
-    installs it for a user or a pre-commit hook: from a wheel, its .pyc files compiled.
+def installed(scratch: Path, checkout: Path = ROOT) -> Path:
+    """The sclint script of a new venv in ``scratch`` that holds ``checkout`` as pip
+    installs it for a user or a pre-commit hook: from a wheel, its .pyc files compiled,
+    with the script its pyproject.toml names.
     Not ``make``'s editable install: every start of that venv's Python imports the
     editable finder (pathlib, re, importlib.util...), 13 ms of a 25 ms bare start on this
     machine, which no user's sclint pays, and which inflates the bare start the ratios
@@ -48,26 +48,26 @@ def installed(scratch: Path) -> Path:
     venv = scratch / "venv"
     subprocess.run([sys.executable, "-m", "venv", str(venv)], check=True)
     pip = [str(venv / "bin" / "python"), "-m", "pip", "install", "--quiet", "--disable-pip-version-check"]
-    subprocess.run([*pip, str(ROOT)], check=True)  # the pinned dependencies, from pip's cache when it has them
+    subprocess.run([*pip, str(checkout)], check=True)  # the pinned dependencies, from pip's cache when it has them
     return venv / "bin" / "sclint"
 
 
-def packages_timed(against: str | None) -> dict[str, dict[str, str] | None]:
-    """Each sclint package timed, by the suffix of its rows' names: this one (the
-    installed script's own environment, None), and with ``--against DIR`` DIR's, run
-    through the same script with PYTHONPATH=DIR and byte-compiled as pip leaves a
-    package."""
-    packages: dict[str, dict[str, str] | None] = {"": None}
+def scripts_timed(sclint: Path, against: str | None, scratch: Path) -> dict[str, Path]:
+    """Each sclint script timed, by the suffix of its rows' names: ``sclint``, and with
+    ``--against DIR`` DIR installed in a venv of its own as ``installed()`` installs this
+    checkout, so that each runs through the script and the entry point of its own
+    pyproject.toml."""
+    scripts = {"": sclint}
     if against:
-        compileall.compile_dir(Path(against) / "sclint", quiet=1)
-        packages[f" ({against})"] = {**os.environ, "PYTHONPATH": os.path.abspath(against)}
-    return packages
+        (scratch / "against").mkdir()
+        scripts[f" ({against})"] = installed(scratch / "against", Path(against))
+    return scripts
 
 
-def seconds(argv: list[str], env: dict[str, str] | None = None) -> tuple[float, float]:
+def seconds(argv: list[str]) -> tuple[float, float]:
     """(wall seconds, CPU seconds: user + system of the process and its children)."""
     start = time.perf_counter()
-    process = subprocess.Popen(argv, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, env=env)
+    process = subprocess.Popen(argv, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
     _, _, usage = os.wait4(process.pid, 0)
     return time.perf_counter() - start, usage.ru_utime + usage.ru_stime
 
@@ -83,18 +83,18 @@ def main() -> None:
 
     scratch = Path(tempfile.mkdtemp(prefix="sclint-startup-"))
     sclint = Path(args.sclint) if args.sclint else installed(scratch)
-    commands = {"python": ([str(sclint.with_name("python")), "-c", "pass"], None)}
-    for suffix, env in packages_timed(args.against).items():
+    commands = {"python": [str(sclint.with_name("python")), "-c", "pass"]}
+    for suffix, script in scripts_timed(sclint, args.against, scratch).items():
         cache = scratch / f"cache{suffix}"
-        warm = [str(sclint), "check", "--exit-zero", "--cache-dir", str(cache), str(EXAMPLES / args.example)]
-        subprocess.run(warm, capture_output=True, check=False, env=env)  # fill the cache
-        commands[f"version{suffix}"] = ([str(sclint), "--version"], env)
-        commands[f"warm check{suffix}"] = (warm, env)
+        warm = [str(script), "check", "--exit-zero", "--cache-dir", str(cache), str(EXAMPLES / args.example)]
+        subprocess.run(warm, capture_output=True, check=False)  # fill the cache
+        commands[f"version{suffix}"] = [str(script), "--version"]
+        commands[f"warm check{suffix}"] = warm
     wall: dict[str, list[float]] = {name: [] for name in commands}
     cpu: dict[str, list[float]] = {name: [] for name in commands}
     for _ in range(args.repeat):
-        for name, (argv, env) in commands.items():
-            elapsed, used = seconds(argv, env)
+        for name, argv in commands.items():
+            elapsed, used = seconds(argv)
             wall[name].append(elapsed)
             cpu[name].append(used)
     print(f"medians of {args.repeat} rounds; warm check of {EXAMPLES / args.example}")
@@ -106,7 +106,7 @@ def main() -> None:
         span = f"{min(wall[name]) * 1000:.1f} .. {max(wall[name]) * 1000:.1f}"
         print(f"{name:{width}} {w * 1000:8.1f} {w / wall_base:6.2f} {c * 1000:8.1f} {c / cpu_base:6.2f}   ({span})")
     if args.hyperfine and shutil.which("hyperfine"):
-        quoted = [" ".join(argv) for argv, env in commands.values() if env is None]
+        quoted = [" ".join(argv) for argv in commands.values()]
         subprocess.run(["hyperfine", "--warmup", "3", "--runs", str(args.repeat), "-N", *quoted], check=False)
     shutil.rmtree(scratch, ignore_errors=True)
 

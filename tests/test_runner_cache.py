@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import multiprocessing.util
 import os
 import shutil
 import signal
@@ -65,6 +66,34 @@ def test_the_callers_work_runs_once_while_the_first_worker_parses(tmp_path):
     assert [c.file for c, _ in results] == ["a", "b", "c"]
     assert len(seen) == 1 and seen[0] - started < 0.3  # before the first of the three was done
     assert list(run_parallel([], parse_slowly, 1, None, while_waiting)) == [] and len(seen) == 1
+
+
+def parse_then_linger(cmd):
+    """Facts at once; then, as the child exits, wait (at most 10 s) until the file
+    ``<folder>/go`` exists, and write ``<folder>/<name> exited``: an exit that takes
+    long, as freeing libclang's memory does."""
+    multiprocessing.util.Finalize(None, linger, args=(cmd.directory, cmd.file), exitpriority=0)
+    return TUFacts(file=cmd.file)
+
+
+def linger(folder: str, name: str) -> None:
+    deadline = time.monotonic() + 10
+    while not os.path.exists(os.path.join(folder, "go")) and time.monotonic() < deadline:
+        time.sleep(0.01)
+    with open(os.path.join(folder, f"{name} exited"), "w"):
+        pass
+
+
+def test_the_next_translation_unit_does_not_wait_for_the_last_worker_s_exit(tmp_path):
+    """The result is taken, and the next worker started, while the last one still exits."""
+    results = run_parallel([CompileCommand(n, str(tmp_path), ()) for n in "ab"], parse_then_linger, 1, None)
+    assert [next(results)[0].file, next(results)[0].file] == ["a", "b"]
+    assert not (tmp_path / "a exited").exists()
+    (tmp_path / "go").touch()
+    assert list(results) == []
+    for child in multiprocessing.active_children():
+        child.join()
+    assert (tmp_path / "a exited").exists() and (tmp_path / "b exited").exists()
 
 
 def test_an_analysis_calls_while_parsing_only_when_it_parses(project, tmp_path):

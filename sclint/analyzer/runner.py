@@ -4,7 +4,9 @@ libclang can crash (a segfault takes the whole process) or hang on hostile input
 every translation unit is parsed in a forked child that sends its facts back through
 a pipe and exits: a crash or a time-out loses that TU only, reported as a Failure,
 and no translation unit outlives the taking of its facts.  Up to ``jobs`` children
-run at once; each builds its own libclang Index.
+run at once; each builds its own libclang Index.  A child that sent its facts is not
+waited for: the kernel's freeing of its memory (5-8 ms a TU) overlaps the next TU, and
+multiprocessing reaps it when it starts the next child, or at exit.
 """
 
 from __future__ import annotations
@@ -86,9 +88,9 @@ class _Running:
         except (EOFError, OSError):
             data = None
         self.reader.close()
-        self.process.join()
         if data is not None:
-            return pickle.loads(data)
+            return pickle.loads(data)  # the child is exiting: not waited for (see the module's docstring)
+        self.process.join()
         code = self.process.exitcode
         why = f"killed by {_signal_name(code)}" if code is not None and code < 0 else f"exit code {code}"
         return Failure(self.command.file, f"the parser crashed ({why}); this translation unit was skipped")

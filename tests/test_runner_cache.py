@@ -85,15 +85,25 @@ def linger(folder: str, name: str) -> None:
 
 
 def test_the_next_translation_unit_does_not_wait_for_the_last_worker_s_exit(tmp_path):
-    """The result is taken, and the next worker started, while the last one still exits."""
+    """The result is taken, and the next worker started, while the last one still exits;
+    the last result's taking waits for every worker, so that none outlives the run."""
     results = run_parallel([CompileCommand(n, str(tmp_path), ()) for n in "ab"], parse_then_linger, 1, None)
     assert [next(results)[0].file, next(results)[0].file] == ["a", "b"]
     assert not (tmp_path / "a exited").exists()
     (tmp_path / "go").touch()
-    assert list(results) == []
-    for child in multiprocessing.active_children():
-        child.join()
+    assert list(results) == []  # the end waits for both
     assert (tmp_path / "a exited").exists() and (tmp_path / "b exited").exists()
+
+
+def test_workers_done_are_let_go_so_that_a_large_database_runs_out_of_no_file_descriptors():
+    def open_descriptors():
+        return len(os.listdir("/proc/self/fd"))
+
+    before = open_descriptors()
+    most = before
+    for _ in run_parallel([command(str(n)) for n in range(150)], survive_or_die, 2, None):
+        most = max(most, open_descriptors())
+    assert most - before < 20  # a few workers' pipes at a time, not one per TU
 
 
 def test_an_analysis_calls_while_parsing_only_when_it_parses(project, tmp_path):

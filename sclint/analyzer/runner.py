@@ -4,9 +4,9 @@ libclang can crash (a segfault takes the whole process) or hang on hostile input
 every translation unit is parsed in a forked child that sends its facts back through
 a pipe and exits: a crash or a time-out loses that TU only, reported as a Failure,
 and no translation unit outlives the taking of its facts.  Up to ``jobs`` children
-run at once; each builds its own libclang Index.  A child that sent its facts is not
-waited for: the kernel's freeing of its memory (5-8 ms a TU) overlaps the next TU, and
-multiprocessing reaps it when it starts the next child, or at exit.
+run at once; each builds its own libclang Index.  A child that sent its facts is
+waited for only once the last TU's result is taken: the kernel's freeing of its memory
+(5-8 ms a TU) overlaps the next TU's parse.
 """
 
 from __future__ import annotations
@@ -89,7 +89,7 @@ class _Running:
             data = None
         self.reader.close()
         if data is not None:
-            return pickle.loads(data)  # the child is exiting: not waited for (see the module's docstring)
+            return pickle.loads(data)  # the child is exiting: waited for at the end (see the module's docstring)
         self.process.join()
         code = self.process.exitcode
         why = f"killed by {_signal_name(code)}" if code is not None and code < 0 else f"exit code {code}"
@@ -113,8 +113,12 @@ def run_parallel(
     is called once, when the first workers have started."""
     pending = list(reversed(commands))
     running: list[_Running] = []
+    exiting: list[_Running] = []  # results taken
     try:
         while pending or running:
+            # those that have exited by now are let go (polled, not waited for): a child
+            # held on to holds its file descriptors, and a database has thousands of TUs
+            exiting = [unit for unit in exiting if unit.process.exitcode is None]
             while pending and len(running) < max(jobs, 1):
                 with interrupts_held():
                     running.append(_Running(pending.pop(), analyze_one))
@@ -129,13 +133,16 @@ def run_parallel(
             for unit in list(running):
                 if unit.reader in ready:
                     running.remove(unit)
+                    exiting.append(unit)
                     yield unit.command, unit.collect()
                 elif timeout is not None and time.monotonic() - unit.started > timeout:
                     running.remove(unit)
                     yield unit.command, unit.stop(f"timed out after {timeout:g} s (--tu-timeout); skipped")
-    finally:  # interrupted or abandoned: leave no child behind
+    finally:  # done, interrupted or abandoned: leave no child behind
         for unit in running:
             unit.stop("interrupted")
+        for unit in exiting:
+            unit.process.join()
 
 
 def default_jobs() -> int:

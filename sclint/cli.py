@@ -933,9 +933,9 @@ def main(argv: list[str] | None = None) -> int:
         signal.signal(signal.SIGTERM, previous)
 
 
-#: How many new objects the collector lets a start make before it runs (Python's default
-#: is 700): a warm check's start makes some 16,000 that live until exit, and walking
-#: them 22 times cost it 3 ms of 75.  Garbage is still collected, in fewer passes.
+#: How many new objects the collector lets a run make between two passes (Python's
+#: default is 700): a warm check's start makes some 16,000 that live until exit, and
+#: walking them 22 times cost it 3 ms of 75.  Garbage is still collected, in fewer passes.
 START_COLLECTION_THRESHOLD = 50_000
 
 

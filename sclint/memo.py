@@ -38,6 +38,9 @@ import dataclasses
 import json
 import os
 import time
+
+# hashlib.blake2b itself, from the interpreter's own module: hashlib loads OpenSSL first (3 ms a start)
+from _blake2 import blake2b
 from collections.abc import Callable
 from dataclasses import dataclass, replace
 from pathlib import Path
@@ -52,11 +55,6 @@ from sclint.analyzer.factsdata import FactsDataError, codec, decode_paths, dumps
 from sclint.config import Config
 from sclint.findings import Finding
 from sclint.model import Diagnostic, Location
-
-try:  # the interpreter's own BLAKE2, which hashlib wraps too, after loading OpenSSL (3 ms a start)
-    from _blake2 import blake2b
-except ImportError:  # a Python built without it
-    from hashlib import blake2b
 
 if TYPE_CHECKING:  # a check without --baseline loads no fingerprints
     from sclint.fingerprint import Fingerprint

@@ -98,6 +98,16 @@ def test_a_check_whose_findings_are_reused_imports_no_graph_library_parser_or_ru
     assert heavy(modules, ("sclint.baseline", "sclint.fingerprint", "hashlib", "_hashlib")) == []
 
 
+def test_the_memo_s_blake2_is_hashlib_s_without_openssl():
+    """The memo imports the interpreter's own BLAKE2 module, which is what hashlib's
+    blake2b is: the keys are hashlib's, only the start is cheaper."""
+    import hashlib
+
+    from sclint import memo
+
+    assert memo.blake2b is hashlib.blake2b
+
+
 def test_the_version_and_the_help_import_no_module_of_sclint_but_the_command_line():
     for argv in (["--version"], ["--help"], []):
         modules = modules_after(argv)[1]

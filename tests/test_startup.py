@@ -179,17 +179,33 @@ class Exited(Exception):
     """os._exit(code), made to return to the test instead of ending it."""
 
 
-@pytest.mark.parametrize("code", [cli.EXIT_CLEAN, cli.EXIT_FINDINGS, cli.EXIT_FAILURE, 130])
+def ends_with(code):
+    """A stand-in for main() that returns ``code``, or for SystemExit(N) raises it, as
+    argparse does after --help or --version (0) and a usage error (2)."""
+
+    def main():
+        if isinstance(code, SystemExit):
+            raise code
+        return code
+
+    return main
+
+
+@pytest.mark.parametrize(
+    "code", [cli.EXIT_CLEAN, cli.EXIT_FINDINGS, cli.EXIT_FAILURE, 130, SystemExit(0), SystemExit(2)], ids=repr
+)
 def test_the_script_ends_a_completed_run_at_once_and_any_other_as_python_does(code, monkeypatch):
-    """Exit 0 or 1: main() completed, so the process ends without the interpreter's
-    shutdown (os._exit, after the output's flush); an error or an interrupt keeps
+    """Exit 0 or 1 (argparse's after --help and --version too): main() completed, so the
+    process ends without the interpreter's shutdown (os._exit, after the output's
+    flush); an error, a usage error or an interrupt keeps
     Python's exit, with its clean-up.  Either way with main()'s code, and the collector
     set to run less often for the whole run."""
 
     def hard_exit(status):
         raise Exited(status)
 
-    monkeypatch.setattr(cli, "main", lambda: code)
+    monkeypatch.setattr(cli, "main", ends_with(code))
+    status = code.code if isinstance(code, SystemExit) else code
     monkeypatch.setattr(cli.os, "_exit", hard_exit)
     before = gc.get_threshold()
     try:
@@ -198,8 +214,8 @@ def test_the_script_ends_a_completed_run_at_once_and_any_other_as_python_does(co
         assert gc.get_threshold()[0] == cli.START_COLLECTION_THRESHOLD
     finally:
         gc.set_threshold(*before)
-    assert ended.type is (Exited if code in (cli.EXIT_CLEAN, cli.EXIT_FINDINGS) else SystemExit)
-    assert ended.value.args == (code,)
+    assert ended.type is (Exited if status in (cli.EXIT_CLEAN, cli.EXIT_FINDINGS) else SystemExit)
+    assert ended.value.args == (status,)
 
 
 def test_the_script_writes_all_its_output_before_it_ends():
@@ -212,6 +228,7 @@ def test_the_script_writes_all_its_output_before_it_ends():
     shut_down = run([sys.executable, "-c", through_main, *argv])
     assert len(script.stdout) > 8192  # more than one buffer's worth
     assert script.stdout == shut_down.stdout
+    assert run([sys.executable, "-m", "sclint", "--version"]).stdout == f"sclint {cli.__version__}\n".encode()
 
 
 def test_a_reader_gone_before_the_output_s_flush_gets_a_sigpipe_exit_and_no_traceback():

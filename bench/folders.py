@@ -11,8 +11,7 @@ installs it for a user (startup.installed), unless ``--sclint`` names another.
 ``--against DIR`` (a checkout of another commit, e.g. ``git worktree add /tmp/before
 HEAD~3``) also times DIR's sclint, installed the same way in a venv of its own, in the
 same rounds: this machine's speed drifts by more between two runs than a change of
-start-up moves it.  Benchmarks are not tests: nothing here asserts a
-time.
+start-up moves it.  Benchmarks are not tests: nothing here asserts a time.
 """
 
 from __future__ import annotations

@@ -10,9 +10,9 @@ Each round runs, one after the other:
                  cache, nothing changed since
 
 (with ``--against DIR``, the last two again with the sclint of the checkout in DIR,
-installed in a venv of its own as bench/folders.py does), and the medians are compared (ratios to
-``python``), of the wall time and of the CPU time (user + system), which a machine
-loaded by other work inflates less.  Round robin because this machine's speed drifts
+installed in a venv of its own as bench/folders.py does), and the medians are
+compared (ratios to ``python``), of the wall time and of the CPU time (user +
+system), which a machine loaded by other work inflates less.  Round robin because this machine's speed drifts
 more than the gaps.  With ``--hyperfine`` (Debian: apt-get install hyperfine) the same
 three commands are also handed to hyperfine, whose summary is printed as it gives it.
 
@@ -40,11 +40,11 @@ EXAMPLES = Path("/usr/share/doc/libboost1.74-doc/examples/libs/statechart/exampl
 def installed(scratch: Path, checkout: Path = ROOT) -> Path:
     """The sclint script of a new venv in ``scratch`` that holds ``checkout`` as pip
     installs it for a user or a pre-commit hook: from a wheel, its .pyc files compiled,
-    with the script its pyproject.toml names.
-    Not ``make``'s editable install: every start of that venv's Python imports the
-    editable finder (pathlib, re, importlib.util...), 13 ms of a 25 ms bare start on this
-    machine, which no user's sclint pays, and which inflates the bare start the ratios
-    divide by more than sclint's own start."""
+    with the script its pyproject.toml names.  Not ``make``'s editable install: every
+    start of that venv's Python imports the editable finder (pathlib, re,
+    importlib.util...), 13 ms of a 25 ms bare start on this machine, which no user's
+    sclint pays, and which inflates the bare start the ratios divide by more than
+    sclint's own start."""
     venv = scratch / "venv"
     subprocess.run([sys.executable, "-m", "venv", str(venv)], check=True)
     pip = [str(venv / "bin" / "python"), "-m", "pip", "install", "--quiet", "--disable-pip-version-check"]

@@ -2,7 +2,8 @@
 
     python bench/timeline.py [--repeat 3] -- check --jobs 1 --no-cache FOLDER
 
-Runs the command in this process, the way the ``sclint`` script does, and prints the
+Runs the command in this process, the way the ``sclint`` script does (its collector
+threshold too, but not its end, which comes after the last mark), and prints the
 milliseconds since the script started at which: the command line's modules were
 imported (then the analyzer's and the findings memo's, which the command would import
 later), the plan was made, the findings memo was read, each worker was forked and gave
@@ -44,7 +45,11 @@ def marked(owner, name: str, what: str, before: bool = False) -> None:
 
 
 def timeline(argv: list[str]) -> None:
+    import gc
+
     from sclint import cli
+
+    gc.set_threshold(cli.START_COLLECTION_THRESHOLD)  # as cli.entry_point() does
 
     mark("the command line's modules imported")
     import sclint.analyzer

@@ -944,13 +944,13 @@ def entry_point() -> NoReturn:
     which may start and end faster than a program that calls main() can let it.  It
     collects garbage less often (START_COLLECTION_THRESHOLD), and a run that completed
     (exit 0 or 1, --help and --version too: every worker joined, every output written
-    and closed) ends without
-    freeing its objects one by one, as mypy's does: that interpreter shutdown cost a
-    warm check 9 ms.  An error or an interrupt exits as Python does, with its clean-up."""
+    and closed) ends without freeing its objects one by one, as mypy's does: that
+    interpreter shutdown cost a warm check 9 ms.  An error or an interrupt exits as
+    Python does, with its clean-up."""
     gc.set_threshold(START_COLLECTION_THRESHOLD)
     try:
         code = main()
-    except SystemExit as exited:  # argparse's end of --help and --version (0) or of a usage error (2)
+    except SystemExit as exited:  # argparse's end of --help and --version (usage errors: UsageError)
         code = exited.code
     if code not in (EXIT_CLEAN, EXIT_FINDINGS):
         sys.exit(code)

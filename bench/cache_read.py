@@ -38,8 +38,10 @@ def main() -> None:
         times.append(time.process_time() - start)
     if hits != len(commands):
         raise SystemExit(f"only {hits} of {len(commands)} TUs are in {args.cache}: fill it first")
-    print(f"{len(commands)} entries read in {statistics.median(times) * 1000:.1f} ms of CPU "
-          f"(median of {args.repeat}; min {min(times) * 1000:.1f}, max {max(times) * 1000:.1f})")
+    print(
+        f"{len(commands)} entries read in {statistics.median(times) * 1000:.1f} ms of CPU "
+        f"(median of {args.repeat}; min {min(times) * 1000:.1f}, max {max(times) * 1000:.1f})"
+    )
 
 
 if __name__ == "__main__":

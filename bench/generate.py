@@ -132,8 +132,14 @@ def machine_source(ns: str, count: int, depth: int, regions: int) -> tuple[str, 
         )
 
     guard = f"BENCH_{ns.upper()}_HPP"
-    header = [f"#ifndef {guard}", f"#define {guard}", PRELUDE, f"namespace {ns} {{",
-              "namespace sc = boost::statechart;", "namespace mpl = boost::mpl;"]
+    header = [
+        f"#ifndef {guard}",
+        f"#define {guard}",
+        PRELUDE,
+        f"namespace {ns} {{",
+        "namespace sc = boost::statechart;",
+        "namespace mpl = boost::mpl;",
+    ]
     header += [f"struct {e} : sc::event< {e} > {{}};" for e in events]
     header += [f"struct {n};" for n in names]
     header.append(f"struct Machine : sc::state_machine< Machine, {outermost[0].name} > {{}};")
@@ -211,11 +217,13 @@ def write_project(out: Path, units: list[tuple[str, int, int, int]], plain: int 
     for ns, (header, source) in sources:
         (out / f"{ns}.hpp").write_text(header)
         (out / f"{ns}.cpp").write_text(source)
-        entries.append({
-            "directory": str(out.resolve()),
-            "file": f"{ns}.cpp",
-            "arguments": ["c++", "-std=c++17", "-I.", "-c", f"{ns}.cpp", "-o", f"{ns}.o"],
-        })
+        entries.append(
+            {
+                "directory": str(out.resolve()),
+                "file": f"{ns}.cpp",
+                "arguments": ["c++", "-std=c++17", "-I.", "-c", f"{ns}.cpp", "-o", f"{ns}.o"],
+            }
+        )
     (out / "compile_commands.json").write_text(json.dumps(entries, indent=1) + "\n")
 
 

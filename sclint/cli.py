@@ -137,11 +137,16 @@ def add_input_arguments(parser: argparse.ArgumentParser, command: str, merge: bo
     parser.add_argument("paths", nargs="*", help="C++ files or folders (default: every TU of the compile database)")
     parser.add_argument("-p", dest="build_dir", metavar="DIR", help="build folder holding compile_commands.json")
     parser.add_argument(
-        "-j", "--jobs", type=positive_int,
+        "-j",
+        "--jobs",
+        type=positive_int,
         help="translation units parsed at once (default: the number of CPUs)",
     )
     parser.add_argument(
-        "--tu-timeout", type=float, default=300.0, metavar="SECONDS",
+        "--tu-timeout",
+        type=float,
+        default=300.0,
+        metavar="SECONDS",
         help="give up a translation unit after this long (default: 300)",
     )
     parser.add_argument(
@@ -150,7 +155,9 @@ def add_input_arguments(parser: argparse.ArgumentParser, command: str, merge: bo
     parser.add_argument("--cache-dir", metavar="DIR", help=f"facts cache (default: ${CACHE_ENV} or {CACHE_DEFAULT})")
     if merge:
         parser.add_argument(
-            "--facts", nargs="+", metavar="FILE",
+            "--facts",
+            nargs="+",
+            metavar="FILE",
             help="instead of analysing, merge the files of every 'sclint facts --shard K/N' of a CI matrix",
         )
 
@@ -881,7 +888,7 @@ def read_bytes(path: str) -> bytes | None:
 def run_lsp(args, extra) -> int:
     """Until the client says exit; its settings come in initializationOptions, not argv."""
     if extra:
-        raise UsageError("sclint lsp takes no clang flags: give them in initializationOptions' \"flags\"")
+        raise UsageError('sclint lsp takes no clang flags: give them in initializationOptions\' "flags"')
     from sclint.lsp import serve  # pygls loads only for the editor
 
     serve()

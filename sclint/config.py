@@ -69,8 +69,7 @@ class Config:
 
         found = find_rule(rule_id)
         return any(
-            self.matches(glob, path) and selected(found, selectors)
-            for glob, selectors in self.per_file_ignores.items()
+            self.matches(glob, path) and selected(found, selectors) for glob, selectors in self.per_file_ignores.items()
         )
 
     def excluded(self, path: str) -> bool:

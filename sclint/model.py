@@ -169,9 +169,7 @@ class Machine:
                 graph.add_edge(state.parent, state.usr, kind="contains")
         graph.add_edges_from((self.usr, usr, {"kind": "initial"}) for usr in self.initial if usr in self.states)
         for state in self.states.values():
-            graph.add_edges_from(
-                (state.usr, usr, {"kind": "initial"}) for usr in state.initial if usr in self.states
-            )
+            graph.add_edges_from((state.usr, usr, {"kind": "initial"}) for usr in state.initial if usr in self.states)
             for reaction in state.reactions:
                 for target in reaction.targets:
                     if target in self.states:

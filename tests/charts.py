@@ -214,18 +214,14 @@ def _draw_reactions(draw, chart: Chart, state: StateSpec, files: int) -> None:
 
 def _targets(chart: Chart, source: StateSpec, file: int) -> list[str]:
     return [
-        t.name
-        for t in chart.states
-        if t.file in visible_in(file) and transition_is_valid(chart, source.name, t.name)
+        t.name for t in chart.states if t.file in visible_in(file) and transition_is_valid(chart, source.name, t.name)
     ]
 
 
 def _draw_transition(draw, chart: Chart, state: StateSpec, event: str) -> ReactionSpec:
     target = draw(st.sampled_from(_targets(chart, state, state.file)))
     outer = chart.state(target).parent
-    modes = [None] + [
-        mode for mode, enabling in ENABLES.items() if outer and chart.state(outer).history in enabling
-    ]
+    modes = [None] + [mode for mode, enabling in ENABLES.items() if outer and chart.state(outer).history in enabling]
     history = draw(st.sampled_from(modes))
     action_class = None
     if draw(st.booleans()):
@@ -398,9 +394,7 @@ def _actions_of(chart: Chart, cls: str) -> list[str]:
                 events.append(reaction.event)
             if cls == chart.machine and any(r.with_action for r in reaction.results):
                 events.append(reaction.event)
-    return [
-        f"  void {_action_name(e)}( const {e} & ) {{}}" for e in dict.fromkeys(events)
-    ]
+    return [f"  void {_action_name(e)}( const {e} & ) {{}}" for e in dict.fromkeys(events)]
 
 
 def _machine(chart: Chart) -> str:
@@ -484,8 +478,12 @@ def _result(chart: Chart, result: Result) -> str:
     if result.kind == "transit":
         action = f" &{chart.machine}::{{action}}, evt " if result.with_action else ""
         return f"transit< {result.target} >({action})"
-    return {"discard": "discard_event()", "forward": "forward_event()", "defer": "defer_event()",
-            "terminate": "terminate()"}[result.kind]
+    return {
+        "discard": "discard_event()",
+        "forward": "forward_event()",
+        "defer": "defer_event()",
+        "terminate": "terminate()",
+    }[result.kind]
 
 
 def _react_body(chart: Chart, state: StateSpec, reaction: ReactionSpec, qualified: bool) -> str:

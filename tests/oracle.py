@@ -148,9 +148,7 @@ class Step:
             self.leaves.pop()
         else:
             for region in reversed(range(len(state.initial))):
-                inner = [
-                    s for s in self.active if self.states[s].parent == usr and self.states[s].region == region
-                ]
+                inner = [s for s in self.active if self.states[s].parent == usr and self.states[s].region == region]
                 for child in inner:  # at most one
                     self.exit_tree(child)
         self.exit_one(usr)

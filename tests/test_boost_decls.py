@@ -162,9 +162,7 @@ def test_without_boost_a_run_parses_the_bundled_headers_and_says_nothing_differe
     assert model.diagnostics == []
 
 
-HEADERS = sorted(
-    str(p.relative_to(BUNDLED_BOOST)) for p in Path(BUNDLED_BOOST).rglob("*.hpp")
-)
+HEADERS = sorted(str(p.relative_to(BUNDLED_BOOST)) for p in Path(BUNDLED_BOOST).rglob("*.hpp"))
 
 
 @pytest.mark.parametrize("header", HEADERS)

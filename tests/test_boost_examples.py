@@ -76,7 +76,11 @@ def test_camera():
     assert results[("NotShooting", "EvShutterHalf")] == {"transit", "forward"}
     assert results[("Focused", "EvShutterFull")] == {"transit", "discard"}
     assert sorted(e.name for e in model.events.values()) == [
-        "EvConfig", "EvInFocus", "EvShutterFull", "EvShutterHalf", "EvShutterRelease",
+        "EvConfig",
+        "EvInFocus",
+        "EvShutterFull",
+        "EvShutterHalf",
+        "EvShutterRelease",
     ]
     assert all(state.unresolved == [] for state in model.states())
 

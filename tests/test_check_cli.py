@@ -88,8 +88,10 @@ def test_json_document(in_root, capsys):
         "subject": "duplicated::Idle",
         "location": {"file": DUPLICATE, "line": 25, "column": 9},
         "related": [
-            {"message": "the reaction Boost uses for 'duplicated::EvGo'",
-             "location": {"file": DUPLICATE, "line": 24, "column": 9}}
+            {
+                "message": "the reaction Boost uses for 'duplicated::EvGo'",
+                "location": {"file": DUPLICATE, "line": 24, "column": 9},
+            }
         ],
     }
 
@@ -203,4 +205,3 @@ def test_text_reporter_falls_back_to_the_id_for_a_rule_it_does_not_know():
     related = (Related(Location("b.hpp", 1, 2), "here"),)
     finding = Finding("SC998", "m", Location("a.cpp", 3, 4), Subject("state", "c:@S@S", "S"), related, "note")
     assert text.render(Model(), [finding]) == "a.cpp:3:4: note: m [SC998]\nb.hpp:1:2: note: here\n"
-

@@ -15,8 +15,19 @@ def test_entry_drops_compiler_output_and_source_and_resolves_paths():
         "directory": "/proj/build",
         "file": "../src/door.cpp",
         "arguments": [
-            "/usr/bin/c++", "-I../include", "-isystem", "third", "-DX=1", "-MD", "-MF", "door.d",
-            "-c", "../src/door.cpp", "-o", "door.o", "-std=c++20",
+            "/usr/bin/c++",
+            "-I../include",
+            "-isystem",
+            "third",
+            "-DX=1",
+            "-MD",
+            "-MF",
+            "door.d",
+            "-c",
+            "../src/door.cpp",
+            "-o",
+            "door.o",
+            "-std=c++20",
         ],
     }
     command = command_from_entry(entry)

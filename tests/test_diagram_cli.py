@@ -13,7 +13,10 @@ TRAFFIC = str(FIXTURES / "document" / "traffic_light.cpp")
 
 def test_extension_picks_the_format(in_root, tmp_path):
     starts = [
-        ("d.dot", b"digraph"), ("d.svg", b"<?xml"), ("d.png", b"\x89PNG"), ("d.pdf", b"%PDF"),
+        ("d.dot", b"digraph"),
+        ("d.svg", b"<?xml"),
+        ("d.png", b"\x89PNG"),
+        ("d.pdf", b"%PDF"),
         ("d.mmd", b"stateDiagram-v2"),
     ]
     for name, start in starts:

@@ -73,4 +73,3 @@ def test_boost_examples_get_no_warning_or_error(name):
     model = model_of(*(BOOST_EXAMPLES / f for f in PROGRAMS[name]))
     failing = [f for f in lint(model, Config()) if f.severity in FAILING]
     assert failing == []
-

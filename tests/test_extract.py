@@ -5,11 +5,14 @@ from sclint.analyzer.tokens import split_template_args
 
 def test_split_template_args_follows_nesting_and_closing_shifts():
     assert split_template_args("A , mpl :: list < X , Y > , Z > :".split()) == [
-        ["A"], ["mpl", "::", "list", "<", "X", ",", "Y", ">"], ["Z"],
+        ["A"],
+        ["mpl", "::", "list", "<", "X", ",", "Y", ">"],
+        ["Z"],
     ]
     # ">>" closes the inner list and ours at once
     assert split_template_args("A , B :: orthogonal < 2 >> {".split()) == [
-        ["A"], ["B", "::", "orthogonal", "<", "2", ">"],
+        ["A"],
+        ["B", "::", "orthogonal", "<", "2", ">"],
     ]
 
 
@@ -42,7 +45,7 @@ def test_template_use_and_macro_declarations():
     # any NAME( X ) heading a member counts: the names only qualify otherwise undeclared ones
     assert declared_by_macros(scope, 2) == {"Dial", "Hang", "y"}
     react = tokens("sc :: result react ( const ev :: Frame & e ) { return transit < Idle > ( ) ; }")
-    (params, body), = functions_named(react, "react")
+    ((params, body),) = functions_named(react, "react")
     assert parameter_type(params) == tokens("ev :: Frame")
     assert body == tokens("return transit < Idle > ( ) ;")
 

@@ -37,7 +37,11 @@ def project(tmp_path, monkeypatch):
     root = tmp_path / "project"
     root.mkdir()
     for name, text in {
-        "chart.hpp": CHART_HEADER, "chart.cpp": CHART, "plain.cpp": PLAIN, "util.hpp": UTIL, ".sclint.toml": CONFIG
+        "chart.hpp": CHART_HEADER,
+        "chart.cpp": CHART,
+        "plain.cpp": PLAIN,
+        "util.hpp": UTIL,
+        ".sclint.toml": CONFIG,
     }.items():
         (root / name).write_text(text)
     monkeypatch.chdir(root)

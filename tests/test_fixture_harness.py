@@ -41,10 +41,11 @@ class Expected:
 
     def matches(self, finding) -> bool:
         return (
-            (Path(finding.location.file).resolve(), finding.location.line, finding.rule, finding.location.column)
-            == (self.path, self.line, self.rule, self.column)
-            and self.message in finding.message
-        )
+            Path(finding.location.file).resolve(),
+            finding.location.line,
+            finding.rule,
+            finding.location.column,
+        ) == (self.path, self.line, self.rule, self.column) and self.message in finding.message
 
 
 def cases() -> list[Path]:
@@ -160,7 +161,8 @@ def test_a_finding_matches_only_at_its_column_and_with_its_message(tmp_path):
     assert not Expected(source, 4, "SC101", 9, "cannot be entered").matches(finding)
     assert not Expected(source, 4, "SC101", 8, "cannot be left").matches(finding)
     assert matched([Expected(source, 4, "SC101", 9, "cannot be entered")], [finding]) == (
-        [Expected(source, 4, "SC101", 9, "cannot be entered")], [finding]
+        [Expected(source, 4, "SC101", 9, "cannot be entered")],
+        [finding],
     )
 
 

@@ -36,8 +36,16 @@ KETTLE_REACTIONS = [
 
 def test_the_build_error_policy_is_left_out_and_its_warnings_kept():
     build = [
-        "-Werror", "-Werror=format-security", "-pedantic-errors", "-Wfatal-errors", "-ferror-limit=20",
-        "-fmax-errors=5", "-fprofile-use=/build/prof", "-Wall", "-Wno-error=unused", "-DX=1",
+        "-Werror",
+        "-Werror=format-security",
+        "-pedantic-errors",
+        "-Wfatal-errors",
+        "-ferror-limit=20",
+        "-fmax-errors=5",
+        "-fprofile-use=/build/prof",
+        "-Wall",
+        "-Wno-error=unused",
+        "-DX=1",
     ]
     assert without_error_policy(build) == ["-Wformat-security", "-pedantic", "-Wall", "-Wno-error=unused", "-DX=1"]
 
@@ -125,6 +133,8 @@ def test_clang_prints_nothing_of_the_flags_it_was_asked_about(tmp_path):
     write_database(tmp_path, ["-std=c++17", "-Wformat-overflow=2", "-Wduplicated-cond"])
     done = subprocess.run(
         [sys.executable, "-m", "sclint", "check", "-p", str(tmp_path), "--no-cache"],
-        capture_output=True, text=True, cwd=tmp_path,
+        capture_output=True,
+        text=True,
+        cwd=tmp_path,
     )
     assert (done.returncode, done.stderr) == (0, "no findings in 1 file\n")

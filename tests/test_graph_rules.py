@@ -47,15 +47,24 @@ def at(line: int) -> Location:
 
 def reaction(kind, event, *targets, history=None, results=(), action=None):
     """A reaction without its state and index; ``build`` fills them in."""
-    return Reaction("", kind, event, at(0), targets=targets, history=history, action=action,
-                    results=frozenset(results))
+    return Reaction("", kind, event, at(0), targets=targets, history=history, action=action, results=frozenset(results))
 
 
-def state(name, parent=MACHINE, *reactions, initial=(), region=0, declared_region=None,
-          history="none", unresolved=()):
-    return State(name, name, MACHINE, parent, at(0), region=region, declared_region=declared_region,
-                 initial=list(initial), history=history, has_reactions_typedef=bool(reactions),
-                 reactions=list(reactions), unresolved=list(unresolved))
+def state(name, parent=MACHINE, *reactions, initial=(), region=0, declared_region=None, history="none", unresolved=()):
+    return State(
+        name,
+        name,
+        MACHINE,
+        parent,
+        at(0),
+        region=region,
+        declared_region=declared_region,
+        initial=list(initial),
+        history=history,
+        has_reactions_typedef=bool(reactions),
+        reactions=list(reactions),
+        unresolved=list(unresolved),
+    )
 
 
 def build(*states, initial="A", events=("EvX", "EvY"), posted=True) -> Model:
@@ -103,8 +112,11 @@ def test_rule_is_declared_with_its_id_name_and_severity(id, name, severity):
 def test_unreachable_states_say_why(in_root):
     found = findings(unreachable_state, model_of(RULES / "unreachable-state/unreachable.cpp"))
     assert summary(found) == [
-        (45, "unentered::Charging",
-         "state 'unentered::Charging' cannot be entered: entered only from unreachable states"),
+        (
+            45,
+            "unentered::Charging",
+            "state 'unentered::Charging' cannot be entered: entered only from unreachable states",
+        ),
         (37, "unentered::Docking", "state 'unentered::Docking' cannot be entered: no transition enters it"),
         (50, "unentered::Service", "state 'unentered::Service' cannot be entered: no transition enters it"),
     ]
@@ -134,8 +146,9 @@ def test_only_the_first_reaction_a_state_lists_for_an_event_counts():
 
 def test_reactions_listed_after_a_catch_all_enter_nothing():
     model = build(
-        state("A", MACHINE,
-              reaction("custom", EVENT_BASE_USR, results={"discard"}), reaction("transition", "EvX", "B")),
+        state(
+            "A", MACHINE, reaction("custom", EVENT_BASE_USR, results={"discard"}), reaction("transition", "EvX", "B")
+        ),
         state("B", MACHINE, reaction("transition", "EvY", "A")),
     )
     assert [f.subject.name for f in findings(unreachable_state, model)] == ["B"]
@@ -143,8 +156,7 @@ def test_reactions_listed_after_a_catch_all_enter_nothing():
 
 def test_a_reachable_unresolved_state_silences_its_machine():
     model = build(
-        state("A", MACHINE, reaction("custom", "EvX", results={"transit"}),
-              unresolved=["react() returns 'helper()'"]),
+        state("A", MACHINE, reaction("custom", "EvX", results={"transit"}), unresolved=["react() returns 'helper()'"]),
         state("B", MACHINE, reaction("transition", "EvY", "A")),
     )
     assert findings(unreachable_state, model) == []
@@ -276,9 +288,7 @@ def test_deferring_again_is_not_handling():
 
 def test_an_event_no_reaction_names(in_root):
     found = findings(unused_event, model_of(RULES / "unused-event/unused.cpp"))
-    assert summary(found) == [
-        (13, "unheard::EvPause", "event 'unheard::EvPause' is defined but no state reacts to it")
-    ]
+    assert summary(found) == [(13, "unheard::EvPause", "event 'unheard::EvPause' is defined but no state reacts to it")]
 
 
 def test_any_unresolved_state_may_name_the_event():
@@ -351,8 +361,11 @@ def test_an_event_only_a_catch_all_takes_needs_no_sender():
 def test_each_group_of_equivalent_events_is_reported_once(in_root):
     found = findings(equivalent_events, model_of(FIXTURES / "document/motion_new.cpp"))
     assert summary(found) == [
-        (23, "evObstacle",
-         "events 'evObstacle', 'evObstacleSide' and 'evObstacleBehind' are handled identically in every state")
+        (
+            23,
+            "evObstacle",
+            "events 'evObstacle', 'evObstacleSide' and 'evObstacleBehind' are handled identically in every state",
+        )
     ]
     assert [r.message for r in found[0].related] == [
         "'evObstacleSide' is handled like 'evObstacle'",
@@ -372,8 +385,12 @@ def test_a_difference_in_one_state_or_in_the_action_tells_events_apart(in_root):
 
 def test_custom_reactions_are_never_equivalent():
     model = build(
-        state("A", MACHINE,
-              reaction("custom", "EvX", "A", results={"transit"}), reaction("custom", "EvY", "A", results={"transit"})),
+        state(
+            "A",
+            MACHINE,
+            reaction("custom", "EvX", "A", results={"transit"}),
+            reaction("custom", "EvY", "A", results={"transit"}),
+        ),
     )
     assert findings(equivalent_events, model) == []
     same = build(state("A", MACHINE, reaction("transition", "EvX", "A"), reaction("transition", "EvY", "A")))
@@ -408,8 +425,9 @@ def test_inner_states_without_an_initial_state():
 
 def test_an_outer_state_with_unresolved_initial_states_is_not_judged():
     model = build(
-        state("A", MACHINE, reaction("transition", "EvX", "A"),
-              unresolved=["inner initial state: template parameter 'I'"]),
+        state(
+            "A", MACHINE, reaction("transition", "EvX", "A"), unresolved=["inner initial state: template parameter 'I'"]
+        ),
         state("B", "A", reaction("transition", "EvY", "B"), declared_region=1),
     )
     assert findings(invalid_orthogonal_region, model) == []
@@ -428,10 +446,16 @@ def test_invalid_regions_in_cpp(in_root):
 def test_history_targets_whose_outer_state_keeps_no_history(in_root):
     found = findings(history_not_enabled, model_of(RULES / "history-not-enabled/not_enabled.cpp"))
     assert summary(found) == [
-        (49, "forgetful::Paused",
-         "transition to shallow_history< forgetful::First >, but 'forgetful::Playing' does not enable shallow history"),
-        (54, "forgetful::Stopped",
-         "transition to deep_history< forgetful::First >, but 'forgetful::Playing' does not enable deep history"),
+        (
+            49,
+            "forgetful::Paused",
+            "transition to shallow_history< forgetful::First >, but 'forgetful::Playing' does not enable shallow history",
+        ),
+        (
+            54,
+            "forgetful::Stopped",
+            "transition to deep_history< forgetful::First >, but 'forgetful::Playing' does not enable deep history",
+        ),
     ]
 
 
@@ -449,12 +473,18 @@ def test_a_history_of_an_outermost_state_is_the_machines():
 def test_transitions_and_transits_to_another_machines_states(in_root):
     found = findings(transition_to_foreign_state, model_of(RULES / "transition-to-foreign-state/foreign.cpp"))
     assert summary(found) == [
-        (31, "crossed::Idle",
-         "transition from 'crossed::Idle' to 'crossed::Heating', a state of machine 'crossed::Boiler', "
-         "not of 'crossed::Pump'"),
-        (38, "crossed::Priming",
-         "transition from 'crossed::Priming' to 'crossed::Cold', a state of machine 'crossed::Boiler', "
-         "not of 'crossed::Pump'"),
+        (
+            31,
+            "crossed::Idle",
+            "transition from 'crossed::Idle' to 'crossed::Heating', a state of machine 'crossed::Boiler', "
+            "not of 'crossed::Pump'",
+        ),
+        (
+            38,
+            "crossed::Priming",
+            "transition from 'crossed::Priming' to 'crossed::Cold', a state of machine 'crossed::Boiler', "
+            "not of 'crossed::Pump'",
+        ),
     ]
     assert [r.location.line for f in found for r in f.related] == [47, 42]
 

@@ -284,11 +284,16 @@ def test_unknown_sclint_option_is_a_usage_error(workspace):
             '[{"directory": ".", "file": "good.cpp", ',
             "is not valid JSON: Expecting property name enclosed in double quotes at line 1, column 41",
         ),
-        ("", 'is empty: a compile database is a JSON list of entries, each an object with "directory", "file", '
-         'and "command" or "arguments"'),
+        (
+            "",
+            'is empty: a compile database is a JSON list of entries, each an object with "directory", "file", '
+            'and "command" or "arguments"',
+        ),
         ("[]", "has no entries"),
-        ('{"directory": "."}', 'must hold a JSON list of entries, each an object with "directory", "file", '
-         'and "command" or "arguments"'),
+        (
+            '{"directory": "."}',
+            'must hold a JSON list of entries, each an object with "directory", "file", and "command" or "arguments"',
+        ),
     ],
     ids=["malformed", "empty-file", "no-entries", "not-a-list"],
 )

@@ -54,7 +54,7 @@ def test_an_arrow_into_a_nested_state_meets_its_outermost_composite(in_root):
     text = to_mermaid(model_of(CONSTRUCTS / "transition_into_nested.cpp"), [])
     assert "player__Paused --> player__Playback : EvPause (to Stopped)" in text
     assert "player__Standby --> player__Powered : EvPower (to Stopped)" in text
-    assert "player__Stopped" not in text[text.index("    }\n    state \"Standby\"") :]
+    assert "player__Stopped" not in text[text.index('    }\n    state "Standby"') :]
 
 
 LEAVING_A_NESTED_STATE = """

@@ -14,9 +14,7 @@ from sclint.cli import main
 
 
 def run(*args, cwd=ROOT):
-    return subprocess.run(
-        [sys.executable, "-m", "sclint", *args], cwd=cwd, capture_output=True, text=True
-    )
+    return subprocess.run([sys.executable, "-m", "sclint", *args], cwd=cwd, capture_output=True, text=True)
 
 
 def test_version():
@@ -94,7 +92,9 @@ def test_a_reader_that_stops_early_gets_no_traceback():
     """`sclint model | head`: the pipe closes under us; exit as a SIGPIPE'd tool would."""
     process = subprocess.Popen(
         [sys.executable, "-m", "sclint", "model", "fixtures/document"],
-        cwd=ROOT, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+        cwd=ROOT,
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
     )
     process.stdout.read(10)
     process.stdout.close()

@@ -81,7 +81,9 @@ def test_a_file_of_another_suffix_is_parsed_when_its_language_is_given(capsys, t
     monkeypatch.chdir(tmp_path)
     (tmp_path / "machine.inc").write_text("int answer = 42;\n")
     assert run(capsys, "check", "--no-cache", "machine.inc", "--", "-x", "c++") == (
-        cli.EXIT_CLEAN, "", "no findings in 1 file\n"
+        cli.EXIT_CLEAN,
+        "",
+        "no findings in 1 file\n",
     )
 
 

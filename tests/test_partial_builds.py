@@ -100,7 +100,7 @@ def test_an_error_of_the_code_itself_is_still_its_own_finding(tmp_path):
     folder = partial_copy("boost_folder", tmp_path)
     nest = next(folder.rglob("Nest.cpp"))
     text = nest.read_text()
-    nest.write_text(text.replace('#include "clutch.hpp"', "int broken = no_such_value;\n#include \"clutch.hpp\""))
+    nest.write_text(text.replace('#include "clutch.hpp"', 'int broken = no_such_value;\n#include "clutch.hpp"'))
     messages = [message for _, message in sc001(model_of(folder))]
     assert messages == [
         "clang: use of undeclared identifier 'no_such_value'",  # before the missing header: the code's own

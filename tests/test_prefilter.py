@@ -68,12 +68,15 @@ def test_own_copy_of_the_templates_is_parsed(tmp_path):
 
 
 def test_quoted_include_looks_beside_the_includer_first(tmp_path):
-    tree(tmp_path, {
-        "main.cpp": '#include "sub/x.hpp"\n',
-        "sub/x.hpp": '#include "y.hpp"\n',
-        "sub/y.hpp": STATECHART_INCLUDE,  # beside x.hpp: the one the preprocessor reads
-        "inc/y.hpp": "// harmless\n",
-    })
+    tree(
+        tmp_path,
+        {
+            "main.cpp": '#include "sub/x.hpp"\n',
+            "sub/x.hpp": '#include "y.hpp"\n',
+            "sub/y.hpp": STATECHART_INCLUDE,  # beside x.hpp: the one the preprocessor reads
+            "inc/y.hpp": "// harmless\n",
+        },
+    )
     assert verdict(tmp_path, "-I", str(tmp_path / "inc")).parse
     tree(tmp_path, {"sub/y.hpp": "// harmless\n", "inc/y.hpp": STATECHART_INCLUDE})
     assert not verdict(tmp_path, "-I", str(tmp_path / "inc")).parse  # the first match wins
@@ -111,11 +114,14 @@ def test_computed_include_is_doubt_a_comment_is_not(tmp_path):
 
 
 def test_continued_lines_and_digraphs_are_directives(tmp_path):
-    tree(tmp_path, {
-        "main.cpp": '#include \\\n  "a.hpp"\n%:include "b.hpp"\n',
-        "a.hpp": "",
-        "b.hpp": STATECHART_INCLUDE,
-    })
+    tree(
+        tmp_path,
+        {
+            "main.cpp": '#include \\\n  "a.hpp"\n%:include "b.hpp"\n',
+            "a.hpp": "",
+            "b.hpp": STATECHART_INCLUDE,
+        },
+    )
     assert verdict(tmp_path).parse
     tree(tmp_path, {"b.hpp": "", "a.hpp": STATECHART_INCLUDE})
     assert verdict(tmp_path).parse
@@ -129,10 +135,17 @@ def test_forced_includes_are_followed(tmp_path):
     assert verdict(tmp_path, "-include", str(tmp_path / "absent.hpp")).doubt
 
 
-@pytest.mark.parametrize("flags", [
-    ("-include-pch", "x.pch"), ("-fmodules",), ("@flags.rsp",), ("-Xclang", "-load"),
-    ("-DBOOST_USER_CONFIG=<my_config.hpp>",), ("-DHEADER=<boost/statechart/event.hpp>",),
-])
+@pytest.mark.parametrize(
+    "flags",
+    [
+        ("-include-pch", "x.pch"),
+        ("-fmodules",),
+        ("@flags.rsp",),
+        ("-Xclang", "-load"),
+        ("-DBOOST_USER_CONFIG=<my_config.hpp>",),
+        ("-DHEADER=<boost/statechart/event.hpp>",),
+    ],
+)
 def test_flags_sclint_does_not_follow_are_doubt(tmp_path, flags):
     tree(tmp_path, {"main.cpp": "int x;\n"})
     assert verdict(tmp_path, *flags).parse
@@ -159,10 +172,13 @@ def test_cycles_end_and_nesting_is_bounded(tmp_path):
 def test_boost_headers_are_not_followed_below_a_folder_that_holds_statechart(tmp_path):
     """Boost's configuration headers include macros; they are not followed, unless the
     project sets one of Boost's configuration macros to a header."""
-    root = tree(tmp_path / "fake", {
-        "boost/statechart/state_machine.hpp": "",
-        "boost/config.hpp": "#include BOOST_USER_CONFIG\n",
-    })
+    root = tree(
+        tmp_path / "fake",
+        {
+            "boost/statechart/state_machine.hpp": "",
+            "boost/config.hpp": "#include BOOST_USER_CONFIG\n",
+        },
+    )
     tree(tmp_path, {"main.cpp": "#include <boost/config.hpp>\n"})
     assert not verdict(tmp_path, "-isystem", str(root)).parse
     tree(tmp_path, {"main.cpp": '#define BOOST_USER_CONFIG "mine.hpp"\n#include <boost/config.hpp>\n'})
@@ -203,20 +219,24 @@ def test_no_boost_header_outside_statechart_names_it():
     if not (boost / "statechart").is_dir():
         pytest.skip("Boost.Statechart is not installed")
     naming = [
-        str(path) for path in boost.rglob("*")
+        str(path)
+        for path in boost.rglob("*")
         if path.is_file() and "statechart" not in path.relative_to(boost).parts and b"statechart" in path.read_bytes()
     ]
     assert naming == []
 
 
 def test_a_unit_that_names_an_event_is_parsed_after_the_others(tmp_path):
-    tree(tmp_path, {
-        "machine.cpp": STATECHART_INCLUDE,
-        "api.hpp": "struct EvGo;\nvoid send( const EvGo & );\n",
-        "sender.cpp": '#include "api.hpp"\nvoid press( const EvGo & e ) { send( e ); }\n',
-        "other.cpp": "#include <vector>\n",
-        "paste.cpp": "#define EVENT( name ) Ev##name\n",
-    })
+    tree(
+        tmp_path,
+        {
+            "machine.cpp": STATECHART_INCLUDE,
+            "api.hpp": "struct EvGo;\nvoid send( const EvGo & );\n",
+            "sender.cpp": '#include "api.hpp"\nvoid press( const EvGo & e ) { send( e ); }\n',
+            "other.cpp": "#include <vector>\n",
+            "paste.cpp": "#define EVENT( name ) Ev##name\n",
+        },
+    )
     names = ("machine.cpp", "sender.cpp", "other.cpp", "paste.cpp")
     commands = [CompileCommand(str(tmp_path / n), str(tmp_path), DEFAULT_FLAGS) for n in names]
     screening = Screening(commands, [0, 1, 2, 3])
@@ -294,7 +314,10 @@ def test_verbose_check_says_how_many_were_skipped_and_why(tmp_path):
     (project / "plain_1.cpp").write_text('#include "generated/config.h"\n' + (project / "plain_1.cpp").read_text())
     run = subprocess.run(
         [sys.executable, "-m", "sclint", "check", "-v", "-p", str(project), "--no-cache", "--exit-zero"],
-        capture_output=True, text=True, cwd=project, timeout=600,
+        capture_output=True,
+        text=True,
+        cwd=project,
+        timeout=600,
     )
     assert run.returncode == 0, run.stderr
     assert "sclint: skipped 1 of 3 translation units: no file they include names Boost.Statechart" in run.stderr

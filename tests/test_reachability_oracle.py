@@ -105,64 +105,79 @@ def names(usrs) -> set[str]:
 
 
 def test_an_inner_catch_all_takes_the_event_before_the_outer_state():
-    machine = machine_of(chart_of(
-        "Outer",
-        state("Outer", initial=["Inner"], reactions=[ReactionSpec("transition", "Ev0", target="Other")]),
-        state("Inner", parent="Outer", reactions=[ReactionSpec("in_state", "sc::event_base")]),
-        state("Other"),
-    ))
+    machine = machine_of(
+        chart_of(
+            "Outer",
+            state("Outer", initial=["Inner"], reactions=[ReactionSpec("transition", "Ev0", target="Other")]),
+            state("Inner", parent="Outer", reactions=[ReactionSpec("in_state", "sc::event_base")]),
+            state("Other"),
+        )
+    )
     assert "Other" not in names(explore(machine).reached)
     assert "Other" in names(explore(machine, every_reaction_fires=True).reached)
 
 
 def test_shallow_history_restores_the_last_active_state_not_the_default():
-    machine = machine_of(chart_of(
-        "Outer",
-        state("Outer", initial=["First"], history="shallow",
-              reactions=[ReactionSpec("transition", "Ev1", target="Away")]),
-        state("First", parent="Outer", reactions=[ReactionSpec("transition", "Ev0", target="Second")]),
-        state("Second", parent="Outer"),
-        state("Default", parent="Outer"),
-        state("Away", reactions=[ReactionSpec("transition", "Ev0", target="Default", history="shallow")]),
-    ))
+    machine = machine_of(
+        chart_of(
+            "Outer",
+            state(
+                "Outer",
+                initial=["First"],
+                history="shallow",
+                reactions=[ReactionSpec("transition", "Ev1", target="Away")],
+            ),
+            state("First", parent="Outer", reactions=[ReactionSpec("transition", "Ev0", target="Second")]),
+            state("Second", parent="Outer"),
+            state("Default", parent="Outer"),
+            state("Away", reactions=[ReactionSpec("transition", "Ev0", target="Default", history="shallow")]),
+        )
+    )
     run = explore(machine)
     assert "Default" not in names(run.reached)  # Outer always stored First or Second
     assert {"First", "Second", "Away"} <= names(run.reached)
 
 
 def test_terminating_one_region_keeps_the_outer_state_and_the_other_region():
-    machine = machine_of(chart_of(
-        "Outer",
-        state("Outer", initial=["Left", "Right"]),
-        state("Left", parent="Outer", region=0, reactions=[ReactionSpec("termination", "Ev0")]),
-        state("Right", parent="Outer", region=1),
-    ))
+    machine = machine_of(
+        chart_of(
+            "Outer",
+            state("Outer", initial=["Left", "Right"]),
+            state("Left", parent="Outer", region=0, reactions=[ReactionSpec("termination", "Ev0")]),
+            state("Right", parent="Outer", region=1),
+        )
+    )
     [(after, exited)] = successors(machine, initial_configuration(machine), "t::Ev0")
     assert names(exited) == {"Left"}
     assert names(after.active) == {"Outer", "Right"} and names(after.leaves) == {"Right"}
 
 
 def test_the_region_entered_first_takes_an_event_both_regions_react_to():
-    machine = machine_of(chart_of(
-        "Outer",
-        state("Outer", initial=["Left", "Right"]),
-        state("Left", parent="Outer", region=0, reactions=[ReactionSpec("in_state", "Ev0")]),
-        state("Right", parent="Outer", region=1, reactions=[ReactionSpec("transition", "Ev0", target="Right2")]),
-        state("Right2", parent="Outer", region=1),
-    ))
+    machine = machine_of(
+        chart_of(
+            "Outer",
+            state("Outer", initial=["Left", "Right"]),
+            state("Left", parent="Outer", region=0, reactions=[ReactionSpec("in_state", "Ev0")]),
+            state("Right", parent="Outer", region=1, reactions=[ReactionSpec("transition", "Ev0", target="Right2")]),
+            state("Right2", parent="Outer", region=1),
+        )
+    )
     assert "Right2" not in names(explore(machine).reached)  # Boost's state list holds Left first
     assert "Right2" in names(explore(machine, every_reaction_fires=True).reached)
 
 
 def test_a_deferred_event_is_processed_once_the_deferring_state_is_left():
-    machine = machine_of(chart_of(
-        "Waiting",
-        state(
-            "Waiting", reactions=[ReactionSpec("deferral", "Ev0"), ReactionSpec("transition", "Ev1", target="Ready")]
-        ),
-        state("Ready", reactions=[ReactionSpec("transition", "Ev0", target="Done")]),
-        state("Done"),
-    ))
+    machine = machine_of(
+        chart_of(
+            "Waiting",
+            state(
+                "Waiting",
+                reactions=[ReactionSpec("deferral", "Ev0"), ReactionSpec("transition", "Ev1", target="Ready")],
+            ),
+            state("Ready", reactions=[ReactionSpec("transition", "Ev0", target="Done")]),
+            state("Done"),
+        )
+    )
     start = initial_configuration(machine)
     [(deferred, _)] = successors(machine, start, "t::Ev0")
     [(released, exited)] = successors(machine, deferred, "t::Ev1")
@@ -172,15 +187,22 @@ def test_a_deferred_event_is_processed_once_the_deferring_state_is_left():
 
 
 def test_a_custom_reaction_takes_every_result_its_react_may_return():
-    machine = machine_of(chart_of(
-        "Idle",
-        state("Idle", reactions=[ReactionSpec("custom", "Ev0", results=(
-            Result("transit", "Busy"), Result("forward"), Result("terminate")))]),
-        state("Busy"),
-    ))
+    machine = machine_of(
+        chart_of(
+            "Idle",
+            state(
+                "Idle",
+                reactions=[
+                    ReactionSpec(
+                        "custom", "Ev0", results=(Result("transit", "Busy"), Result("forward"), Result("terminate"))
+                    )
+                ],
+            ),
+            state("Busy"),
+        )
+    )
     outcomes = successors(machine, initial_configuration(machine), "t::Ev0")
     assert sorted(sorted(names(c.active)) for c, _ in outcomes) == [[], ["Busy"], ["Idle"]]
-
 
 
 def test_a_transition_inside_one_region_enters_no_other_region():

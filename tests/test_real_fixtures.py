@@ -88,14 +88,16 @@ def read_truth(case: Path) -> Truth:
                 given = fields_of(words[3:])
                 if "recovered" in given:
                     truth.recovered.add(("reaction", len(truth.reactions)))
-                truth.reactions.append({
-                    "state": words[0],
-                    "kind": words[1],
-                    "event": words[2],
-                    "targets": sorted(names(given.get("->", ""))),
-                    "history": given.get("history"),
-                    "action": given.get("action"),
-                })
+                truth.reactions.append(
+                    {
+                        "state": words[0],
+                        "kind": words[1],
+                        "event": words[2],
+                        "targets": sorted(names(given.get("->", ""))),
+                        "history": given.get("history"),
+                        "action": given.get("action"),
+                    }
+                )
     return truth
 
 

@@ -570,7 +570,10 @@ def test_the_cache_folder_is_marked_so_git_and_backups_skip_it(project, tmp_path
     assert tag.startswith(b"Signature: 8a477f597d28d172789f06886806bc55")
     status = subprocess.run(
         ["git", "status", "--porcelain", "--untracked-files=all"],
-        cwd=project, capture_output=True, text=True, check=True,
+        cwd=project,
+        capture_output=True,
+        text=True,
+        check=True,
     )
     assert ".sclint_cache" not in status.stdout and "a.cpp" in status.stdout
 

@@ -54,9 +54,15 @@ def shard_files(project: Path, cache: Path, elsewhere: Path | None = None) -> li
         cwd = elsewhere if elsewhere and k == 2 else project
         args = ["facts", "-p", ".", "--shard", f"{k}/{SHARDS}", "-j", "1", "--cache-dir", str(cache / f"shard-{k}")]
         output = project / f"facts-{k}.json"
-        runs.append(subprocess.Popen(
-            sclint_command(*args, "-o", str(output)), cwd=cwd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True
-        ))
+        runs.append(
+            subprocess.Popen(
+                sclint_command(*args, "-o", str(output)),
+                cwd=cwd,
+                stdout=subprocess.PIPE,
+                stderr=subprocess.PIPE,
+                text=True,
+            )
+        )
     for k, run in enumerate(runs, start=1):
         out, err = run.communicate(timeout=600)
         assert (run.returncode, out) == (0, ""), err

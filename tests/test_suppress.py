@@ -64,12 +64,7 @@ def test_comments_in_another_file_do_not_apply():
 
 
 def test_unused_suppression_reports_stale_codes_unknown_codes_and_bare_markers():
-    comments = parse(
-        "a // NOSCLINT\n"
-        "b // NOSCLINT(SC101, SC202)\n"
-        "c // NOSCLINT(no-such-rule)\n"
-        "d // NOSCLINT(SC201)\n"
-    )
+    comments = parse("a // NOSCLINT\nb // NOSCLINT(SC101, SC202)\nc // NOSCLINT(no-such-rule)\nd // NOSCLINT(SC201)\n")
     suppress.apply([finding("SC202", 2), finding("SC201", 4)], comments, ALL)
     reported = [(f.location.line, f.message) for f in unused_suppressions(comments)]
     assert reported == [

@@ -221,7 +221,7 @@ def flag_values(args: tuple[str, ...], flags: tuple[str, ...]) -> Iterator[tuple
             if arg == flag:
                 yield flag, next(values, "")
             elif arg.startswith(flag):
-                yield flag, arg[len(flag):].removeprefix("=")
+                yield flag, arg[len(flag) :].removeprefix("=")
             else:
                 continue
             break

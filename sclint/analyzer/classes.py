@@ -191,7 +191,8 @@ class ClassVisitor:
             return None
         actions = refs_in(source, {K.CXX_METHOD})
         element_refs = deque(
-            ref for ref in refs_in(source, {K.CLASS_TEMPLATE})
+            ref
+            for ref in refs_in(source, {K.CLASS_TEMPLATE})
             if self.names.qualname(ref.referenced) in REACTION_TEMPLATES
         )
         helpers = self.helper_typedefs(written, len(elements)) if is_list else [None]

@@ -154,9 +154,9 @@ def parse_flags(argv: list[str], directory: str, source: str) -> list[str]:
         elif arg == flag:
             flags += [arg, absolute(next(args, ""), directory)]
         else:
-            value = arg[len(flag):]
+            value = arg[len(flag) :]
             sep = "=" if value.startswith("=") else ""
-            flags.append(flag + sep + absolute(value[len(sep):], directory))
+            flags.append(flag + sep + absolute(value[len(sep) :], directory))
     return flags
 
 
@@ -189,7 +189,7 @@ def without_error_policy(args: tuple[str, ...] | list[str]) -> list[str]:
     for arg in args:
         name = arg.split("=", 1)[0]
         if arg.startswith("-Werror=") and len(arg) > len("-Werror="):
-            kept.append("-W" + arg[len("-Werror="):])
+            kept.append("-W" + arg[len("-Werror=") :])
         elif arg in ERROR_POLICY_RELAXED:
             kept.append(ERROR_POLICY_RELAXED[arg])
         elif name not in ERROR_POLICY_DROPPED and name not in PROFILE_USE:

@@ -212,15 +212,14 @@ class Merger:
             declared_region=fact.declared_region,
             initial=[u for u in fact.inner_initial if u is not None],
             initial_history=[
-                h for u, h in zip(fact.inner_initial, fact.inner_initial_history + [None] * len(fact.inner_initial))
+                h
+                for u, h in zip(fact.inner_initial, fact.inner_initial_history + [None] * len(fact.inner_initial))
                 if u is not None
             ],
             history=fact.history,
             base=fact.base,
             crtp_argument=(
-                self.names.get(fact.most_derived, fact.most_derived)
-                if fact.most_derived != fact.usr
-                else None
+                self.names.get(fact.most_derived, fact.most_derived) if fact.most_derived != fact.usr else None
             ),
             unresolved=unresolved,
             recovered=fact.recovered,

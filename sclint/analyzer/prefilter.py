@@ -60,9 +60,23 @@ _IDENTIFIER = re.compile(rb"[A-Za-z_][A-Za-z_0-9]*")
 
 #: Flags (prefixes) whose effect on what a TU includes is not followed here: the TU is parsed.
 DOUBTFUL_FLAGS = (
-    "-include-pch", "-isystem-after", "-iprefix", "-iwithprefix", "-iwithsysroot", "-iframework",
-    "-imsvc", "-cxx-isystem", "-I-", "-F", "-fmodule", "-fprebuilt-module-path",
-    "-fimplicit-module-maps", "--include", "--system-header-prefix", "-Xclang", "@",
+    "-include-pch",
+    "-isystem-after",
+    "-iprefix",
+    "-iwithprefix",
+    "-iwithsysroot",
+    "-iframework",
+    "-imsvc",
+    "-cxx-isystem",
+    "-I-",
+    "-F",
+    "-fmodule",
+    "-fprebuilt-module-path",
+    "-fimplicit-module-maps",
+    "--include",
+    "--system-header-prefix",
+    "-Xclang",
+    "@",
 )
 #: The flags naming include folders, forced includes or a sysroot, each before its
 #: prefixes (``-include`` is not ``-I``: flags are case-sensitive).
@@ -246,7 +260,7 @@ class Prefilter:
         return Scanned(includes, STATECHART in text, doubt, spliced)
 
     def classify(self, path: str, search: SearchPath) -> str:
-        """"statechart" under a folder's boost/statechart/, "boost" elsewhere under its
+        """ "statechart" under a folder's boost/statechart/, "boost" elsewhere under its
         boost/, else "other"."""
         for root in search.boost_roots:
             boost = os.path.join(root, "boost") + os.sep

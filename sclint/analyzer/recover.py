@@ -237,8 +237,10 @@ class Recovery:
             if token not in ("class", "struct"):
                 continue
             end = n + 1  # the class's name: words and ::, in a row
-            while end < len(body) and body[end][0] == at + end - n and (
-                is_identifier(body[end][1]) or body[end][1] == "::"
+            while (
+                end < len(body)
+                and body[end][0] == at + end - n
+                and (is_identifier(body[end][1]) or body[end][1] == "::")
             ):
                 end += 1
             written = [t for _, t in body[n + 1 : end]]
@@ -452,7 +454,8 @@ class Recovery:
             if not any(k is not None and k[0] in REACTION_NAMES for k in kinds):
                 continue
             starts = [
-                i for i in range(start, start + len(written))
+                i
+                for i in range(start, start + len(written))
                 if tokens[i] in REACTION_NAMES and i + 1 < len(tokens) and tokens[i + 1] == "<"
             ]
             typedef = ReactionsTypedef(member, location(cursor_tokens[start]))
@@ -465,9 +468,11 @@ class Recovery:
             if any(d.event is None for d in fact.react_decls) and written:
                 decl = next(d for d in fact.react_decls if d.event is None)
                 fact.react_decls.remove(decl)
-                self.pending.append(lambda d=decl, w=written: fact.react_decls.append(
-                    ReactDecl(self.class_usr(w, fact.name), d.location)
-                ))
+                self.pending.append(
+                    lambda d=decl, w=written: fact.react_decls.append(
+                        ReactDecl(self.class_usr(w, fact.name), d.location)
+                    )
+                )
 
     def reaction(self, typedef: ReactionsTypedef, element, where, scope: str) -> None:
         if element is None or element[0] not in REACTION_NAMES:

@@ -403,7 +403,7 @@ CHANGE_LEGEND_ROWS = (
 
 
 def legend(extra_rows: tuple[tuple[str, str], ...] = ()) -> list[str]:
-    rows = "".join(f"<TR>{symbol}<TD ALIGN=\"LEFT\">{text}</TD></TR>" for symbol, text in LEGEND_ROWS + extra_rows)
+    rows = "".join(f'<TR>{symbol}<TD ALIGN="LEFT">{text}</TD></TR>' for symbol, text in LEGEND_ROWS + extra_rows)
     heading = '<TR><TD COLSPAN="2"><B>legend</B></TD></TR>'
     table = f'<<TABLE BORDER="0" CELLSPACING="2" CELLPADDING="1">{heading}{rows}</TABLE>>'
     return [

@@ -44,8 +44,7 @@ def render(model: Model, findings: list[Finding]) -> str:
     lines = []
     for finding in sorted(findings, key=Finding.sort_key):
         message = "\n".join(
-            [finding.message]
-            + [f"note: {r.location.file}:{r.location.line}: {r.message}" for r in finding.related]
+            [finding.message] + [f"note: {r.location.file}:{r.location.line}: {r.message}" for r in finding.related]
         )
         lines.append(command(finding.severity, message, position(finding.location) | {"title": finding.label}))
     lines += [

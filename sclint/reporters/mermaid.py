@@ -106,9 +106,7 @@ class MachineWriter:
 
     def child_towards(self, container: str, usr: str) -> str:
         """The state directly in ``container`` that is ``usr`` or holds it."""
-        return next(
-            (a for a in [usr, *self.diagram.ancestors(usr)] if self.diagram.node(a).parent == container), usr
-        )
+        return next((a for a in [usr, *self.diagram.ancestors(usr)] if self.diagram.node(a).parent == container), usr)
 
     def collect_transitions(self) -> None:
         for edge in self.diagram.edges:

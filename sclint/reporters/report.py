@@ -63,9 +63,7 @@ class Page:
         self.machines = sorted(model.machines.values(), key=lambda m: m.name)
         self.diagrams = {d.usr: d for d in diagram(model, findings)}
         self.machine_key = {m.usr: f"m{i}" for i, m in enumerate(self.machines)}
-        self.state_key = {
-            usr: f"m{i}-s{j}" for i, m in enumerate(self.machines) for j, usr in enumerate(m.states)
-        }
+        self.state_key = {usr: f"m{i}-s{j}" for i, m in enumerate(self.machines) for j, usr in enumerate(m.states)}
         self.findings = findings
         self.rows = {m.usr: table.machine_rows(model, m) for m in self.machines}
         self.data = self.page_data()
@@ -249,7 +247,9 @@ def summary_section(page: Page, heading: tuple[str, ...], lines: list[tuple[str,
     ]
     lost += [f"{where(u.location)}: state {u.name} is in no machine: {u.reason}" for u in model.unplaced]
     lost += [
-        f"{where(s.location)}: state {s.name}: {reason}" for m in page.machines for s in m.states.values()
+        f"{where(s.location)}: state {s.name}: {reason}"
+        for m in page.machines
+        for s in m.states.values()
         for reason in s.unresolved
     ]
     if lost:
@@ -301,7 +301,7 @@ def findings_section(page: Page) -> str:
         f'<label>Severity <select id="severity-filter"><option value="">all severities</option>{severity_options}'
         f'</select></label><span id="findings-shown">{total} of {total} shown</span></div>'
         '<table class="findings"><thead><tr><th>Severity</th><th>Rule</th><th>Message</th><th>Location</th>'
-        f'<th>About</th></tr></thead><tbody>{"".join(rows)}</tbody></table>'
+        f"<th>About</th></tr></thead><tbody>{''.join(rows)}</tbody></table>"
         + ("" if rows else '<p class="none">No findings.</p>')
         + "</section>"
     )
@@ -350,11 +350,11 @@ def machine_section(page: Page, machine, svg: str, statistics: list[tuple[str, s
     )
     return (
         f'<section class="machine" id="{key}" data-machine="{key}">'
-        f'<h2>{esc(machine.name)} <small>{esc(title)}</small></h2>'
+        f"<h2>{esc(machine.name)} <small>{esc(title)}</small></h2>"
         f'<div class="explorer">{viewer}{details}</div>'
         f"<details open><summary>Transition table ({plural(len(row_html), 'reaction')})</summary>"
         f'<div class="table-scroll"><table class="transitions"><thead><tr>{head}</tr></thead>'
-        f'<tbody>{"".join(row_html)}</tbody></table></div></details>'
+        f"<tbody>{''.join(row_html)}</tbody></table></div></details>"
         f'<details><summary>Statistics</summary><table class="statistics">{stats}</table></details>'
         "</section>"
     )

@@ -1,7 +1,7 @@
 """Findings as GCC-style lines, which editors and CI logs already know how to parse:
 
-    path:line:col: warning: message [SC101 unreachable-state]
-    path:line:col: note: related message
+path:line:col: warning: message [SC101 unreachable-state]
+path:line:col: note: related message
 """
 
 from __future__ import annotations

@@ -45,9 +45,7 @@ class Rule:
         """The doc's first line: one sentence for listings and SARIF's shortDescription."""
         return self.doc.strip().splitlines()[0]
 
-    def finding(
-        self, message: str, location: Location, subject: Subject, related: tuple[Related, ...] = ()
-    ) -> Finding:
+    def finding(self, message: str, location: Location, subject: Subject, related: tuple[Related, ...] = ()) -> Finding:
         """A finding of this rule, with its id, name and default severity."""
         return Finding(self.id, message, location, subject, related, self.severity, self.name)
 

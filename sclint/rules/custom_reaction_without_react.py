@@ -44,8 +44,7 @@ def check(model):
             if reaction.kind == "custom" and reaction.event and reaction.event not in handled:
                 event = model.name(reaction.event)
                 yield check.RULE.finding(
-                    f"state '{state.name}' lists custom_reaction< {event} > but has no "
-                    f"react( const {event} & )",
+                    f"state '{state.name}' lists custom_reaction< {event} > but has no react( const {event} & )",
                     reaction.location,
                     subject=Subject.of_state(state),
                 )

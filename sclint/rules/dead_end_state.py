@@ -52,9 +52,7 @@ def check(model):
     ```
     """
     for machine, _, reachable in known_machines(model):
-        leavers = {
-            usr for usr in reachable if any(may_leave(r) for r in machine.states[usr].effective_reactions())
-        }
+        leavers = {usr for usr in reachable if any(may_leave(r) for r in machine.states[usr].effective_reactions())}
         for state in machine.states.values():
             if state.usr not in reachable or state.is_composite:
                 continue
@@ -70,8 +68,7 @@ def check(model):
                 for reaction in machine.states[usr].effective_reactions()
             ]
             yield check.RULE.finding(
-                f"state '{state.name}' can never be left: no transition, termination or custom "
-                "reaction leaves it",
+                f"state '{state.name}' can never be left: no transition, termination or custom reaction leaves it",
                 state.location,
                 subject=Subject.of_state(state),
                 related=tuple(

@@ -73,8 +73,8 @@ def main() -> None:
     print("medians of each round's ratio:", end="")
     for name in wall:
         if name != "clang":
-            within = statistics.median(t / base for t, base in zip(wall[name], wall["clang"]))
-            within_cpu = statistics.median(t / base for t, base in zip(cpu[name], cpu["clang"]))
+            within = statistics.median(t / base for t, base in zip(wall[name], wall["clang"], strict=True))
+            within_cpu = statistics.median(t / base for t, base in zip(cpu[name], cpu["clang"], strict=True))
             print(f"  {name} {within:.3f} wall, {within_cpu:.3f} CPU;", end="")
     print()
     for suffix in scripts:  # the warm target is a share of the cold run

@@ -52,9 +52,9 @@ def main() -> None:
         measure("whole", lambda: timed(whole + ["-o", str(scratch / "whole.json")], project)[0])
         for k in range(1, count + 1):
             shard = [sclint, "facts", "-p", str(project), "--jobs", "1", "--no-cache", f"--shard={k}/{count}"]
-            measure(f"shard {k}", lambda: timed(shard + ["-o", files[k - 1]], project)[0])
+            measure(f"shard {k}", lambda shard=shard, k=k: timed(shard + ["-o", files[k - 1]], project)[0])
         merge = [sclint, "check", "--facts", *files, "--exit-zero", "--no-cache", "--format", "json"]
-        measure("merge", lambda: timed(merge + ["-o", str(scratch / "merged.json")], project)[0])
+        measure("merge", lambda merge=merge: timed(merge + ["-o", str(scratch / "merged.json")], project)[0])
         if (scratch / "whole.json").read_bytes() != (scratch / "merged.json").read_bytes():
             raise SystemExit("the merge's report differs from the whole run's")
 

@@ -44,4 +44,4 @@ def load_baseline(path: str) -> set[Fingerprint]:
 
 def new_findings(findings: list[Finding], baseline: set[Fingerprint]) -> list[Finding]:
     """The findings (in location order) whose fingerprint is not in the baseline."""
-    return [f for f, fingerprint in zip(findings, fingerprints(findings)) if fingerprint not in baseline]
+    return [f for f, fingerprint in zip(findings, fingerprints(findings), strict=True) if fingerprint not in baseline]

@@ -80,7 +80,7 @@ def changed_findings(base: Side, head: Side) -> dict[str | None, dict[str, list[
     by_machine: dict[str | None, dict[str, list[dict]]] = {}
     for side, other, change in ((head, base, "new"), (base, head, "fixed")):
         known = set(other.fingerprints)
-        for finding, fingerprint in zip(side.findings, side.fingerprints):
+        for finding, fingerprint in zip(side.findings, side.fingerprints, strict=True):
             if fingerprint not in known:
                 entry = by_machine.setdefault(machine_of_finding(side.model, finding), {"new": [], "fixed": []})
                 entry[change].append(finding_json(finding, fingerprint))

@@ -67,5 +67,5 @@ def fingerprints(findings: list[Finding], root: str | None = None, sources: Sour
     root = root or os.getcwd()
     return [
         (file_uri(finding.location.file, root)[0], line_hash)
-        for finding, line_hash in zip(findings, line_hashes(findings, sources))
+        for finding, line_hash in zip(findings, line_hashes(findings, sources), strict=True)
     ]

@@ -153,7 +153,7 @@ class FindingsMemo:
         stamps = [_stamp(path) for path in paths]
         if None in stamps or any(mtime >= self.started_ns for _, mtime in stamps):
             return  # a file vanished, is no regular file or changed during the run: nothing to trust
-        sizes, mtimes = zip(*stamps) if stamps else ((), ())
+        sizes, mtimes = zip(*stamps, strict=True) if stamps else ((), ())
         inputs_data = {"path": paths, "size": sizes, "mtime_ns": mtimes}
         self.folder.store(self.key, dumps({"format": FORMAT, "report": _encode_report(stored), "inputs": inputs_data}))
 

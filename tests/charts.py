@@ -324,7 +324,7 @@ def emit(batch: Batch, folder: Path) -> list[Path]:
         parts.append("#endif\n" if name == HEADER else "")
         texts.append("\n".join(parts))
     paths = []
-    for name, text in zip(names, texts):
+    for name, text in zip(names, texts, strict=True):
         path = folder / name
         path.write_text(text)
         paths.append(path)

@@ -160,7 +160,7 @@ def shape_points(group: ET.Element) -> list[Point]:
             points += [Point(cx - rx, cy - ry), Point(cx + rx, cy + ry)]
         elif tag in ("polygon", "polyline", "path"):
             numbers = [float(n) for n in _NUMBER.findall(shape.get("points") or shape.get("d") or "")]
-            points += [Point(x, y) for x, y in zip(numbers[0::2], numbers[1::2])]
+            points += [Point(x, y) for x, y in zip(numbers[0::2], numbers[1::2], strict=False)]
     return points
 
 

@@ -97,7 +97,7 @@ def test_keyboard_has_three_orthogonal_regions_of_two_states():
     table = states(model)
     assert table["Active"] == ("Keyboard", 0, ["NumLockOff", "CapsLockOff", "ScrollLockOff"], True)
     regions = {}
-    for name, (parent, region, initial, _) in table.items():
+    for name, (parent, region, _, _) in table.items():
         if parent == "Active":
             regions.setdefault(region, set()).add(name)
     assert regions == {

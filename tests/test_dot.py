@@ -245,7 +245,7 @@ def test_graphviz_draws_every_state_in_its_parent_and_every_transition(in_root, 
         }
         #: edge id -> the composite whose frame its arrow is clipped at
         clipped = {ident: lhead for lhead, ident in re.findall(r'lhead="cluster\.([^"]+)", id="([^"]+)"', text)}
-        for ident, (_, tip) in zip(picture.edge_ids, picture.edges):
+        for ident, (_, tip) in zip(picture.edge_ids, picture.edges, strict=True):
             if ident in clipped:
                 frame = picture.box(clipped[ident], "cluster")
                 assert on_border(tip, frame), f"{ident} ends at {tip}, inside its composite's frame {frame}"
@@ -314,7 +314,7 @@ def test_transitions_between_a_composite_and_its_inner_states_meet_its_frame():
     text = to_dot(Model(machines={machine.usr: machine}, names=names), [])
     picture = render_dot(text)  # no warning: every lhead and ltail is one dot can clip at
     frame = picture.box(dot_id(outer.usr), "cluster")
-    ends = dict(zip(picture.edge_ids, picture.edges))
+    ends = dict(zip(picture.edge_ids, picture.edges, strict=True))
     restart, skip = "c_3A.S.A.reaction0.c_3A.S.Outer.initial0", "c_3A.S.Outer.reaction0.c_3A.S.B"
     assert on_border(ends[restart][1], frame), "A --EvRestart--> Outer does not end on Outer's frame"
     assert on_border(ends[f"{skip}.out"][0], frame), "Outer --EvSkip--> B does not start on Outer's frame"

@@ -449,7 +449,8 @@ def test_history_targets_whose_outer_state_keeps_no_history(in_root):
         (
             49,
             "forgetful::Paused",
-            "transition to shallow_history< forgetful::First >, but 'forgetful::Playing' does not enable shallow history",
+            "transition to shallow_history< forgetful::First >, "
+            "but 'forgetful::Playing' does not enable shallow history",
         ),
         (
             54,

@@ -143,7 +143,7 @@ async def test_opening_a_fixture_publishes_the_findings_its_markers_expect(clien
     assert [(e.rule, e.line, e.column) for e in expected] == [
         (d.code, d.range.start.line + 1, d.range.start.character + 1) for d in diagnostics
     ]
-    for diagnostic, expectation in zip(diagnostics, expected):
+    for diagnostic, expectation in zip(diagnostics, expected, strict=True):
         assert expectation.message in diagnostic.message
         assert diagnostic.source == "sclint"
         assert diagnostic.code_description.href == help_uri(find_rule(diagnostic.code))

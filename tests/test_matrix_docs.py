@@ -106,7 +106,7 @@ def test_github_matrix_writes_one_file_a_shard_and_the_last_job_merges_them_all(
     assert check_steps[sarif]["with"] == {"sarif_file": args.output, "category": "sclint"}
     # the merge may parse (a skipped TU naming another shard's class): it gets the build too
     for setup in ("sudo apt-get", "cmake "):
-        assert step(check_steps, lambda s: s.get("run", "").startswith(setup)) < check
+        assert step(check_steps, lambda s, setup=setup: s.get("run", "").startswith(setup)) < check
 
 
 @needs_cmake

@@ -109,7 +109,7 @@ def test_three_shards_report_what_one_run_reports(mixed):
     project, files, top = mixed
     whole = outputs(project, ["-p", "."], "whole", top / "whole-cache")
     merged = outputs(project, ["--facts", *map(str, files)], "merged", top / "merge-cache")
-    for (words, _), one, shards in zip(COMMANDS, whole, merged):
+    for (words, _), one, shards in zip(COMMANDS, whole, merged, strict=True):
         assert shards == one, words
     codes = [code for code, _, _ in whole]
     assert codes == [1, 1, 1, 0, 0, 0]  # the findings make check fail; table, model and diagram inform

@@ -166,8 +166,10 @@ def test_text_columns_are_aligned(in_root):
     widths = [len(dashes) for dashes in ruler.split("  ")]
     assert len(widths) == len(table.HEADINGS)
     assert len(lines) == len(table.rows(model))
-    for cells, line in zip([table.HEADINGS, *(row.cells() for row in table.rows(model))], [heading, *lines]):
-        assert line == "  ".join(cell.ljust(width) for cell, width in zip(cells, widths)).rstrip()
+    for cells, line in zip(
+        [table.HEADINGS, *(row.cells() for row in table.rows(model))], [heading, *lines], strict=True
+    ):
+        assert line == "  ".join(cell.ljust(width) for cell, width in zip(cells, widths, strict=True)).rstrip()
 
 
 def test_markdown_escapes_what_would_break_the_table():

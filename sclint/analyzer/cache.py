@@ -380,7 +380,7 @@ class FactsCache(CacheFolder):
         if not named.issubset(paths) or not named.issuperset(also):
             stray = sorted(named.difference(paths)) or sorted(set(also) - named)
             raise FactsDataError(f"names a file it does not stamp, or stamps one it does not name: {stray[0][:200]}")
-        return list(zip(paths, inputs["size"], inputs["mtime_ns"], inputs["sha1"]))
+        return list(zip(paths, inputs["size"], inputs["mtime_ns"], inputs["sha1"], strict=True))
 
     def _still_valid(self, stamp: tuple[str, int, int, str]) -> bool:
         valid = self._checked.get(stamp)
@@ -397,7 +397,7 @@ class FactsCache(CacheFolder):
         stamps = [self.stamp(p) for p in [*facts.includes, *also]]
         if any(s is None for s in stamps):
             return  # an included file vanished meanwhile: nothing trustworthy to store
-        _, sizes, mtimes, digests = zip(*stamps) if stamps else ((),) * 4
+        _, sizes, mtimes, digests = zip(*stamps, strict=True) if stamps else ((),) * 4
         if self.root:  # stored below the stand-in root: any checkout of the tree reads them
             facts, also = relocate(facts, self.root, ROOT_MARK), relocate(also, self.root, ROOT_MARK)
         inputs = {"also": also, "size": sizes, "mtime_ns": mtimes, "sha1": digests}

@@ -144,7 +144,7 @@ class ClassVisitor:
             members = inner.args if inner.template and is_list_template(inner.template) else (inner,)
             # sc::shallow_history< J > / sc::deep_history< N >: J and N, entered through history
             entered = [HISTORY_TEMPLATES.get(m.template or "") for m in members]
-            members = [m.args[0] if h and m.args else m for m, h in zip(members, entered)]
+            members = [m.args[0] if h and m.args else m for m, h in zip(members, entered, strict=True)]
             inner_initial = [m.usr for m in members]
             inner_initial_history = entered if any(entered) else []
             unresolved += [f"inner initial state: {m.unresolved}" for m in members if m.unresolved]
@@ -197,7 +197,7 @@ class ClassVisitor:
         )
         helpers = self.helper_typedefs(written, len(elements)) if is_list else [None]
         typedef = ReactionsTypedef(member.spelling, location(member))
-        for element, helper in zip(elements, helpers):
+        for element, helper in zip(elements, helpers, strict=False):
             ref = element_refs.popleft() if element_refs else None
             where = location(ref) if ref is not None else location(member)
             kind = REACTION_TEMPLATES.get(element.template or "")

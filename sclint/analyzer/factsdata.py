@@ -217,8 +217,8 @@ def _record(cls: type) -> tuple[Encoder, Decoder]:
     if cls.__dataclass_params__.frozen:
         return _value(cls, names, codecs)
     expected = frozenset(names)
-    encoders = tuple(zip(names, (encode for encode, _ in codecs)))
-    decoders = tuple(zip(names, (decode for _, decode in codecs)))
+    encoders = tuple(zip(names, (encode for encode, _ in codecs), strict=True))
+    decoders = tuple(zip(names, (decode for _, decode in codecs), strict=True))
 
     def encode(value) -> dict:
         return {name: enc(getattr(value, name)) for name, enc in encoders}
@@ -244,7 +244,7 @@ def _record(cls: type) -> tuple[Encoder, Decoder]:
 
 
 def _value(cls: type, names: tuple[str, ...], codecs: list) -> tuple[Encoder, Decoder]:
-    encoders = tuple((name, encode) for name, (encode, _) in zip(names, codecs))
+    encoders = tuple((name, encode) for name, (encode, _) in zip(names, codecs, strict=True))
     decoders = tuple(decode for _, decode in codecs)
 
     def encode(value) -> list:
@@ -254,9 +254,9 @@ def _value(cls: type, names: tuple[str, ...], codecs: list) -> tuple[Encoder, De
         if type(value) is not list or len(value) != len(decoders):
             raise FactsDataError(f"a {cls.__name__} is an array of {len(decoders)} ({', '.join(names)})")
         try:
-            return cls(*[dec(item) for dec, item in zip(decoders, value)])
+            return cls(*[dec(item) for dec, item in zip(decoders, value, strict=True)])
         except FactsDataError:
-            for name, dec, item in zip(names, decoders, value):  # again, to say which
+            for name, dec, item in zip(names, decoders, value, strict=True):  # again, to say which
                 try:
                     dec(item)
                 except FactsDataError as err:

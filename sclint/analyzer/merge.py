@@ -213,7 +213,9 @@ class Merger:
             initial=[u for u in fact.inner_initial if u is not None],
             initial_history=[
                 h
-                for u, h in zip(fact.inner_initial, fact.inner_initial_history + [None] * len(fact.inner_initial))
+                for u, h in zip(
+                    fact.inner_initial, fact.inner_initial_history + [None] * len(fact.inner_initial), strict=False
+                )
                 if u is not None
             ],
             history=fact.history,

@@ -225,7 +225,7 @@ class TemplateResolver:
                 args = self.template_args(t, decl, subst, nontype)
             # parameters are found by USR (non-type ones) or by name (type parameters);
             # a parameter pack (``class... T``, the last) takes the remaining arguments
-            inner = {key: a for p, a in zip(params, args) for key in (p.get_usr(), p.spelling)}
+            inner = {key: a for p, a in zip(params, args, strict=False) for key in (p.get_usr(), p.spelling)}
             if params and "..." in (t.spelling for t in params[-1].get_tokens()):
                 inner[PACK] = tuple(args[len(params) - 1 :])
                 inner.pop(params[-1].spelling, None)

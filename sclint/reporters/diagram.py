@@ -242,7 +242,7 @@ class _Builder:
         for state in self.machine.states.values():
             for mode in HISTORY_MODES_OF.get(state.history, ()):
                 defaults.setdefault((state.usr, mode), set())
-            for inner, mode in zip(state.initial, state.initial_history):
+            for inner, mode in zip(state.initial, state.initial_history, strict=False):
                 if mode and inner in self.machine.states:  # history as inner initial state
                     defaults.setdefault((state.usr, mode), set()).add(inner)
         for edge in edges:

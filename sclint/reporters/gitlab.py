@@ -24,7 +24,7 @@ SEVERITY = {"note": "info", "warning": "major", "error": "critical"}
 def render(model: Model, findings: list[Finding]) -> str:
     ordered = sorted(findings, key=Finding.sort_key)
     issues = []
-    for finding, (uri, line_hash) in zip(ordered, fingerprints(ordered)):
+    for finding, (uri, line_hash) in zip(ordered, fingerprints(ordered), strict=True):
         issues.append(
             {
                 "description": finding.message,

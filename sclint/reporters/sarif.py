@@ -165,7 +165,7 @@ def render(
     kept = most_severe(ordered, rules_by_id, MAX_RESULTS)
 
     results = []
-    for finding, line_hash in zip(kept, line_hashes(kept, sources)):
+    for finding, line_hash in zip(kept, line_hashes(kept, sources), strict=True):
         result = {"ruleId": finding.rule}
         if finding.rule in rule_index:
             result["ruleIndex"] = rule_index[finding.rule]

@@ -242,7 +242,7 @@ def aligned(heading: tuple[str, ...], lines: list[tuple[str, ...]], numeric_from
 
     def join(line, ruler=False):
         cells = []
-        for i, (cell, width) in enumerate(zip(line, widths)):
+        for i, (cell, width) in enumerate(zip(line, widths, strict=False)):
             right = numeric_from is not None and i >= numeric_from and not ruler
             cells.append(cell.rjust(width) if right else cell.ljust(width))
         return "  ".join(cells).rstrip()

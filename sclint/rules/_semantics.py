@@ -116,7 +116,7 @@ def _add_restores(machine: Machine, graph: nx.DiGraph, initials: nx.DiGraph) -> 
     ] + [
         (state.usr, None, machine.states[initial])
         for state in machine.states.values()
-        for initial, history in zip(state.initial, state.initial_history)
+        for initial, history in zip(state.initial, state.initial_history, strict=False)
         if history == "shallow" and initial in machine.states
     ]
     restoring = [entry for entry in restoring if _stores_shallow_history(machine, entry[2].parent)]

@@ -58,3 +58,25 @@ def chromium():
 
     with chromium_browser() as browser:
         yield browser
+
+
+def diagram_name(name: str) -> str:
+    """A name of DRAWN as a path for its pictures: ``boost:Keyboard`` -> ``boost/Keyboard``."""
+    return name.replace("boost:", "boost/").removesuffix(".cpp")
+
+
+@pytest.fixture(scope="session")
+def pictures(tmp_path_factory) -> Path:
+    """The folder where every input of DRAWN was drawn by every renderer, with its
+    findings, and measured in one chromium (renderers.write_pictures): made once a run,
+    whichever test process asks first."""
+    from renderers import render_diagrams, shared_between_workers, write_pictures
+    from sclint.rules import run_all
+
+    with shared_between_workers(tmp_path_factory, "pictures") as (folder, made):
+        if not made:
+            for name in DRAWN:
+                model = model_of(drawn_path(name))
+                write_pictures(folder / diagram_name(name), model, run_all(model))
+            render_diagrams(folder)
+    return folder

@@ -1,9 +1,11 @@
 """The real renderers our pictures are checked with, and where they drew each part.
 
-Mermaid: tools/render-mermaid.mjs draws .mmd files with the Mermaid of tools/package.json
+Mermaid: tools/render-diagrams.mjs draws .mmd files with the Mermaid of tools/package.json
 (mermaid-cli's) in Debian's chromium, and says where chromium put every state, composite
 and region.  Graphviz: ``dot -Tsvg``, read back as nodes, clusters and edges.  Both give
 boxes, so a test can ask "is this state drawn inside its parent?" of the real picture.
+The same tool measures every diagram as chromium lays it out (Graphviz's SVGs too):
+``legibility`` counts the edge labels that overlap, cross a frame or stray from their line.
 """
 
 from __future__ import annotations
@@ -87,15 +89,16 @@ def require_mermaid() -> None:
         pytest.fail("the Mermaid renderer is not installed: run `make test` (npm ci in tools/, Debian's chromium)")
 
 
-def render_mermaid(folder: Path) -> None:
-    """Draw every .mmd under ``folder`` (NAME.svg, NAME.boxes.json or NAME.error.txt beside it)."""
+def render_diagrams(folder: Path) -> None:
+    """Draw every .mmd under ``folder`` (NAME.svg, NAME.boxes.json or NAME.error.txt beside
+    it) and measure every diagram there, the .svg files found too (NAME.geometry.json)."""
     require_mermaid()
-    done = subprocess.run(["node", str(TOOLS / "render-mermaid.mjs"), str(folder)], capture_output=True, text=True)
-    assert done.returncode == 0, f"render-mermaid.mjs failed:\n{done.stderr}"
+    done = subprocess.run(["node", str(TOOLS / "render-diagrams.mjs"), str(folder)], capture_output=True, text=True)
+    assert done.returncode == 0, f"render-diagrams.mjs failed:\n{done.stderr}"
 
 
 def mermaid_picture(folder: Path, name: str) -> MermaidPicture:
-    """What render_mermaid made of ``folder/name.mmd``."""
+    """What render_diagrams made of ``folder/name.mmd``."""
     error_file = folder / f"{name}.error.txt"
     error = error_file.read_text() if error_file.exists() else None
     boxes_file = folder / f"{name}.boxes.json"
@@ -188,3 +191,147 @@ def render_dot(dot_text: str) -> DotPicture:
         edges=[edge_ends(g) for g in groups if g.get("class") == "edge"],
         edge_ids=[g.get("id") for g in groups if g.get("class") == "edge"],
     )
+
+
+# --- Every renderer's pictures ---------------------------------------------------------
+
+#: The pictures write_pictures makes of one input, by renderer: the file names after its stem.
+PICTURES = {"graphviz": ".graphviz.svg", "mermaid": ".svg", "report": ".report.*.svg"}
+
+
+def write_pictures(stem: Path, model, findings) -> None:
+    """One input's diagrams as users get them, for render_diagrams to draw and measure:
+    STEM.graphviz.svg as ``sclint diagram -o x.svg`` draws it, STEM.mmd as ``-o x.mmd``
+    writes it (Mermaid draws STEM.svg), STEM.report.K.svg each machine's SVG as the HTML
+    report shows it."""
+    from sclint.render import render
+    from sclint.reporters.dot import to_dot
+    from sclint.reporters.mermaid import to_mermaid
+    from sclint.reporters.report import Page, interactive_svg
+
+    stem.parent.mkdir(parents=True, exist_ok=True)
+    Path(f"{stem}.mmd").write_text(to_mermaid(model, findings), encoding="utf-8")
+    Path(f"{stem}.graphviz.svg").write_bytes(render(to_dot(model, findings), "svg"))
+    page = Page(model, findings, ".")
+    for index, usr in enumerate(model.machines):
+        svg = render(to_dot(model, findings, machines=[usr], show_legend=False), "svg").decode()
+        Path(f"{stem}.report.{index}.svg").write_text(interactive_svg(svg, page, page.diagrams[usr]), encoding="utf-8")
+
+
+def measured(stem: Path, renderer: str) -> Legibility:
+    """The legibility of one input's pictures by one renderer (the report's has one per machine)."""
+    found = Legibility()
+    files = sorted(stem.parent.glob(stem.name + PICTURES[renderer]))
+    # every input has a Graphviz and a Mermaid picture; one without machines has no report's
+    assert files or renderer == "report", f"no picture of {stem} by {renderer}"
+    for file in files:
+        part = legibility(geometry(file.parent, file.name.removesuffix(".svg")))
+        found.overlaps += part.overlaps
+        found.crossings += part.crossings
+        found.far += part.far
+    return found
+
+
+# --- Legibility -----------------------------------------------------------------------
+
+#: How far (page pixels) an edge label may lie from the line it names.
+NEAR = 25.0
+#: How deep (page pixels) two boxes must run into each other to count as overlapping:
+#: less is anti-aliasing, not a label drawn over something.
+TOUCH = 1.0
+
+
+class Label(NamedTuple):
+    edge: str  # the id of the edge it names
+    text: str
+    box: Box
+
+
+@dataclass
+class Geometry:
+    """A diagram as chromium laid it out (NAME.geometry.json), in page pixels."""
+
+    labels: list[Label]
+    #: (edge id, title, points along its line and arrowhead) of every edge; a dot edge's
+    #: title is "tail->head"
+    lines: list[tuple[str, str, list[Point]]]
+    nodes: list[tuple[str, Box]]
+    #: (id, title, box) of every frame: machine, composite, region, legend
+    frames: list[tuple[str, str, Box]]
+
+
+def geometry(folder: Path, name: str) -> Geometry:
+    """What render_diagrams measured of ``folder/name.svg`` (or of ``name.mmd``'s picture)."""
+    data = json.loads((folder / f"{name}.geometry.json").read_text())
+    return Geometry(
+        labels=[Label(label["edge"], label["text"], Box(*label["box"])) for label in data["labels"]],
+        lines=[(line["edge"], line["title"], [Point(*p) for p in line["points"]]) for line in data["lines"]],
+        nodes=[(node["id"], Box(*node["box"])) for node in data["nodes"]],
+        frames=[(frame["id"], frame["title"], Box(*frame["box"])) for frame in data["frames"]],
+    )
+
+
+def overlap(a: Box, b: Box) -> bool:
+    """Whether the boxes run into each other by more than TOUCH both ways."""
+    return min(a.right, b.right) - max(a.left, b.left) > TOUCH and min(a.bottom, b.bottom) - max(a.top, b.top) > TOUCH
+
+
+def distance(box: Box, point: Point) -> float:
+    dx = max(box.left - point.x, 0.0, point.x - box.right)
+    dy = max(box.top - point.y, 0.0, point.y - box.bottom)
+    return (dx * dx + dy * dy) ** 0.5
+
+
+@dataclass
+class Legibility:
+    """What makes a diagram hard to read, one sentence each."""
+
+    #: a label over another label, or over a state (any node)
+    overlaps: list[str] = field(default_factory=list)
+    #: a label across a frame's border, or outside a frame that holds its whole line
+    crossings: list[str] = field(default_factory=list)
+    #: a label farther than NEAR from its line
+    far: list[str] = field(default_factory=list)
+
+    def counts(self) -> tuple[int, int, int]:
+        return len(self.overlaps), len(self.crossings), len(self.far)
+
+
+def line_of(drawing: Geometry, edge: str) -> list[Point]:
+    """The points of an edge's line; a dot edge drawn in two halves through an invisible
+    detour point (``tail->X.detour``, ``X.detour->head``) is one line."""
+    points, tails = [], set()
+    for ident, title, drawn in drawing.lines:
+        if ident == edge:
+            points += drawn
+            tails.add(title.split("->")[0])
+    for _, title, drawn in drawing.lines:
+        if title.endswith(".detour") and title.split("->")[-1] in tails:
+            points += drawn
+    return points
+
+
+def legibility(drawing: Geometry) -> Legibility:
+    found = Legibility()
+    labels = drawing.labels
+    for index, label in enumerate(labels):
+        name = repr(label.text.replace("\n", " / "))
+        for other in labels[index + 1 :]:
+            if overlap(label.box, other.box):
+                found.overlaps.append(f"label {name} overlaps label {other.text.replace(chr(10), ' / ')!r}")
+        for node, box in drawing.nodes:
+            if overlap(label.box, box):
+                found.overlaps.append(f"label {name} overlaps node {node}")
+        line = line_of(drawing, label.edge)
+        for frame, title, box in drawing.frames:
+            if overlap(label.box, box) and not label.box.inside(box, slack=TOUCH):
+                found.crossings.append(f"label {name} crosses the border of {title or frame}")
+            elif line and all(p.box(0).inside(box, slack=TOUCH) for p in line) and not label.box.inside(box, TOUCH):
+                found.crossings.append(f"label {name} lies outside {title or frame}, which holds its line")
+        if not line:
+            found.far.append(f"label {name} names no line ({label.edge})")
+        else:
+            gap = min(distance(label.box, p) for p in line)
+            if gap > NEAR:
+                found.far.append(f"label {name} lies {gap:.0f} px from its line")
+    return found

@@ -527,12 +527,12 @@ def test_files_marked_export_ignore_are_in_the_base(repo, capsys, tmp_path):
 def assert_mermaid_draws(blocks: list[str], folder: Path) -> None:
     """Each block through the real Mermaid (mermaid-cli, tests/renderers.py): drawn
     without error, every state it declares among the drawn nodes and clusters."""
-    from renderers import mermaid_picture, render_mermaid
+    from renderers import mermaid_picture, render_diagrams
 
     folder.mkdir()
     for number, block in enumerate(blocks):
         (folder / f"block{number}.mmd").write_text(block + "\n")
-    render_mermaid(folder)
+    render_diagrams(folder)
     for number, block in enumerate(blocks):
         picture = mermaid_picture(folder, f"block{number}")
         assert picture.error is None, block

@@ -3,7 +3,8 @@
 Golden files say what we write; only Mermaid says what it makes of it.  Each diagram is
 what ``sclint diagram FILE -o x.mmd`` writes, and must render; in the picture, every state
 must stand inside its parent composite, and an orthogonal state's states inside their
-own region, one region each.  All diagrams are drawn in one chromium, once per run.
+own region, one region each.  All diagrams are drawn in one chromium, once per run
+(conftest.pictures).
 """
 
 from __future__ import annotations
@@ -13,15 +14,13 @@ from pathlib import Path
 
 import pytest
 
-from conftest import DRAWN, drawn_path, model_of
+from conftest import DRAWN, diagram_name, drawn_path, model_of
 from renderers import (
     TOOLS,
     Box,
     MermaidPicture,
     mermaid_picture,
-    render_mermaid,
     require_mermaid,
-    shared_between_workers,
 )
 from sclint.model import Machine, State
 from sclint.reporters.diagram import diagram
@@ -40,40 +39,21 @@ def marked(names: list[str], defects: dict[str, str]) -> list:
     ]
 
 
-def diagram_name(name: str) -> str:
-    """The .mmd's path in the rendering folder: ``boost:Keyboard`` -> ``boost/Keyboard``."""
-    return name.replace("boost:", "boost/").removesuffix(".cpp")
-
-
 def mermaid_of(name: str) -> str:
     """What ``sclint diagram`` writes to a .mmd file: all machines of the input, with findings."""
     model = model_of(drawn_path(name))
     return to_mermaid(model, run_all(model))
 
 
-@pytest.fixture(scope="session")
-def rendered(tmp_path_factory) -> Path:
-    """The folder where every diagram of DRAWN was drawn (once, whichever worker asks first)."""
-    require_mermaid()
-    with shared_between_workers(tmp_path_factory, "mermaid") as (folder, made):
-        if not made:
-            for name in DRAWN:
-                path = folder / f"{diagram_name(name)}.mmd"
-                path.parent.mkdir(parents=True, exist_ok=True)
-                path.write_text(mermaid_of(name), encoding="utf-8")
-            render_mermaid(folder)
-    return folder
-
-
-def picture_of(rendered: Path, name: str) -> MermaidPicture:
-    picture = mermaid_picture(rendered, diagram_name(name))
+def picture_of(pictures: Path, name: str) -> MermaidPicture:
+    picture = mermaid_picture(pictures, diagram_name(name))
     assert picture.error is None, f"Mermaid cannot draw {diagram_name(name)}.mmd:\n{picture.error}"
     return picture
 
 
 @pytest.mark.parametrize("name", marked(DRAWN, RENDER_DEFECTS))
-def test_mermaid_renders_without_error(rendered, name):
-    picture = picture_of(rendered, name)
+def test_mermaid_renders_without_error(pictures, name):
+    picture = picture_of(pictures, name)
     assert picture.svg.startswith("<svg")
 
 
@@ -90,8 +70,8 @@ def region_around(picture: MermaidPicture, box: Box, parent: Box) -> int | None:
 
 
 @pytest.mark.parametrize("name", marked(DRAWN, DEFECTS))
-def test_mermaid_draws_every_state_inside_its_parent_and_region(in_root, rendered, name):
-    picture = picture_of(rendered, name)
+def test_mermaid_draws_every_state_inside_its_parent_and_region(in_root, pictures, name):
+    picture = picture_of(pictures, name)
     model = model_of(drawn_path(name))
     ids = mermaid_ids(diagram(model, []))
     wrong = []

@@ -1,0 +1,55 @@
+"""How legible sclint's diagrams are: the edge labels that overlap, cross a frame or stray.
+
+    python bench/diagrams.py [--folder DIR] [--list]
+
+Draws every input the tests draw (tests/conftest.py's DRAWN: the fixtures, the bundled
+machines, Boost's examples) with every renderer as the tests do (tests/renderers.py:
+Graphviz's SVG, Mermaid through mermaid-cli's Mermaid, the HTML report's SVGs), measures
+them in Debian's chromium, and prints per renderer the diagrams drawn and the labels that
+overlap another label or a state, cross a frame's border, or lie farther than 25 px from
+their line; ``--list`` names each.  The same measurement as
+tests/browser/test_diagram_geometry.py, summed: run it on two checkouts to compare two
+ways of drawing.  Needs ``make tools/node_modules/.installed``.
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+import tempfile
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+sys.path[:0] = [str(ROOT), str(ROOT / "tests")]
+
+import conftest  # noqa: E402  (the tests' inputs and their cached models)
+from renderers import PICTURES, measured, render_diagrams, write_pictures  # noqa: E402
+from sclint.rules import run_all  # noqa: E402
+
+
+def main() -> int:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--folder", type=Path, help="draw here (default: a temporary folder)")
+    parser.add_argument("--list", action="store_true", help="name every label counted")
+    args = parser.parse_args()
+    with tempfile.TemporaryDirectory() as scratch:
+        folder = args.folder or Path(scratch)
+        for name in conftest.DRAWN:
+            model = conftest.model_of(conftest.drawn_path(name))
+            write_pictures(folder / conftest.diagram_name(name), model, run_all(model))
+        render_diagrams(folder)
+        print(f"{'renderer':10} {'diagrams':>8} {'overlaps':>8} {'crossings':>9} {'far':>5}")
+        for renderer in PICTURES:
+            totals = [0, 0, 0]
+            for name in conftest.DRAWN:
+                found = measured(folder / conftest.diagram_name(name), renderer)
+                totals = [t + c for t, c in zip(totals, found.counts(), strict=True)]
+                if args.list:
+                    for line in found.overlaps + found.crossings + found.far:
+                        print(f"  {renderer} {name}: {line}")
+            print(f"{renderer:10} {len(conftest.DRAWN):8} {totals[0]:8} {totals[1]:9} {totals[2]:5}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

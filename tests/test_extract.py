@@ -83,3 +83,11 @@ def test_resolver_sees_a_variadic_wrappers_pack(tmp_path):
     assert cindex.TemplateArgumentKind.PACK in kinds  # why the written arguments are read
     written = resolver.template_args(wrapper_base.type, decl, {}, None)
     assert [a.name for a in written] == ["S", "X", "Y"]
+
+
+def test_a_directive_ends_at_the_first_line_end_no_backslash_continues():
+    from sclint.analyzer.tokens import directive_end_offset
+
+    text = b"#define SPARE \\\n  a, \\  \r\n  b\nint x;\n#pragma once"
+    assert directive_end_offset(text, 0) == text.index(b"\nint")
+    assert directive_end_offset(text, text.index(b"#pragma")) == len(text)

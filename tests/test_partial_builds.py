@@ -203,3 +203,86 @@ def test_a_state_whose_machine_no_file_declares_says_which_name_is_unknown(tmp_p
         "its context is unknown: 'machine' names no class sclint knows"
     ) in err.splitlines()
     assert "SC301" not in out + err and "SC302" not in out + err
+
+
+PANEL = """\
+#include <boost/statechart/state_machine.hpp>
+#include <boost/statechart/simple_state.hpp>
+#include <boost/statechart/transition.hpp>
+#include <boost/statechart/custom_reaction.hpp>
+#include <boost/mpl/list.hpp>
+#include "panel/events.hpp"
+namespace sc = boost::statechart;
+namespace mpl = boost::mpl;
+struct Idle;
+struct Busy;
+struct Side;
+struct Panel : sc::state_machine< Panel, Idle > {};
+struct Idle : sc::simple_state< Idle, // the first state
+  Panel, /* no inner state */ PANEL_HISTORY_MODE >
+{
+  typedef mpl::list<
+    sc::transition< EvGo, Busy >,
+#define PANEL_SPARE_REACTION \\
+    sc::transition< EvSpare, Idle >,
+#pragma message( "a pragma in a list" )
+    sc::custom_reaction< EvPing >
+  > reactions;
+  sc::result react( const EvPing & ) { return discard_event(); }
+};
+struct Busy : sc::simple_state< Busy, Panel >
+{
+  typedef mpl::list<
+    sc::transition< EvDone, Idle >,
+#ifdef PANEL_FAST
+    sc::transition< EvSkip, Idle >,
+#else
+    sc::custom_reaction< EvSkip >,
+#endif
+    sc::custom_reaction< EvPing >
+  > reactions;
+  void Echo( const EvPing & ) {}
+  sc::result react( const EvPing & )
+  {
+#if PANEL_TO_SIDE
+    return transit< Side >();
+#endif
+    return transit< Idle >( &Busy::Echo, EvPing() );
+  }
+  sc::result react( const EvSkip & ) { return discard_event(); }
+};
+struct Side : sc::simple_state< Side,
+#ifdef PANEL_NESTED
+  Busy,
+#else
+  Panel,
+#endif
+  PANEL_HISTORY_MODE > {};
+"""
+
+
+def test_tokens_are_read_as_the_compiler_reads_them(tmp_path):
+    """Comments and directive lines (#define with its continuation, #pragma) are not
+    code; what lies between #if and #endif may be, or not: said unresolved."""
+    (tmp_path / "panel.cpp").write_text(PANEL)
+    model = model_of(tmp_path)
+    states = {s.name: s for s in model.states()}
+    reactions = {name: [(r.kind, model.names[r.event]) for r in s.reactions] for name, s in states.items()}
+    assert reactions["Idle"] == [("transition", "EvGo"), ("custom", "EvPing")]
+    assert states["Idle"].parent == model.machines[states["Idle"].machine].usr
+    assert not [u for u in states["Idle"].unresolved if "#if" in u]
+    assert reactions["Busy"] == [
+        ("transition", "EvDone"),
+        ("transition", "EvSkip"),
+        ("custom", "EvSkip"),
+        ("custom", "EvPing"),
+    ]
+    ping = states["Busy"].reactions[-1]
+    assert sorted(model.names[t] for t in ping.targets) == ["Idle", "Side"]
+    assert [u for u in states["Busy"].unresolved if "#if" in u] == [
+        "reactions is written with #if lines: which reactions the compiler reads depends on macros",
+        "react() is written with #if lines: which results the compiler reads depends on macros",
+    ]
+    assert [u for u in states["Side"].unresolved if "#if" in u] == [
+        "its base clause has #if lines: which of its arguments the compiler reads depends on macros"
+    ]

@@ -232,17 +232,17 @@ GRAPH_RULES = ("SC101", "SC102")  # unreachable-state, dead-end-state
 
 
 @pytest.mark.parametrize("case", [c for c in CASES if read_truth(c).machines], ids=lambda p: p.name)
-def test_partial_build_rests_no_graph_finding_on_recovered_facts(case):
-    """What the partial build reads from tokens is a best reading: no unreachable or
-    dead-end finding that the full build would not give."""
+def test_partial_build_rests_no_finding_on_recovered_facts(case):
+    """What the partial build reads from tokens is a best reading: no finding that the
+    full build would not give (clang's own errors, SC001, aside)."""
     from sclint.config import Config
     from sclint.lint import lint
 
-    def graph_findings(partial):
+    def findings(partial):
         found = lint(analysed(case, partial), Config())
-        return {(f.rule, f.subject.name) for f in found if f.rule in GRAPH_RULES}
+        return {(f.rule, f.subject.name) for f in found if f.rule != "SC001"}
 
-    assert graph_findings(True) <= graph_findings(False)
+    assert findings(True) <= findings(False)
 
 
 def test_graph_rules_say_nothing_about_a_machine_read_from_tokens():

@@ -18,7 +18,7 @@ from sclint.analyzer.facts import (
     TypeArg,
 )
 from sclint.analyzer.libclang import location
-from sclint.analyzer.recover import Recovery
+from sclint.analyzer.recover import Code, Recovery
 from sclint.analyzer.statechart import (
     ACTION_ARITY,
     EVENT_TEMPLATE,
@@ -93,11 +93,8 @@ class ClassVisitor:
         """
         if any(c.kind == K.CXX_BASE_SPECIFIER for c in cls.get_children()):
             return None
-        tokens = []
-        for token in cls.get_tokens():
-            if token.spelling == "{":
-                break
-            tokens.append(token.spelling)
+        tokens = Code(cls).spellings
+        tokens = tokens[: tokens.index("{")] if "{" in tokens else tokens
         starts = [i for i, t in enumerate(tokens[:-1]) if t in ("simple_state", "state") and tokens[i + 1] == "<"]
         if ":" not in tokens or not starts:
             return None

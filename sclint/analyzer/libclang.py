@@ -114,6 +114,9 @@ _file_address = _prototype(
 )
 _file_name = _prototype("clang_getFileName", cindex._CXString, ctypes.c_void_p)
 _clang_version = _prototype("clang_getClangVersion", cindex._CXString)
+_file_contents = _prototype(
+    "clang_getFileContents", ctypes.c_void_p, cindex.TranslationUnit, ctypes.c_void_p, ctypes.POINTER(ctypes.c_size_t)
+)
 _inclusions = _prototype(
     "clang_getInclusions",
     None,
@@ -155,6 +158,15 @@ def file_of(location: cindex.SourceLocation) -> int:
 
 def file_name(handle: int) -> str:
     return cindex._CXString.from_result(_file_name(handle))
+
+
+def file_text(tu: cindex.TranslationUnit, location: cindex.SourceLocation) -> bytes:
+    """The text of the file a location is in, as clang read it (an editor's unsaved
+    text too); b"" when it is in no file."""
+    handle = file_of(location)
+    size = ctypes.c_size_t()
+    address = _file_contents(tu, handle, ctypes.byref(size)) if handle else None
+    return ctypes.string_at(address, size.value) if address else b""
 
 
 def included_files(tu: cindex.TranslationUnit) -> set[str]:

@@ -17,6 +17,7 @@ from collections.abc import Callable
 
 from clang import cindex as ci
 
+from sclint.analyzer import libclang
 from sclint.analyzer.facts import (
     RECOVERED_USR,
     MachineFact,
@@ -42,6 +43,7 @@ from sclint.analyzer.statechart import (
 from sclint.analyzer.templates import CLASS_KINDS, Names, primary, qualname
 from sclint.analyzer.tokens import (
     declared_by_macros,
+    directive_end_offset,
     functions_named,
     is_identifier,
     member_types,
@@ -88,8 +90,48 @@ def history_target(tokens: list[str]) -> tuple[str | None, str]:
     return None, class_written(tokens)
 
 
+#: The directives that open a conditional group, and those that go on to its next part.
+OPENING_DIRECTIVES = ("if", "ifdef", "ifndef")
+NEXT_PART_DIRECTIVES = ("elif", "elifdef", "elifndef", "else")
+
+
+class Code:
+    """A cursor's tokens as the compiler reads them: without comments and without
+    preprocessor directive lines (with their ``\\`` continuations).  A token between an
+    ``#if`` and its ``#endif`` (or ``#else``) is ``conditional``: whether the compiler
+    reads it depends on macros, which a partial build may not all see."""
+
+    def __init__(self, cursor: ci.Cursor):
+        self.tokens: list[ci.Token] = []
+        self.spellings: list[str] = []
+        self.conditional: list[bool] = []
+        raw = [(t, t.spelling) for t in cursor.get_tokens() if t.kind != ci.TokenKind.COMMENT]
+        depth, text, n = 0, None, 0
+        while n < len(raw):
+            token, spelling = raw[n]
+            if spelling == "#" and (n == 0 or raw[n - 1][0].location.line != token.location.line):
+                if text is None:  # a directive: first on its line
+                    text = libclang.file_text(cursor._tu, token.location)
+                end = directive_end_offset(text, token.extent.start.offset)
+                name = raw[n + 1][1] if n + 1 < len(raw) else ""
+                if name in OPENING_DIRECTIVES:
+                    depth += 1
+                elif name in NEXT_PART_DIRECTIVES:
+                    depth = max(depth, 1)  # of a group opened before the cursor, too
+                elif name == "endif":
+                    depth = max(depth - 1, 0)
+                n += 1
+                while n < len(raw) and raw[n][0].extent.start.offset < end:
+                    n += 1
+                continue
+            self.tokens.append(token)
+            self.spellings.append(spelling)
+            self.conditional.append(depth > 0)
+            n += 1
+
+
 def tokens_of(cursor: ci.Cursor) -> list[str]:
-    return [t.spelling for t in cursor.get_tokens()]
+    return Code(cursor).spellings
 
 
 def parameters(tokens: list[str], args: list[list[str]]) -> dict[str, list[list[str]]]:
@@ -162,8 +204,8 @@ class Recovery:
                 self.wrappers.setdefault(name, cursor)
         else:
             self.namespaces.add(name)
-        located = list(cursor.get_tokens())
-        tokens = [t.spelling for t in located]
+        code = Code(cursor)
+        located, tokens = code.tokens, code.spellings
         if "{" in tokens:
             self.macro_declared.setdefault(name, set()).update(declared_by_macros(tokens, tokens.index("{")))
             self.read_specializations(tokens, name)
@@ -324,24 +366,33 @@ class Recovery:
         """A machine or a state whose base clause clang dropped, read from its tokens,
         through the project's wrapper templates (``Stage< S, P, T... > : sc::state<
         S, P, T... >``) with their parameters replaced by the arguments as written."""
-        found = self.statechart_base(cls, {}, qualname(cls), 0)
+        code = Code(cls)
+        found = self.statechart_base(code.spellings, cls.spelling, {}, qualname(cls), 0)
         if found is None:
             return None
         template, args = found
         if template in MACHINE_NAMES:
             return self.recover_machine(cls, MACHINE_NAMES[template], args)
-        return self.recover_state(cls, STATE_NAMES[template], args)
+        state = self.recover_state(cls, STATE_NAMES[template], args)
+        self.say_if_conditional(code, state)
+        return state
 
-    def statechart_base(self, cls: ci.Cursor, subst: dict, scope: str, depth: int):
-        """(Boost template, arguments as token lists) of a class's base clause."""
-        tokens = []
-        for token in cls.get_tokens():
-            if token.spelling == "{":
-                break
-            tokens.append(token.spelling)
-        if cls.spelling not in tokens or depth > 4:
+    @staticmethod
+    def say_if_conditional(code: Code, state: StateFact) -> None:
+        """A base clause read from tokens that has #if lines in it is no sure reading."""
+        head = code.spellings.index("{") if "{" in code.spellings else len(code.spellings)
+        if any(code.conditional[:head]):
+            state.unresolved.append(
+                "its base clause has #if lines: which of its arguments the compiler reads depends on macros"
+            )
+
+    def statechart_base(self, code: list[str], name: str, subst: dict, scope: str, depth: int):
+        """(Boost template, arguments as token lists) of the base clause of the class
+        ``name`` whose code tokens are given."""
+        tokens = code[: code.index("{")] if "{" in code else code
+        if name not in tokens or depth > 4:
             return None
-        head = tokens[tokens.index(cls.spelling) + 1 :]
+        head = tokens[tokens.index(name) + 1 :]
         if not head or head[0] != ":":
             return None
         return self.base_in_clause(head[1:], subst, scope, depth)
@@ -359,7 +410,8 @@ class Recovery:
                 return template, args
             wrapper = self.wrapper(spelled_name(base[: base.index("<")]) if "<" in base else "", scope)
             if wrapper is not None:
-                found = self.statechart_base(wrapper, parameters(tokens_of(wrapper), args), scope, depth + 1)
+                code = tokens_of(wrapper)
+                found = self.statechart_base(code, wrapper.spelling, parameters(code, args), scope, depth + 1)
                 if found is not None:
                     return found
         return None
@@ -409,9 +461,11 @@ class Recovery:
         """The inner initial states and history mode of a state whose base clause clang
         rejected (its context named through a class of a missing header) and that
         classes.py read only as far as its context."""
-        found = self.statechart_base(cls, {}, fact.name, 0)
+        code = Code(cls)
+        found = self.statechart_base(code.spellings, cls.spelling, {}, fact.name, 0)
         if found is not None:
             self.inner_states(fact, found[1])
+            self.say_if_conditional(code, fact)
         else:
             fact.unresolved.append("inner initial state: an argument of a base clause clang rejected")
 
@@ -441,8 +495,8 @@ class Recovery:
     def reactions(self, cls: ci.Cursor, fact: StateFact) -> None:
         """Reactions lists clang turned into ``int`` or dropped, read from the state's body."""
         readable = {t.member for t in fact.reactions_typedefs if t.reactions and not t.unresolved}
-        cursor_tokens = list(cls.get_tokens())
-        tokens = [t.spelling for t in cursor_tokens]
+        code = Code(cls)
+        cursor_tokens, tokens = code.tokens, code.spellings
         for member, start, written in member_types(tokens):
             if member in readable:
                 continue
@@ -462,6 +516,11 @@ class Recovery:
             for n, element in enumerate(kinds):
                 where = location(cursor_tokens[starts[n]]) if n < len(starts) else typedef.location
                 self.reaction(typedef, element, where, fact.name)
+            first = start - 1 if tokens[start - 1] == "typedef" else start - 3  # typedef T x; / using x = T;
+            if any(code.conditional[first : start + len(written) + 2]):
+                typedef.unresolved = (
+                    f"{member} is written with #if lines: which reactions the compiler reads depends on macros"
+                )
             fact.reactions_typedefs = [t for t in fact.reactions_typedefs if t.member != member] + [typedef]
         for params in parameter_lists(tokens, "react"):
             written = spelled_name(parameter_type(params))
@@ -542,8 +601,8 @@ class Recovery:
     def react_body(self, function: ci.Cursor, body: ReactBody, scope: str) -> None:
         """A react() body clang could not type-check (its results) or whose event it
         does not know, read from its tokens."""
-        tokens = [t.spelling for t in function.get_tokens()]
-        found = functions_named(tokens, "react")
+        code = Code(function)
+        found = functions_named(code.spellings, "react")
         if not found:
             return
         params, statements = found[0]
@@ -555,6 +614,8 @@ class Recovery:
             return  # clang read the body: only its event was unknown
         body.recovered = True
         body.unresolved = None
+        if any(code.conditional):
+            body.unresolved = "react() is written with #if lines: which results the compiler reads depends on macros"
         self.results(statements, body, scope, {"react"})
 
     def results(self, statements: list[str], body: ReactBody, scope: str, followed: set[str]) -> None:

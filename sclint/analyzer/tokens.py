@@ -156,3 +156,16 @@ def declared_by_macros(tokens: list[str], open_at: int) -> set[str]:
             if before in (";", "{", ")", ":") or i == 0 or tokens[i - 1] == "}":
                 found.add(name)
     return found
+
+
+def directive_end_offset(text: bytes, start: int) -> int:
+    """Where the directive starting at ``start`` ends: at the first line end that no
+    backslash continues (clang, as GCC, allows blanks after the backslash)."""
+    at = start
+    while True:
+        end = text.find(b"\n", at)
+        if end == -1:
+            return len(text)
+        if not text[at:end].rstrip(b" \t\r").endswith(b"\\"):
+            return end
+        at = end + 1

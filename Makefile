@@ -40,7 +40,7 @@ demo: debian-packages $(INSTALLED)
 
 # ruff first ([tool.ruff] in pyproject.toml): a lint error fails in seconds, not after the suite.
 # The tests also pip-install sclint into a venv of the oldest and of the newest Python
-# they find (pyenv's, else python3.X on PATH; tests/test_python_versions.py).
+# they find (pyenv's, else python3.X on PATH; tests/integration/test_python_versions.py).
 test: PACKAGES = $(TEST_PACKAGES)
 test: debian-packages $(INSTALLED) $(RENDERERS)
 	$(BIN)/ruff check .
@@ -50,7 +50,7 @@ test: debian-packages $(INSTALLED) $(RENDERERS)
 # oracle charts); -rP prints the count each of them checked.
 soak: PACKAGES = $(TEST_PACKAGES)
 soak: debian-packages $(INSTALLED)
-	SCLINT_SOAK=1 $(BIN)/pytest -n $(JOBS) -q -rP tests/test_round_trip.py tests/test_reachability_oracle.py
+	SCLINT_SOAK=1 $(BIN)/pytest -n $(JOBS) -q -rP tests/integration/test_round_trip.py tests/unit/test_reachability_oracle.py
 
 # Installs the missing Debian packages when root, else says exactly what to install.
 debian-packages:

@@ -12,8 +12,7 @@ from __future__ import annotations
 
 import pytest
 
-from conftest import DRAWN, diagram_name
-from renderers import PICTURES, measured
+from renderers import PICTURES, diagram_name, drawn_inputs, measured
 
 #: (input, renderer) pairs drawn hard to read today, with what is wrong (strict: a fix
 #: fails the test until its mark is removed).
@@ -91,7 +90,7 @@ DEFECTS: dict[tuple[str, str], str] = {
     ("name", "renderer"),
     [
         pytest.param(*case, marks=pytest.mark.xfail(strict=True, reason=DEFECTS[case])) if case in DEFECTS else case
-        for case in ((name, renderer) for name in DRAWN for renderer in PICTURES)
+        for case in ((name, renderer) for name in drawn_inputs() for renderer in PICTURES)
     ],
 )
 def test_edge_labels_neither_overlap_nor_cross_frames_nor_stray(pictures, name, renderer):

@@ -1,0 +1,283 @@
+"""Every pattern of fixtures/real/ gives exactly the model its truth lines state, with
+all its headers and in a partial build without the project's own (fixtures/real/README.md)."""
+
+from __future__ import annotations
+
+import re
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import pytest
+
+from models import model_of
+from paths import FIXTURES
+
+REAL = FIXTURES / "real"
+#: Another way to state a fixture's model: the `sclint model` JSON of tests/expected/.
+EXPECTED_JSON = FIXTURES.parent / "tests" / "expected" / "real"
+TRUTH = re.compile(r"//\s*model:\s*(?P<kind>machine|state|reaction|event|unresolved)\s+(?P<rest>.*?)\s*$")
+KEYWORDS = ("parent", "region", "initial", "history", "action", "->", "recovered")
+
+
+@dataclass
+class Truth:
+    machines: dict = field(default_factory=dict)  # name -> initial
+    states: dict = field(default_factory=dict)  # name -> dict of fields
+    reactions: list = field(default_factory=list)  # dicts, in order
+    events: set = field(default_factory=set)
+    hidden_events: set = field(default_factory=set)  # declared through include/
+    unresolved: list = field(default_factory=list)  # (owner, text)
+    recovered: set = field(default_factory=set)  # ("state", name) or ("reaction", index)
+
+
+def fields_of(words: list[str]) -> dict[str, str]:
+    """``parent M region 1 initial A, B`` -> {"parent": "M", "region": "1", "initial": "A, B"}."""
+    found, key = {}, None
+    for word in words:
+        if word in KEYWORDS:
+            key = word
+            found[key] = ""
+        elif key is not None:
+            found[key] = f"{found[key]} {word}".strip()
+    return found
+
+
+def names(text: str) -> list[str]:
+    return [n.strip() for n in text.split(",") if n.strip()]
+
+
+def initial_list(text: str) -> tuple[list[str], list[str | None]]:
+    """``shallow J, N`` -> ([J, N], ["shallow", None])."""
+    states, history = [], []
+    for item in names(text):
+        mode, _, name = item.rpartition(" ")
+        states.append(name)
+        history.append(mode or None)
+    return states, history
+
+
+def read_truth(case: Path) -> Truth:
+    truth = Truth()
+    for source in sorted(case.glob("*.cpp")):
+        for line in source.read_text(encoding="utf-8").splitlines():
+            match = TRUTH.search(line)
+            if not match:
+                continue
+            kind, words = match["kind"], match["rest"].split()
+            if kind == "event":
+                truth.events.add(words[0])
+                if "hidden" in words[1:]:
+                    truth.hidden_events.add(words[0])
+            elif kind == "unresolved":
+                truth.unresolved.append((words[0], " ".join(words[1:])))
+            elif kind == "machine":
+                truth.machines[words[0]] = names(fields_of(words[1:]).get("initial", ""))
+            elif kind == "state":
+                given = fields_of(words[1:])
+                initial, history = initial_list(given.get("initial", ""))
+                truth.states[words[0]] = {
+                    "name": words[0],
+                    "parent": given["parent"],
+                    "region": int(given.get("region", 0)),
+                    "initial": initial,
+                    "initial_history": history,
+                    "history": given.get("history", "none"),
+                }
+                if "recovered" in given:
+                    truth.recovered.add(("state", words[0]))
+            else:
+                given = fields_of(words[3:])
+                if "recovered" in given:
+                    truth.recovered.add(("reaction", len(truth.reactions)))
+                truth.reactions.append(
+                    {
+                        "state": words[0],
+                        "kind": words[1],
+                        "event": words[2],
+                        "targets": sorted(names(given.get("->", ""))),
+                        "history": given.get("history"),
+                        "action": given.get("action"),
+                    }
+                )
+    return truth
+
+
+def machine_of(state: str, truth: Truth) -> str:
+    seen = set()
+    while state not in truth.machines and state in truth.states and state not in seen:
+        seen.add(state)
+        state = truth.states[state]["parent"]
+    return state
+
+
+def expected_machines(truth: Truth) -> list[dict]:
+    machines = []
+    for name in sorted(truth.machines):
+        own = [s for s in truth.states.values() if machine_of(s["name"], truth) == name]
+        states = sorted(own, key=lambda s: s["name"])
+        order = {s["name"]: i for i, s in enumerate(states)}
+        reactions = [r for r in truth.reactions if r["state"] in order]
+        reactions.sort(key=lambda r: order[r["state"]])  # stable: list order within a state
+        machines.append({"name": name, "initial": truth.machines[name], "states": states, "reactions": reactions})
+    return machines
+
+
+STATE_FIELDS = ("name", "parent", "region", "initial", "initial_history", "history")
+REACTION_FIELDS = ("state", "kind", "event", "targets", "history", "action")
+
+
+def actual_machines(model_json: dict) -> list[dict]:
+    return [
+        {
+            "name": m["name"],
+            "initial": m["initial"],
+            "states": [{k: s[k] for k in STATE_FIELDS} for s in m["states"]],
+            "reactions": [{k: r[k] for k in REACTION_FIELDS} for r in m["reactions"]],
+        }
+        for m in model_json["machines"]
+    ]
+
+
+def recovered_in(model_json: dict) -> set:
+    found = set()
+    for m in model_json["machines"]:
+        found |= {("state", s["name"]) for s in m["states"] if s.get("recovered")}
+    reactions = [r for m in model_json["machines"] for r in m["reactions"]]
+    return found | {("reaction", r["state"], r["event"]) for r in reactions if r.get("recovered")}
+
+
+def analysed(case: Path, partial: bool):
+    flags_file = case / "flags"
+    extra = flags_file.read_text(encoding="utf-8").split() if flags_file.exists() else []
+    if not partial:
+        extra = ["-I", str(case / "include"), *extra]
+    return model_of(*sorted(case.glob("*.cpp")), extra=extra)
+
+
+CASES = sorted(p for p in REAL.iterdir() if p.is_dir()) if REAL.is_dir() else []
+
+
+@pytest.mark.parametrize("partial", [False, True], ids=["full", "partial"])
+@pytest.mark.parametrize("case", CASES, ids=lambda p: p.name)
+def test_real_pattern_gives_its_truth(case, partial):
+    truth = read_truth(case)
+    if not truth.machines and (EXPECTED_JSON / f"{case.name}.json").exists():
+        pytest.skip(f"{case.name}: its model is tests/expected/real/{case.name}.json, checked by test_model")
+    assert truth.machines, f"{case.name}: no '// model: machine' line (fixtures/real/README.md)"
+    model = analysed(case, partial)
+    model_json = model.to_json()
+    assert actual_machines(model_json) == expected_machines(truth)
+    expected_events = truth.events - truth.hidden_events if partial else truth.events
+    assert sorted(e["name"] for e in model_json["events"]) == sorted(expected_events)
+    unresolved = {u["name"]: [u["reason"]] for u in model_json["unplaced"]}
+    unresolved.update({m["name"]: [] for m in model_json["machines"]})
+    for m in model_json["machines"]:
+        for s in m["states"]:
+            unresolved[s["name"]] = s["unresolved"]
+    for owner, text in truth.unresolved:
+        assert any(text in entry for entry in unresolved.get(owner, [])), (owner, text, unresolved.get(owner))
+    if not partial:
+        errors = [d for d in model.diagnostics if d.severity in ("error", "fatal")]
+        assert not errors, errors
+        marked = {("state", name) for kind, name in truth.recovered if kind == "state"}
+        marked |= {
+            ("reaction", truth.reactions[i]["state"], truth.reactions[i]["event"])
+            for kind, i in truth.recovered
+            if kind == "reaction"
+        }
+        assert recovered_in(model_json) == marked
+
+
+def test_truth_lines_read_history_entries_and_targets(tmp_path):
+    (tmp_path / "a.cpp").write_text(
+        "// model: machine M initial S\n"
+        "// model: state S parent M initial shallow J, N history full\n"
+        "// model: state J parent S\n// model: state N parent S region 1\n"
+        "// model: reaction J transition E -> N, S history deep action M::f\n"
+    )
+    truth = read_truth(tmp_path)
+    assert truth.states["S"]["initial"] == ["J", "N"] and truth.states["S"]["initial_history"] == ["shallow", None]
+    assert truth.states["N"]["region"] == 1
+    assert truth.reactions == [
+        {"state": "J", "kind": "transition", "event": "E", "targets": ["N", "S"], "history": "deep", "action": "M::f"}
+    ]
+    assert [m["name"] for m in expected_machines(truth)] == ["M"]
+
+
+def test_reactions_read_from_tokens_say_so():
+    """A partial build's reactions come from tokens, and the model says so."""
+    case = REAL / "events_from_missing_header"
+    partial = analysed(case, partial=True).to_json()
+    full = analysed(case, partial=False).to_json()
+    assert all(r["recovered"] for m in partial["machines"] for r in m["reactions"])
+    assert not any(r["recovered"] for m in full["machines"] for r in m["reactions"])
+
+
+def test_verbose_check_lists_what_a_partial_build_left_unresolved(in_root, capsys, tmp_path):
+    from sclint import cli
+
+    orphan = tmp_path / "orphan.cpp"
+    orphan.write_text(
+        "#include <boost/statechart/state_machine.hpp>\n#include <boost/statechart/simple_state.hpp>\n"
+        "namespace sc = boost::statechart;\n"
+        "template< class M > struct Lost : sc::simple_state< Lost< M >, M > {};\n"
+    )
+    case = REAL / "class_template_machine" / "counter.cpp"
+    cli.main(["check", "-v", "--no-cache", str(case.relative_to(in_root)), str(orphan)])
+    err = capsys.readouterr().err
+    assert "state 'tick::Zero': event 'tick::EvTick' is declared in no file sclint could read" in err
+    assert "state 'Lost' is in no machine: its context is its template parameter 'M'" in err
+
+
+GRAPH_RULES = ("SC101", "SC102")  # unreachable-state, dead-end-state
+
+
+@pytest.mark.parametrize("case", [c for c in CASES if read_truth(c).machines], ids=lambda p: p.name)
+def test_partial_build_rests_no_finding_on_recovered_facts(case):
+    """What the partial build reads from tokens is a best reading: no finding that the
+    full build would not give (clang's own errors, SC001, aside)."""
+    from sclint.config import Config
+    from sclint.lint import lint
+
+    def findings(partial):
+        found = lint(analysed(case, partial), Config())
+        return {(f.rule, f.subject.name) for f in found if f.rule != "SC001"}
+
+    assert findings(True) <= findings(False)
+
+
+def test_graph_rules_say_nothing_about_a_machine_read_from_tokens():
+    """A recovered machine whose only way into a state was lost: no SC101 guess."""
+    import copy
+
+    from sclint.config import Config
+    from sclint.lint import lint
+
+    model = copy.deepcopy(analysed(REAL / "variadic_state_wrapper", partial=True))  # the cached one stays whole
+    assert all(s.recovered for s in model.states())
+    for state in model.states():  # drop every way into Checking
+        state.reactions = [r for r in state.reactions if "Checking" not in "".join(r.targets)]
+    assert not [f for f in lint(model, Config()) if f.rule in GRAPH_RULES]
+    for state in model.states():  # the same facts from clang's types: the finding is made
+        state.recovered = False
+        state.unresolved = []
+        for reaction in state.reactions:
+            reaction.recovered = False
+    assert [f.subject.name for f in lint(model, Config()) if f.rule == "SC101"] == ["scrub::Checking"]
+
+
+@pytest.mark.parametrize("partial", [False, True], ids=["full", "partial"])
+def test_reporters_draw_history_as_inner_initial_state(partial):
+    from sclint.reporters.dot import to_dot
+    from sclint.reporters.mermaid import to_mermaid
+    from sclint.reporters.table import statistics
+
+    model = analysed(REAL / "history_as_initial_state", partial)
+    dot = to_dot(model, [])
+    # the region's bullet points at Open's H / H* pseudo-state, whose default is Dial / Lock
+    assert '"c_3A.N.vault.S.Open.initial0" -> "c_3A.N.vault.S.Open.H"' in dot
+    assert '"c_3A.N.vault.S.Open.initial1" -> "c_3A.N.vault.S.Open.Hstar"' in dot
+    assert '"c_3A.N.vault.S.Open.H" -> "c_3A.N.vault.S.Dial"' in dot
+    mermaid = to_mermaid(model, [])
+    assert "[*] --> vault__Dial : (H)" in mermaid and "[*] --> vault__Lock : (H*)" in mermaid
+    assert statistics(model, [])["machines"][0]["statistics"]["history_pseudo_states"] == 2

@@ -2,8 +2,8 @@
 
     python bench/diagrams.py [--folder DIR] [--list]
 
-Draws every input the tests draw (tests/conftest.py's DRAWN: the fixtures, the bundled
-machines, Boost's examples) with every renderer as the tests do (tests/renderers.py:
+Draws every input the tests draw (renderers.drawn_inputs(): the fixtures, the bundled
+machines, Boost's examples) with every renderer as the tests do (tests/support/renderers.py:
 Graphviz's SVG, Mermaid through mermaid-cli's Mermaid, the HTML report's SVGs), measures
 them in Debian's chromium, and prints per renderer the diagrams drawn and the labels that
 overlap another label or a state, cross a frame's border, or lie farther than 25 px from
@@ -20,10 +20,18 @@ import tempfile
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
-sys.path[:0] = [str(ROOT), str(ROOT / "tests")]
+sys.path[:0] = [str(ROOT), str(ROOT / "tests" / "support")]
 
-import conftest  # noqa: E402  (the tests' inputs and their cached models)
-from renderers import PICTURES, measured, render_diagrams, write_pictures  # noqa: E402
+from models import model_of  # noqa: E402  (the tests' cached models)
+from renderers import (  # noqa: E402  (the tests' inputs and renderers)
+    PICTURES,
+    diagram_name,
+    drawn_inputs,
+    drawn_path,
+    measured,
+    render_diagrams,
+    write_pictures,
+)
 from sclint.rules import run_all  # noqa: E402
 
 
@@ -34,20 +42,20 @@ def main() -> int:
     args = parser.parse_args()
     with tempfile.TemporaryDirectory() as scratch:
         folder = args.folder or Path(scratch)
-        for name in conftest.DRAWN:
-            model = conftest.model_of(conftest.drawn_path(name))
-            write_pictures(folder / conftest.diagram_name(name), model, run_all(model))
+        for name in drawn_inputs():
+            model = model_of(drawn_path(name))
+            write_pictures(folder / diagram_name(name), model, run_all(model))
         render_diagrams(folder)
         print(f"{'renderer':10} {'diagrams':>8} {'overlaps':>8} {'crossings':>9} {'far':>5}")
         for renderer in PICTURES:
             totals = [0, 0, 0]
-            for name in conftest.DRAWN:
-                found = measured(folder / conftest.diagram_name(name), renderer)
+            for name in drawn_inputs():
+                found = measured(folder / diagram_name(name), renderer)
                 totals = [t + c for t, c in zip(totals, found.counts(), strict=True)]
                 if args.list:
                     for line in found.overlaps + found.crossings + found.far:
                         print(f"  {renderer} {name}: {line}")
-            print(f"{renderer:10} {len(conftest.DRAWN):8} {totals[0]:8} {totals[1]:9} {totals[2]:5}")
+            print(f"{renderer:10} {len(drawn_inputs()):8} {totals[0]:8} {totals[1]:9} {totals[2]:5}")
     return 0
 
 

@@ -294,5 +294,5 @@ def test_the_schema_is_the_official_one_and_ships_in_the_clone():
     assert schema["id"] == "https://docs.oasis-open.org/sarif/sarif/v2.1.0/errata01/os/schemas/sarif-schema-2.1.0.json"
     assert schema["id"] in (ROOT / "tests" / "data" / "README.md").read_text()
     outside = ("/work/sh" + "ared", '"sh' + 'ared"')  # spelled apart, so that this file does not match itself
-    readers = [p.name for p in (ROOT / "tests").glob("*.py") if any(s in p.read_text() for s in outside)]
+    readers = [p.name for p in (ROOT / "tests").rglob("*.py") if any(s in p.read_text() for s in outside)]
     assert readers == []

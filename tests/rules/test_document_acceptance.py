@@ -20,6 +20,8 @@ from paths import BOOST_EXAMPLES, FIXTURES
 from sclint.cli import EXIT_CLEAN, EXIT_FINDINGS, main
 from sclint.config import Config
 from sclint.lint import lint
+from sclint.reporters import github
+from sclint.rules import run_all
 
 DOCUMENT = FIXTURES / "document"
 FAILING = ("warning", "error")
@@ -52,6 +54,14 @@ def test_old_motion_machine_gives_the_unreachable_state_and_both_redundancies(in
         ("SC101", "close_to_target", "state 'close_to_target' cannot be entered: no transition enters it", []),
     ]
     assert code == EXIT_FINDINGS
+
+
+def test_the_old_motion_machines_findings_each_give_one_github_annotation(in_root):
+    model = model_of(FIXTURES / "document" / "motion_old.cpp")
+    findings = run_all(model)
+    lines = github.render(model, findings).splitlines()
+    assert len(lines) == len(findings) > 0
+    assert any("title=SC101 unreachable-state" in line and "close_to_target" in line for line in lines)
 
 
 def test_new_motion_machine_gives_only_the_obstacle_note(in_root, capsys):

@@ -5,12 +5,10 @@ from __future__ import annotations
 
 from dataclasses import replace
 
-from models import model_of
-from paths import FIXTURES
 from sclint.findings import Finding, Related, Subject
 from sclint.model import Failure, Location, Model
 from sclint.reporters import github
-from sclint.rules import Rule, run_all, with_rule_defaults
+from sclint.rules import Rule, with_rule_defaults
 
 RULES = [
     Rule("SC101", "unreachable-state", "warning", "Doc.", check=None),
@@ -71,11 +69,3 @@ def test_annotations_are_in_location_order():
         ["::warning file=src/m.cpp", "line=3"],
         ["::warning file=src/m.cpp", "line=20"],
     ]
-
-
-def test_the_old_motion_machines_findings_each_give_one_line(in_root):
-    model = model_of(FIXTURES / "document" / "motion_old.cpp")
-    findings = run_all(model)
-    lines = github.render(model, findings).splitlines()
-    assert len(lines) == len(findings) > 0
-    assert any("title=SC101 unreachable-state" in line and "close_to_target" in line for line in lines)

@@ -1,5 +1,6 @@
 # make demo: sclint on the bundled fixtures, outputs under out/.
 # make test: the linter, then the test suite.  Both install what they need on a fresh Debian machine.
+# make test-fast: the unit tests alone (tests/unit); make lint: ruff's linter and its formatter's check.
 PYTHON ?= python3
 VENV := .venv
 BIN := $(VENV)/bin
@@ -15,7 +16,7 @@ JOBS ?= 2
 # The real Mermaid (mermaid-cli and puppeteer, pinned by tools/package-lock.json).
 RENDERERS := tools/node_modules/.installed
 
-.PHONY: demo test soak debian-packages clean
+.PHONY: demo test test-fast lint soak debian-packages clean
 
 # The bundled example machines, from the 2013 thesis on timers for Boost.Statechart and
 # the Boost Statechart viewer, which sclint succeeds (README.md says what each is).
@@ -45,6 +46,16 @@ test: PACKAGES = $(TEST_PACKAGES)
 test: debian-packages $(INSTALLED) $(RENDERERS)
 	$(BIN)/ruff check .
 	$(BIN)/pytest -n $(JOBS) -q
+
+# tests/unit: pure Python, no parse, renderer or browser (the pre-filter's tests read the
+# C++ standard library's headers, which libboost-dev brings).
+test-fast: PACKAGES = $(DEMO_PACKAGES)
+test-fast: debian-packages $(INSTALLED)
+	$(BIN)/pytest -q tests/unit
+
+lint: $(INSTALLED)
+	$(BIN)/ruff check .
+	$(BIN)/ruff format --check .
 
 # make soak: the property tests at ten times their size (2,000 round-trip charts, 5,000
 # oracle charts); -rP prints the count each of them checked.

@@ -25,6 +25,8 @@ from sclint.analyzer.statechart import (
     HISTORY_MODE_VALUES,
     HISTORY_TEMPLATES,
     MACHINE_BASES,
+    MPL_LIST_ITEM,
+    NO_ACTION_CONTEXT,
     ORTHOGONAL_TEMPLATE,
     REACTION_TEMPLATES,
     SC,
@@ -171,14 +173,41 @@ class ClassVisitor:
                     fact.reactions_typedefs.append(typedef)
             elif member.kind in (K.CXX_METHOD, K.FUNCTION_TEMPLATE) and member.spelling == "react":
                 fact.react_decls.append(ReactDecl(self.resolver.react_event(member), location(member)))
+        if not any(t.member == "reactions" for t in fact.reactions_typedefs):
+            inherited = self.inherited_reactions(cls, {})
+            if inherited is not None:
+                fact.reactions_typedefs.append(inherited)
         self.facts.states.append(fact)
         return fact
 
-    def reactions_typedef(self, member: ci.Cursor) -> ReactionsTypedef | None:
-        """The reactions a member typedef lists, or None when it is no reaction list."""
+    def inherited_reactions(self, cls: ci.Cursor, subst: dict, depth: int = 0) -> ReactionsTypedef | None:
+        """The reactions typedef of a project class template the class derives from:
+        Boost reads ``MostDerived::reactions``, which C++ looks up in the bases too.
+        The template's parameters stand for the arguments the class gave them."""
+        if depth > 8:
+            return None
+        for _, t, decl, nontype in self.resolver.bases(cls):
+            wrapper = self.resolver.wrapper(t, decl, subst, nontype)
+            if wrapper is None:
+                continue
+            pattern, inner = wrapper
+            for member in pattern.get_children():
+                if member.kind in TYPEDEF_KINDS and member.spelling == "reactions":
+                    return self.reactions_typedef(member, inner)
+            found = self.inherited_reactions(pattern, inner, depth + 1)
+            if found is not None:
+                return found
+        return None
+
+    def reactions_typedef(self, member: ci.Cursor, subst: dict | None = None) -> ReactionsTypedef | None:
+        """The reactions a member typedef lists, or None when it is no reaction list;
+        ``subst``: the arguments for the parameters of the class template it is in."""
         written, innermost = strip_sugar(member.underlying_typedef_type)
         source = innermost or member  # where the list is written, for actions and locations
-        top = self.resolver.type_arg(written, {})
+        top = self.resolver.type_arg(written, subst or {})
+        # built by Boost (mpl::copy into a front_inserter): its elements are not written
+        # in source's order, and each holds its action itself
+        computed = top.name == MPL_LIST_ITEM
         is_list = top.template is not None and is_list_template(top.template)
         elements = top.args if is_list else (top,)
         if not any(e.template in REACTION_TEMPLATES for e in elements):
@@ -186,13 +215,13 @@ class ClassVisitor:
                 why = f"reactions is '{written.spelling}', which is no reaction list sclint can read"
                 return ReactionsTypedef("reactions", location(member), [], why)
             return None
-        actions = refs_in(source, {K.CXX_METHOD})
+        actions = refs_in(source, {K.CXX_METHOD}) if not computed else deque()
         element_refs = deque(
             ref
             for ref in refs_in(source, {K.CLASS_TEMPLATE})
-            if self.names.qualname(ref.referenced) in REACTION_TEMPLATES
+            if not computed and self.names.qualname(ref.referenced) in REACTION_TEMPLATES
         )
-        helpers = self.helper_typedefs(written, len(elements)) if is_list else [None]
+        helpers = self.helper_typedefs(written, len(elements)) if is_list and not computed else [None] * len(elements)
         typedef = ReactionsTypedef(member.spelling, location(member))
         for element, helper in zip(elements, helpers, strict=False):
             ref = element_refs.popleft() if element_refs else None
@@ -213,7 +242,13 @@ class ClassVisitor:
                 reaction.target = target.usr
                 if target.unresolved:
                     typedef.unresolved = f"transition target: {target.unresolved}"
-            if len(element.args) >= ACTION_ARITY.get(kind, 99):
+            if len(element.args) >= ACTION_ARITY.get(kind, 99) and computed:
+                context, action = element.args[ACTION_ARITY[kind] - 2 : ACTION_ARITY[kind]]
+                if context.name != NO_ACTION_CONTEXT:  # Boost's default: no action
+                    reaction.action = action.name or None
+                    if action.unresolved:
+                        typedef.unresolved = f"action of a {kind}: {action.unresolved}"
+            elif len(element.args) >= ACTION_ARITY.get(kind, 99):
                 # a helper's member typedef (``BackToIdle< EvStop >::reaction``) holds its own action
                 own = refs_in(helper, {K.CXX_METHOD}) if helper is not None else actions
                 reaction.action = qualname(own.popleft()) if own else None

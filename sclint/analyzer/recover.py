@@ -14,6 +14,7 @@ made here says ``recovered``.
 from __future__ import annotations
 
 from collections.abc import Callable
+from dataclasses import dataclass
 
 from clang import cindex as ci
 
@@ -54,6 +55,7 @@ from sclint.analyzer.tokens import (
     template_use,
     top_level,
 )
+from sclint.model import Location
 
 K = ci.CursorKind
 
@@ -129,6 +131,41 @@ class Code:
             self.conditional.append(depth > 0)
             n += 1
 
+    def part(self, start: int, end: int) -> Code:
+        """The tokens from ``start`` up to ``end``, as a Code of their own."""
+        code = Code.__new__(Code)
+        code.tokens, code.spellings = self.tokens[start:end], self.spellings[start:end]
+        code.conditional = self.conditional[start:end]
+        return code
+
+
+@dataclass
+class View:
+    """A class as sclint reads it from tokens: its code, the arguments its template
+    parameters stand for (as token lists), its qualified name (the scope its names are
+    looked up from) and its own name, as its code spells it."""
+
+    code: Code
+    subst: dict[str, list[list[str]]]
+    scope: str
+    name: str
+
+
+@dataclass
+class Entry:
+    """An entry of a reactions list: its tokens, the scope they were written in, where."""
+
+    tokens: list[str]
+    scope: str
+    where: Location
+
+
+def is_written_list(tokens: list[str]) -> bool:
+    """Whether a member type is a reactions list as written (``mpl::list< ... >``, one
+    reaction), not one computed or named."""
+    use, close = template_use(tokens), closing(tokens)
+    return use is not None and close == len(tokens) - 1 and (is_list_name(use[0]) or use[0] in REACTION_NAMES)
+
 
 def tokens_of(cursor: ci.Cursor) -> list[str]:
     return Code(cursor).spellings
@@ -177,6 +214,31 @@ def substituted(args: list[list[str]], subst: dict[str, list[list[str]]]) -> lis
     return result
 
 
+def replaced(tokens: list[str], subst: dict[str, list[list[str]]]) -> list[str]:
+    """Tokens with a template's parameters replaced by the arguments written for them
+    (a pack, ``T ...``, by all of its arguments)."""
+    found: list[str] = []
+    for n, token in enumerate(tokens):
+        if token == "..." and n and tokens[n - 1] in subst:
+            continue
+        args = subst.get(token)
+        if args is None:
+            found.append(token)
+            continue
+        for i, arg in enumerate(args):
+            found += ([","] if i else []) + arg
+    return found
+
+
+def spelled(tokens: list[str]) -> str:
+    """Tokens as a person writes them: ``mpl :: copy < A , B >`` -> ``mpl::copy< A, B >``."""
+    return " ".join(tokens).replace(" :: ", "::").replace(":: ", "::").replace(" <", "<").replace(" ,", ",")
+
+
+#: What a base specifier may say besides the class.
+BASE_SPECIFIERS = ("public", "protected", "private", "virtual")
+
+
 class Recovery:
     def __init__(self, facts: TUFacts, names: Names):
         self.facts = facts
@@ -185,9 +247,10 @@ class Recovery:
         self.namespaces: set[str] = set()
         self.functions: dict[tuple[str, str], list[ci.Cursor]] = {}  # (scope, name) -> definitions
         self.aliases: dict[str, str] = {}  # ``namespace sc = boost::statechart;``: "sc" -> its namespace
-        self.wrappers: dict[str, ci.Cursor] = {}  # qualified name -> class template definition
-        #: qualified name -> (arguments as written, tokens) of explicit specialisations
-        self.specializations: dict[str, list[tuple[list[list[str]], list[str]]]] = {}
+        self.definitions: dict[str, ci.Cursor] = {}  # qualified name -> class (template) definition
+        self.codes: dict[str, Code] = {}  # USR -> the code of a class definition, read once
+        #: qualified name -> (arguments as written, code) of explicit specialisations
+        self.specializations: dict[str, list[tuple[list[list[str]], Code]]] = {}
         self.macro_declared: dict[str, set[str]] = {}  # scope -> names its macros declare
         self.pending: list[Callable[[], None]] = []  # run once every class is known
 
@@ -200,15 +263,14 @@ class Recovery:
             self.known.setdefault(name, cursor.get_usr())
             if not cursor.is_definition():
                 return
-            if kind == K.CLASS_TEMPLATE:
-                self.wrappers.setdefault(name, cursor)
+            self.definitions.setdefault(name, cursor)
         else:
             self.namespaces.add(name)
         code = Code(cursor)
         located, tokens = code.tokens, code.spellings
         if "{" in tokens:
             self.macro_declared.setdefault(name, set()).update(declared_by_macros(tokens, tokens.index("{")))
-            self.read_specializations(tokens, name)
+            self.read_specializations(code, name)
             if kind not in CLASS_KINDS:
                 self.read_machines_of_unknown_classes(located, tokens, name)
 
@@ -246,9 +308,10 @@ class Recovery:
             return SC + rest
         return written
 
-    def read_specializations(self, tokens: list[str], scope: str) -> None:
+    def read_specializations(self, code: Code, scope: str) -> None:
         """``template<> struct H< A > { ... }`` directly in a scope's body, from tokens:
         clang drops an explicit specialisation whose arguments it does not know."""
+        tokens = code.spellings
         body = top_level(tokens, tokens.index("{"))
         for n in range(len(body) - 5):
             if [t for _, t in body[n : n + 4]] != ["template", "<", ">", body[n + 3][1]]:
@@ -266,7 +329,7 @@ class Recovery:
                     break
             name = f"{scope}::{body[n + 4][1]}" if scope else body[n + 4][1]
             args = split_template_args(tokens[body[n + 5][0] + 1 : opening])
-            self.specializations.setdefault(name, []).append((args, tokens[start : end + 1]))
+            self.specializations.setdefault(name, []).append((args, code.part(start, end + 1)))
 
     def read_machines_of_unknown_classes(self, located: list, tokens: list[str], scope: str) -> None:
         """Machines defined in a namespace as a nested class of a class clang does not
@@ -401,14 +464,14 @@ class Recovery:
         """(Boost template, arguments as token lists) of a base clause's tokens (those
         after its ``:``), through the project's wrapper templates."""
         for base in split_template_args(clause + [">"]):
-            base = [t for t in base if t not in ("public", "protected", "private", "virtual")]
+            base = [t for t in base if t not in BASE_SPECIFIERS]
             use = template_use(base)
             if use is None:
                 continue
             template, args = use[0], substituted(use[1], subst)
             if (template in MACHINE_NAMES or template in STATE_NAMES) and len(args) >= 2:
                 return template, args
-            wrapper = self.wrapper(spelled_name(base[: base.index("<")]) if "<" in base else "", scope)
+            wrapper = self.definition(spelled_name(base[: base.index("<")]) if "<" in base else "", scope)
             if wrapper is not None:
                 code = tokens_of(wrapper)
                 found = self.statechart_base(code, wrapper.spelling, parameters(code, args), scope, depth + 1)
@@ -416,10 +479,11 @@ class Recovery:
                     return found
         return None
 
-    def wrapper(self, written: str, scope: str) -> ci.Cursor | None:
+    def definition(self, written: str, scope: str) -> ci.Cursor | None:
+        """The definition of the class ``written`` names from inside ``scope``."""
         parts = scope.split("::") if scope else []
         for depth in range(len(parts), -1, -1):
-            found = self.wrappers.get("::".join(parts[:depth] + [written]))
+            found = self.definitions.get("::".join(parts[:depth] + [written]))
             if found is not None:
                 return found
         return None
@@ -493,35 +557,42 @@ class Recovery:
     # -- reactions lists and react() --------------------------------------------------
 
     def reactions(self, cls: ci.Cursor, fact: StateFact) -> None:
-        """Reactions lists clang turned into ``int`` or dropped, read from the state's body."""
+        """Reactions lists clang turned into ``int`` or dropped, read from the state's
+        body, or from the base class template it inherits ``reactions`` from."""
         readable = {t.member for t in fact.reactions_typedefs if t.reactions and not t.unresolved}
-        code = Code(cls)
-        cursor_tokens, tokens = code.tokens, code.spellings
-        for member, start, written in member_types(tokens):
+        code = self.code_of(cls)
+        tokens = code.spellings
+        view = View(code, {}, fact.name, cls.spelling)
+        own = member_types(tokens)
+        for member, start, written in own:
             if member in readable:
                 continue
-            use = template_use(written)
-            if use is None:
+            typedef = self.typedef_read(member, written, view, location(code.tokens[start]))
+            if typedef is None:
                 continue
-            elements = use[1] if is_list_name(use[0]) else [written]
-            kinds = [self.element(e, fact.name) for e in elements]
-            if not any(k is not None and k[0] in REACTION_NAMES for k in kinds):
-                continue
-            starts = [
-                i
-                for i in range(start, start + len(written))
-                if tokens[i] in REACTION_NAMES and i + 1 < len(tokens) and tokens[i + 1] == "<"
-            ]
-            typedef = ReactionsTypedef(member, location(cursor_tokens[start]))
-            for n, element in enumerate(kinds):
-                where = location(cursor_tokens[starts[n]]) if n < len(starts) else typedef.location
-                self.reaction(typedef, element, where, fact.name)
+            if is_written_list(written):  # each entry where it is written
+                starts = [
+                    i
+                    for i in range(start, start + len(written))
+                    if tokens[i] in REACTION_NAMES and i + 1 < len(tokens) and tokens[i + 1] == "<"
+                ]
+                if len(starts) == len(typedef.reactions):
+                    for reaction, at in zip(typedef.reactions, starts, strict=True):
+                        reaction.location = location(code.tokens[at])
             first = start - 1 if tokens[start - 1] == "typedef" else start - 3  # typedef T x; / using x = T;
             if any(code.conditional[first : start + len(written) + 2]):
                 typedef.unresolved = (
                     f"{member} is written with #if lines: which reactions the compiler reads depends on macros"
                 )
             fact.reactions_typedefs = [t for t in fact.reactions_typedefs if t.member != member] + [typedef]
+        if "reactions" not in readable and all(member != "reactions" for member, _, _ in own):
+            inherited = self.base_member(view, "reactions", 0)
+            if inherited is not None:
+                written, owner, where = inherited
+                typedef = self.typedef_read("reactions", written, owner, where or fact.location)
+                if typedef is not None:
+                    fact.reactions_typedefs = [t for t in fact.reactions_typedefs if t.member != "reactions"]
+                    fact.reactions_typedefs.append(typedef)
         for params in parameter_lists(tokens, "react"):
             written = spelled_name(parameter_type(params))
             if any(d.event is None for d in fact.react_decls) and written:
@@ -532,6 +603,22 @@ class Recovery:
                         ReactDecl(self.class_usr(w, fact.name), d.location)
                     )
                 )
+
+    def typedef_read(self, member: str, written: list[str], view: View, where) -> ReactionsTypedef | None:
+        """The reactions a member type lists, read from tokens; None when it lists none
+        (another member type), but ``reactions`` itself is always one: when sclint
+        cannot read it, it says so."""
+        entries = self.entries(written, view, where, 0)
+        uses = [(template_use(e.tokens), e) for e in entries or []]
+        if not any(use is not None and use[0] in REACTION_NAMES for use, _ in uses):
+            if member != "reactions":
+                return None
+            why = f"reactions is '{spelled(written)}', which is no reaction list sclint can read"
+            return ReactionsTypedef(member, where, [], why)
+        typedef = ReactionsTypedef(member, where)
+        for use, entry in uses:
+            self.reaction(typedef, use, entry.where, entry.scope)
+        return typedef
 
     def reaction(self, typedef: ReactionsTypedef, element, where, scope: str) -> None:
         if element is None or element[0] not in REACTION_NAMES:
@@ -554,39 +641,122 @@ class Recovery:
 
         self.pending.append(resolve)
 
-    def element(self, tokens: list[str], scope: str, depth: int = 0):
-        """(reaction template, arguments) of a reactions list element, also when it is
-        a helper's member typedef (``BackToIdle< EvStop > :: reaction``): read from the
-        helper's explicit specialisation for these arguments, else from the helper
-        with its parameters replaced."""
-        use = template_use(tokens)
-        close = closing(tokens)
-        if use is None or close is None or "<" not in tokens or tokens[close + 1 : close + 2] != ["::"] or depth > 4:
-            return use
-        member = tokens[close + 2] if close + 2 < len(tokens) else ""
-        helper = self.helper(spelled_name(tokens[: tokens.index("<")]), use[1], scope)
-        if helper is None:
+    def entries(self, written: list[str], view: View, where, depth: int) -> list[Entry] | None:
+        """The entries of the reactions list a member type names, in the order Boost
+        sees them: an ``mpl::list`` (or vector) of them, one reaction, the name of
+        another member type (the class's own, a base's, ``Base::common`` or a helper's
+        ``BackToIdle< EvStop >::reaction``), or ``mpl::copy< A, mpl::front_inserter< B >
+        >::type``, A's entries last first in front of B's (``back_inserter``: after
+        them).  None: something else, which sclint cannot read."""
+        written = [t for t in replaced(written, view.subst) if t not in ("typename", "template")]
+        use = template_use(written)
+        if use is None or depth > 8:
             return None
-        definition, subst = helper
-        for name, _, written in member_types(definition):
-            if name == member:
-                found = self.element(written, scope, depth + 1)
-                return (found[0], substituted(found[1], subst)) if found else None
+        name, args = use
+        close = closing(written)
+        after = written[close + 1 :] if close is not None else []
+        if close is None:  # a name, maybe qualified: a member type
+            *owner, member = spelled_name(written).split("::")
+            found = self.member_of(view, owner, member, depth)
+        elif after[:1] == ["::"] and len(after) == 2 and name != "copy":  # Helper< A >::member
+            helper = self.class_view(written[: close + 1], view.scope)
+            found = self.member(helper, after[1], depth) if helper is not None else None
+        elif after:
+            return self.copied(name, args, after, view, where, depth)
+        elif is_list_name(name):
+            return [self.entry(arg, view, where, depth) for arg in args]
+        else:
+            return [Entry(written, view.scope, where)]
+        if found is None:
+            return None
+        member_written, owner_view, member_where = found
+        return self.entries(member_written, owner_view, member_where or where, depth + 1)
+
+    def entry(self, written: list[str], view: View, where, depth: int) -> Entry:
+        """An element of a list: a reaction, or a member type naming one (a helper's
+        ``BackToIdle< EvStop >::reaction``); as written when it is neither."""
+        use = template_use(written)
+        if use is None or use[0] not in REACTION_NAMES:
+            found = self.entries(written, view, where, depth + 1)
+            if found is not None and len(found) == 1:
+                return Entry(found[0].tokens, found[0].scope, where)  # where the list names it
+        return Entry(written, view.scope, where)
+
+    def copied(self, name: str, args: list[list[str]], after: list[str], view: View, where, depth: int):
+        """``mpl::copy< A, mpl::front_inserter< B > >::type``: what Boost's copy puts in B."""
+        inserter = template_use(args[1]) if len(args) == 2 else None
+        if name != "copy" or after != ["::", "type"] or inserter is None or len(inserter[1]) != 1:
+            return None
+        if inserter[0] not in ("front_inserter", "back_inserter"):
+            return None
+        own = self.entries(args[0], view, where, depth + 1)
+        into = self.entries(inserter[1][0], view, where, depth + 1)
+        if own is None or into is None:
+            return None
+        return own[::-1] + into if inserter[0] == "front_inserter" else into + own
+
+    def member_of(self, view: View, owner: list[str], member: str, depth: int):
+        """(type tokens, view of its class, where) of ``Owner::member`` or ``member``
+        seen from inside ``view``: Owner a member type naming a class, or a class."""
+        if not owner:
+            return self.member(view, member, depth)
+        named = self.member(view, owner[0], depth) if len(owner) == 1 else None
+        if named is not None:
+            owner_view = self.class_view(named[0], named[1].scope)
+        else:
+            owner_view = self.class_view("::".join(owner).split(), view.scope)
+        return self.member(owner_view, member, depth) if owner_view is not None else None
+
+    def member(self, view: View, name: str, depth: int):
+        """(type tokens, view of its class, where) of the member type ``name`` of a
+        class or of its bases, as C++ looks it up."""
+        for member, start, written in member_types(view.code.spellings):
+            if member == name:
+                where = location(view.code.tokens[start]) if view.code.tokens else None
+                return written, view, where
+        return self.base_member(view, name, depth)
+
+    def base_member(self, view: View, name: str, depth: int):
+        """The member type ``name`` of one of a class's project bases, the first first."""
+        if depth > 8:
+            return None
+        tokens = view.code.spellings
+        head = tokens[: tokens.index("{")] if "{" in tokens else tokens
+        if view.name not in head:
+            return None
+        clause = head[head.index(view.name) + 1 :]
+        if clause[:1] != [":"]:
+            return None
+        for base in split_template_args(replaced(clause[1:], view.subst) + [">"]):
+            base_view = self.class_view([t for t in base if t not in BASE_SPECIFIERS], view.scope)
+            found = self.member(base_view, name, depth + 1) if base_view is not None else None
+            if found is not None:
+                return found
         return None
 
-    def helper(self, written: str, args: list[list[str]], scope: str):
-        """(class template or its explicit specialisation, parameter bindings) for
-        ``written< args >``."""
-        primary_template = self.wrapper(written, scope)
-        if primary_template is None:
+    def class_view(self, written: list[str], scope: str) -> View | None:
+        """A project class (``Common``) or class template (``Stage< A, B >``, its
+        explicit specialisation for these arguments if there is one), as its tokens
+        show it, its parameters bound to the arguments written."""
+        written = [t for t in written if t not in ("typename", "template", "struct", "class")]
+        head = written[: written.index("<")] if "<" in written else written
+        args = split_template_args(written[len(head) + 1 :]) if "<" in written else []
+        definition = self.definition(spelled_name(head), scope)
+        if definition is None:
             return None
-        name = qualname(primary_template)
+        name = qualname(definition)
         given = [class_written(a) for a in args]
         for written_args, tokens in self.specializations.get(name, []):
-            if [class_written(a) for a in written_args] == given:
-                return tokens, {}
-        tokens = tokens_of(primary_template)
-        return tokens, parameters(tokens, args)
+            if args and [class_written(a) for a in written_args] == given:
+                return View(tokens, {}, name, definition.spelling)
+        code = self.code_of(definition)
+        return View(code, parameters(code.spellings, args), name, definition.spelling)
+
+    def code_of(self, cursor: ci.Cursor) -> Code:
+        usr = cursor.get_usr()
+        if usr not in self.codes:
+            self.codes[usr] = Code(cursor)
+        return self.codes[usr]
 
     def action(self, tokens: list[str], scope: str) -> str | None:
         """``& Class :: member`` -> the member's qualified name, its class looked up."""

@@ -27,10 +27,16 @@ REACTION_TEMPLATES = {
 }
 #: Reaction kinds whose last optional template argument is an action (&Class::fn).
 ACTION_ARITY = {"transition": 4, "in_state": 3}
+#: The class whose member a reaction without an action names in its place, by default.
+NO_ACTION_CONTEXT = SC + "detail::no_context"
 HISTORY_TEMPLATES = {SC + "shallow_history": "shallow", SC + "deep_history": "deep"}
 ORTHOGONAL_TEMPLATE = SC + "simple_state::orthogonal"
 HISTORY_MODE_VALUES = {0: "none", 1: "shallow", 2: "deep", 3: "full"}
 MPL_PADDING = "mpl_::na"
+#: What mpl::push_front (and so mpl::copy into an mpl::front_inserter) makes of an
+#: mpl::list: ``l_item< size, first, rest >`` down to ``l_end``, Boost's own list.
+MPL_LIST_ITEM = "boost::mpl::l_item"
+MPL_LIST_END = "boost::mpl::l_end"
 RESULT_CALLS = {
     "transit": "transit",
     "discard_event": "discard",

@@ -12,11 +12,15 @@ from sclint.analyzer.facts import TypeArg
 from sclint.analyzer.statechart import (
     EVENT_TEMPLATE,
     MACHINE_BASES,
+    MPL_LIST_END,
+    MPL_LIST_ITEM,
     MPL_PADDING,
     ORTHOGONAL_TEMPLATE,
     STATE_BASES,
     is_boost_header,
+    is_list_template,
 )
+from sclint.analyzer.tokens import is_identifier, template_argument_spellings
 
 K = ci.CursorKind
 T = ci.TypeKind
@@ -132,7 +136,22 @@ class TemplateResolver:
         if not is_template:
             return TypeArg(usr=usr, name=name)
         args = tuple(self.template_args(t, decl, subst, nontype))
+        if name == MPL_LIST_ITEM:
+            return self.list_items(args)
         return TypeArg(usr=usr, name=name, template=name, args=args)
+
+    @staticmethod
+    def list_items(args: tuple) -> TypeArg:
+        """``l_item< size, first, rest >``: a list of ``first`` and the elements of
+        ``rest`` (a list, an l_item chain or l_end), in the order Boost sees them; its
+        ``name`` says that the list was computed, none of its elements written there."""
+        if len(args) == 3:
+            first, rest = args[1], args[2]
+            if rest.template is not None and is_list_template(rest.template):
+                return TypeArg(name=MPL_LIST_ITEM, template=rest.template, args=(first, *rest.args))
+            if rest.name == MPL_LIST_END:
+                return TypeArg(name=MPL_LIST_ITEM, template="boost::mpl::list", args=(first,))
+        return TypeArg(name=MPL_LIST_ITEM, unresolved="a list Boost computes that sclint cannot read")
 
     def template_args(self, t: ci.Type, decl: ci.Cursor, subst: dict, nontype: deque | None) -> list[TypeArg]:
         """A specialization's arguments, less mpl's padding (``mpl::list<A>`` is ``list<A, na, ...>``)."""
@@ -154,6 +173,8 @@ class TemplateResolver:
                 yield self.type_arg(arg_type, subst)
             elif is_specialization and decl.get_template_argument_kind(i) == ci.TemplateArgumentKind.INTEGRAL:
                 yield TypeArg(value=decl.get_template_argument_value(i))
+            elif is_specialization and decl.get_template_argument_kind(i) == ci.TemplateArgumentKind.DECLARATION:
+                yield self.declaration_arg(decl, i)
             else:
                 yield self.nontype_arg(nontype, subst)
 
@@ -163,7 +184,21 @@ class TemplateResolver:
             return self.type_arg(decl.get_template_argument_type(i), subst)
         if kind == ci.TemplateArgumentKind.INTEGRAL:
             return TypeArg(value=decl.get_template_argument_value(i))
+        if kind == ci.TemplateArgumentKind.DECLARATION:
+            return self.declaration_arg(decl, i)
         return TypeArg(unresolved="non-type template argument")
+
+    @staticmethod
+    def declaration_arg(decl: ci.Cursor, i: int) -> TypeArg:
+        """``&Machine::OnStop``, a specialization's pointer-to-member argument, by the
+        member's qualified name: libclang names no cursor for it, its type's spelling
+        does (``transition< EvStop, Idle, Machine, &Machine::OnStop >``)."""
+        spelled = template_argument_spellings(decl.type.get_canonical().spelling)
+        written = spelled[i].removeprefix("&") if i < len(spelled) else ""
+        name = written.split("<")[0]
+        if not name or not all(is_identifier(part) for part in name.split("::")):
+            return TypeArg(unresolved="non-type template argument")
+        return TypeArg(name=name)
 
     @staticmethod
     def nontype_arg(nontype: deque | None, subst: dict) -> TypeArg:
@@ -201,38 +236,49 @@ class TemplateResolver:
         """
         if depth > 8:
             return None
+        for base, t, decl, nontype in self.bases(cls):
+            name = self.names.qualname(primary(decl))
+            if name in STATE_BASES or name in MACHINE_BASES or name == EVENT_TEMPLATE:
+                return name, self.template_args(t, decl, subst, nontype), base
+            wrapper = self.wrapper(t, decl, subst, nontype)
+            found = self.statechart_base(*wrapper, depth + 1) if wrapper is not None else None
+            if found is not None:
+                return found
+        return None
+
+    @staticmethod
+    def bases(cls: ci.Cursor):
+        """(base cursor, its type, its declaration, the non-type arguments it writes) of
+        each base class of ``cls`` that clang knows."""
         for base in cls.get_children():
             if base.kind != K.CXX_BASE_SPECIFIER:
                 continue
             t, _ = strip_sugar(base.type)
             decl = t.get_declaration()
-            if decl.kind == K.NO_DECL_FOUND:
-                continue
-            main = primary(decl)
-            name = self.names.qualname(main)
-            nontype = refs_in(base, {K.ENUM_CONSTANT_DECL, K.TEMPLATE_NON_TYPE_PARAMETER})
-            if name in STATE_BASES or name in MACHINE_BASES or name == EVENT_TEMPLATE:
-                return name, self.template_args(t, decl, subst, nontype), base
-            if main.kind != K.CLASS_TEMPLATE or is_boost_header(main.location.file.name if main.location.file else ""):
-                continue
-            pattern = main.get_definition() or main
-            params = [c for c in pattern.get_children() if c.kind in TEMPLATE_PARAMETER_KINDS]
-            count = decl.get_num_template_arguments() if decl.kind != K.CLASS_TEMPLATE else 0
-            kinds = [decl.get_template_argument_kind(i) for i in range(count)]
-            if decl.kind != K.CLASS_TEMPLATE and ci.TemplateArgumentKind.PACK not in kinds:
-                args = [self.semantic_arg(decl, i, subst) for i in range(count)]
-            else:  # libclang does not open a pack: the arguments as written
-                args = self.template_args(t, decl, subst, nontype)
-            # parameters are found by USR (non-type ones) or by name (type parameters);
-            # a parameter pack (``class... T``, the last) takes the remaining arguments
-            inner = {key: a for p, a in zip(params, args, strict=False) for key in (p.get_usr(), p.spelling)}
-            if params and "..." in (t.spelling for t in params[-1].get_tokens()):
-                inner[PACK] = tuple(args[len(params) - 1 :])
-                inner.pop(params[-1].spelling, None)
-            found = self.statechart_base(pattern, inner, depth + 1)
-            if found is not None:
-                return found
-        return None
+            if decl.kind != K.NO_DECL_FOUND:
+                yield base, t, decl, refs_in(base, {K.ENUM_CONSTANT_DECL, K.TEMPLATE_NON_TYPE_PARAMETER})
+
+    def wrapper(self, t: ci.Type, decl: ci.Cursor, subst: dict, nontype: deque) -> tuple[ci.Cursor, dict] | None:
+        """A base naming a project class template: the template's definition, and the
+        substitution of its parameters by the arguments the base gives them."""
+        main = primary(decl)
+        if main.kind != K.CLASS_TEMPLATE or is_boost_header(main.location.file.name if main.location.file else ""):
+            return None
+        pattern = main.get_definition() or main
+        params = [c for c in pattern.get_children() if c.kind in TEMPLATE_PARAMETER_KINDS]
+        count = decl.get_num_template_arguments() if decl.kind != K.CLASS_TEMPLATE else 0
+        kinds = [decl.get_template_argument_kind(i) for i in range(count)]
+        if decl.kind != K.CLASS_TEMPLATE and ci.TemplateArgumentKind.PACK not in kinds:
+            args = [self.semantic_arg(decl, i, subst) for i in range(count)]
+        else:  # libclang does not open a pack: the arguments as written
+            args = self.template_args(t, decl, subst, nontype)
+        # parameters are found by USR (non-type ones) or by name (type parameters);
+        # a parameter pack (``class... T``, the last) takes the remaining arguments
+        inner = {key: a for p, a in zip(params, args, strict=False) for key in (p.get_usr(), p.spelling)}
+        if params and "..." in (t.spelling for t in params[-1].get_tokens()):
+            inner[PACK] = tuple(args[len(params) - 1 :])
+            inner.pop(params[-1].spelling, None)
+        return pattern, inner
 
     def react_event(self, method: ci.Cursor) -> str | None:
         """The USR of the event a ``react( const E & )`` takes; None: no such parameter."""

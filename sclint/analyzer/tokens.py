@@ -169,3 +169,25 @@ def directive_end_offset(text: bytes, start: int) -> int:
         if not text[at:end].rstrip(b" \t\r").endswith(b"\\"):
             return end
         at = end + 1
+
+
+def template_argument_spellings(spelling: str) -> list[str]:
+    """``ns::T< A, B< C, D >, &F >`` -> ["A", "B< C, D >", "&F"]: the arguments of the
+    first template argument list of a type's spelling, as clang spells them."""
+    opening = spelling.find("<")
+    if opening == -1:
+        return []
+    args, depth, start = [], 0, opening + 1
+    for at in range(opening, len(spelling)):
+        char = spelling[at]
+        if char in "<([":
+            depth += 1
+        elif char in ">)]":
+            depth -= 1
+            if depth == 0:
+                args.append(spelling[start:at].strip())
+                return [a for a in args if a]
+        elif char == "," and depth == 1:
+            args.append(spelling[start:at].strip())
+            start = at + 1
+    return []

@@ -286,3 +286,27 @@ def test_tokens_are_read_as_the_compiler_reads_them(tmp_path):
     assert [u for u in states["Side"].unresolved if "#if" in u] == [
         "its base clause has #if lines: which of its arguments the compiler reads depends on macros"
     ]
+
+
+def test_a_reactions_list_sclint_cannot_compute_is_said_so(tmp_path):
+    """A list Boost computes in a way sclint does not follow, in a partial build: no
+    reaction guessed, an unresolved line, as the full build gives; inherited too."""
+    (tmp_path / "press.cpp").write_text(
+        "#include <boost/statechart/state_machine.hpp>\n#include <boost/statechart/simple_state.hpp>\n"
+        "#include <boost/statechart/transition.hpp>\n#include <boost/mpl/list.hpp>\n"
+        '#include <boost/mpl/joint_view.hpp>\n#include "press/events.hpp"\n'
+        "namespace sc = boost::statechart;\nnamespace mpl = boost::mpl;\n"
+        "struct Up;\nstruct Down;\nstruct Press : sc::state_machine< Press, Up > {};\n"
+        "template< class S > struct Stroke : sc::simple_state< S, Press > {\n"
+        "  typedef mpl::joint_view< mpl::list< sc::transition< EvHalt, Up > >, typename S::own > reactions;\n};\n"
+        "struct Up : sc::simple_state< Up, Press > {\n"
+        "  typedef mpl::joint_view< mpl::list< sc::transition< EvPress, Down > >, mpl::list<> > reactions;\n};\n"
+        "struct Down : Stroke< Down > { typedef mpl::list< sc::transition< EvLift, Up > > own; };\n"
+    )
+    states = {s.name: s for s in model_of(tmp_path).states()}
+    assert [s.reactions for s in states.values()] == [[], []]
+    assert (
+        "reactions is 'mpl::joint_view< mpl::list< sc::transition< EvPress, Down > >, mpl::list< > >', "
+        "which is no reaction list sclint can read"
+    ) in states["Up"].unresolved
+    assert any(u.startswith("reactions is 'mpl::joint_view<") for u in states["Down"].unresolved)

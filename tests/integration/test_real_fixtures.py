@@ -4,6 +4,8 @@ all its headers and in a partial build without the project's own (fixtures/real/
 from __future__ import annotations
 
 import re
+import shutil
+import subprocess
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -281,3 +283,90 @@ def test_reporters_draw_history_as_inner_initial_state(partial):
     mermaid = to_mermaid(model, [])
     assert "[*] --> vault__Dial : (H)" in mermaid and "[*] --> vault__Lock : (H*)" in mermaid
     assert statistics(model, [])["machines"][0]["statistics"]["history_pseudo_states"] == 2
+
+
+#: Each state's reactions as Boost's own type list holds them: a program that includes
+#: the fixture (its main() renamed) prints every element of ``State::reactions``.
+LISTING_DRIVER = """\
+#define main fixture_main
+#include "{source}"
+#undef main
+#include <boost/core/demangle.hpp>
+#include <boost/mpl/for_each.hpp>
+#include <boost/type_traits/add_pointer.hpp>
+#include <iostream>
+#include <typeinfo>
+struct Print {{
+  const char * state;
+  template< class R > void operator()( R * ) const
+  {{ std::cout << state << "|" << boost::core::demangle( typeid( R ).name() ) << "\\n"; }}
+}};
+template< class S > void list( const char * name )
+{{
+  typedef typename boost::statechart::detail::make_list< typename S::reactions >::type reactions;  // as react_impl
+  boost::mpl::for_each< reactions, boost::add_pointer< boost::mpl::_1 > >( Print{{ name }} );
+}}
+int main() {{ {calls} return 0; }}
+"""
+BOOST_KINDS = {
+    "transition": "transition",
+    "custom_reaction": "custom",
+    "deferral": "deferral",
+    "in_state_reaction": "in_state",
+    "termination": "termination",
+}
+
+
+def boost_arguments(spelling: str) -> tuple[str, list[str]]:
+    """``ns::T<A, B<C>, &D>`` -> ("T", ["A", "B<C>", "&D"]), as the demangler spells it."""
+    head, _, rest = spelling.partition("<")
+    args, depth, current = [], 0, ""
+    for char in rest[:-1]:
+        depth += {"<": 1, "(": 1, ">": -1, ")": -1}.get(char, 0)
+        if char == "," and depth == 0:
+            args.append(current.strip())
+            current = ""
+        else:
+            current += char
+    return head.rsplit("::", 1)[-1], [*args, current.strip()] if current.strip() else args
+
+
+def member_named(spelling: str) -> str:
+    """``&ns::M::f`` or, for a member template, ``&(void ns::M::f<E>(E const&))`` -> ``ns::M::f``."""
+    return re.split(r"[<(]", re.sub(r"^&(\(\w+ )?", "", spelling), maxsplit=1)[0]
+
+
+def boost_reactions(case: Path, states: list[str], tmp_path: Path) -> dict[str, list[tuple]]:
+    (source,) = sorted(case.glob("*.cpp"))
+    calls = " ".join(f'list< ::{name} >( "{name}" );' for name in states)
+    driver = tmp_path / "listing.cpp"
+    driver.write_text(LISTING_DRIVER.format(source=source, calls=calls))
+    program = tmp_path / "listing"
+    subprocess.run(["g++", "-std=c++17", f"-I{case / 'include'}", str(driver), "-o", str(program)], check=True)
+    listed: dict[str, list[tuple]] = {name: [] for name in states}
+    for line in subprocess.run([program], capture_output=True, text=True, check=True).stdout.splitlines():
+        state, spelling = line.split("|")
+        template, args = boost_arguments(spelling)
+        kind = BOOST_KINDS[template]
+        target = [args[1]] if kind == "transition" else []
+        action = member_named(args[3]) if kind == "transition" and "no_context" not in args[2] else None
+        listed[state].append((kind, args[0], target, action))
+    return listed
+
+
+@pytest.mark.skipif(shutil.which("g++") is None, reason="g++ is not installed")
+@pytest.mark.parametrize("partial", [False, True], ids=["full", "partial"])
+@pytest.mark.parametrize(
+    "name", ["comments_in_reactions_list", "metaprogrammed_reactions", "reaction_helper_templates"]
+)
+def test_reactions_are_those_of_boosts_own_lists(name, partial, tmp_path):
+    """Differential: every state's reactions, in order, as a program compiled against
+    Boost lists them (kind, event, transition target and action)."""
+    case = REAL / name
+    model = analysed(case, partial).to_json()
+    (machine,) = model["machines"]
+    ours = {s["name"]: [] for s in machine["states"]}
+    for r in machine["reactions"]:
+        targets = r["targets"] if r["kind"] == "transition" else []
+        ours[r["state"]].append((r["kind"], r["event"], targets, r["action"] if r["kind"] == "transition" else None))
+    assert ours == boost_reactions(case, sorted(ours), tmp_path)

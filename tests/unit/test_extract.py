@@ -64,3 +64,19 @@ def test_a_directive_ends_at_the_first_line_end_no_backslash_continues():
     text = b"#define SPARE \\\n  a, \\  \r\n  b\nint x;\n#pragma once"
     assert directive_end_offset(text, 0) == text.index(b"\nint")
     assert directive_end_offset(text, text.index(b"#pragma")) == len(text)
+
+
+def test_template_argument_spellings_split_at_the_top_level_only():
+    from sclint.analyzer.tokens import template_argument_spellings
+
+    spelled = "sc::transition<ns::E, ns::T<A, B>, ns::M, &ns::M::f<ns::E>>"
+    assert template_argument_spellings(spelled) == ["ns::E", "ns::T<A, B>", "ns::M", "&ns::M::f<ns::E>"]
+    assert template_argument_spellings("ns::Plain") == []
+
+
+def test_a_templates_parameters_are_replaced_in_its_tokens():
+    from sclint.analyzer.recover import replaced
+
+    bound = {"Outer": [["Up", "<", "M", ">"]], "T": [["A"], ["B"]]}
+    assert replaced("sc :: transition < Ev , Outer >".split(), bound) == "sc :: transition < Ev , Up < M > >".split()
+    assert replaced("mpl :: list < T ... >".split(), bound) == "mpl :: list < A , B >".split()

@@ -36,8 +36,9 @@ from pathlib import Path
 from lsprotocol import types
 from pytest_lsp import client_capabilities, make_test_lsp_client
 
-from sclint.analyzer import Request, analyze_one, plan
+from sclint.analyzer import Request, plan
 from sclint.analyzer.facts import TUFacts
+from sclint.analyzer.unit import analyze_one
 
 ROOT = Path(__file__).resolve().parents[1]
 DOOR = ROOT / "fixtures" / "projects" / "door"

@@ -54,14 +54,15 @@ def timeline(argv: list[str]) -> None:
     mark("the command line's modules imported")
     import sclint.analyzer
     from sclint import memo
-    from sclint.analyzer import runner
+    from sclint.analyzer import run, runner
 
     mark("the analyzer's and the findings memo's modules imported")
-    marked(sclint.analyzer, "plan", "plan made")
+    for owner in (sclint.analyzer, run):  # the command line's calls, and the run's own
+        marked(owner, "plan", "plan made")
     marked(memo.FindingsMemo, "get", "findings memo read")
     marked(runner._Running, "__init__", "worker forked", before=True)
     marked(runner._Running, "collect", "worker's result read")
-    marked(sclint.analyzer.Analysis, "model", "model merged")
+    marked(run.Analysis, "model", "model merged")
     marked(cli, "import_linting", "while parsing: imports begin", before=True)
     marked(cli, "import_linting", "while parsing: imports end")
     with contextlib.redirect_stdout(io.StringIO()), contextlib.redirect_stderr(io.StringIO()):

@@ -48,8 +48,8 @@ from stat import S_ISREG
 from typing import TYPE_CHECKING
 
 from sclint import __version__
-from sclint.analyzer import display_path, wheel_native_folders
-from sclint.analyzer.cache import CacheFolder
+from sclint.analyzer import display_path
+from sclint.analyzer.cache import CacheFolder, wheel_native_folders
 from sclint.analyzer.compdb import CompileCommand
 from sclint.analyzer.factsdata import FactsDataError, codec, decode_paths, dumps, json_name, loads
 from sclint.config import Config

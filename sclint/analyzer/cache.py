@@ -119,6 +119,15 @@ def analyzer_digest() -> str:
     return digest.hexdigest()
 
 
+def wheel_native_folders() -> list[str]:
+    """The libclang wheel's ``native/`` folders (libclang.so, clang's resource headers),
+    found without importing the bindings, which a start that parses nothing need not load."""
+    from importlib.util import find_spec
+
+    spec = find_spec("clang")
+    return [os.path.join(p, "native") for p in spec.submodule_search_locations or []] if spec else []
+
+
 def _write_all(fd: int, data: bytes) -> None:
     view = memoryview(data)
     while view:

@@ -13,11 +13,12 @@ import os
 
 from clang import cindex as ci
 
-from sclint.analyzer import libclang, unsaved_bytes
+from sclint.analyzer import libclang
 from sclint.analyzer.bodies import BodyVisitor
 from sclint.analyzer.classes import ClassVisitor
 from sclint.analyzer.facts import TUFacts
 from sclint.analyzer.recover import Recovery
+from sclint.analyzer.request import unsaved_bytes
 from sclint.analyzer.statechart import is_boost_header
 from sclint.analyzer.templates import CLASS_KINDS, Names, TemplateResolver
 from sclint.model import Diagnostic, Location

@@ -35,17 +35,25 @@ such a file either.
 
 from __future__ import annotations
 
-import glob
 import os
 import re
 import stat
 from collections.abc import Iterable
 from dataclasses import dataclass
 
-from sclint.analyzer import boost_include_flags, display_path, flag_values, unsaved_bytes, wheel_native_folders
 from sclint.analyzer.compdb import CompileCommand
 from sclint.analyzer.facts import TUFacts
-from sclint.analyzer.statechart import holds_boost_statechart
+from sclint.analyzer.flags import boost_include_flags
+from sclint.analyzer.includes import (
+    Include,
+    SearchPath,
+    compiler_folders,
+    flag_values,
+    include_lines,
+    line_at,
+    search_path,
+)
+from sclint.analyzer.request import display_path, unsaved_bytes
 from sclint.model import Failure
 
 #: The word every way of declaring Boost.Statechart's templates writes somewhere.
@@ -53,7 +61,6 @@ STATECHART = b"statechart"
 #: clang's limit on nested #includes ("#include nested too deeply").
 MAX_DEPTH = 200
 
-_DIRECTIVE = re.compile(rb"^[ \t]*(?:#|%:)[ \t]*(include_next|include|import)\b[ \t]*([^\r\n]*)", re.M)
 _MODULE_IMPORT = re.compile(rb"^[ \t]*(?:export[ \t]+)?import[ \t]+[\w.:<\"]", re.M)
 _BOOST_HOOK = re.compile(rb"^[ \t]*#[ \t]*define[ \t]+BOOST_\w+[ \t]+[<\"]", re.M)
 _IDENTIFIER = re.compile(rb"[A-Za-z_][A-Za-z_0-9]*")
@@ -78,9 +85,6 @@ DOUBTFUL_FLAGS = (
     "-Xclang",
     "@",
 )
-#: The flags naming include folders, forced includes or a sysroot, each before its
-#: prefixes (``-include`` is not ``-I``: flags are case-sensitive).
-_FOLDER_FLAGS = ("-iquote", "-isystem", "-idirafter", "-include", "-imacros", "-I", "--sysroot", "-isysroot")
 
 
 @dataclass(frozen=True)
@@ -97,51 +101,10 @@ class Verdict:
 class Scanned:
     """What the scanner reads from one file (once a run, however many TUs include it)."""
 
-    includes: list[tuple[str, str, int]]  # (directive, operand as written, offset in text)
+    includes: list[Include]
     statechart: bool  # holds the word
     doubt: str | None  # why the file cannot be followed (a computed include, ...)
     text: bytes  # with continued lines joined
-
-
-def line_at(text: bytes, offset: int) -> int:
-    return text.count(b"\n", 0, offset) + 1
-
-
-@dataclass(frozen=True)
-class SearchPath:
-    """A TU's include folders in the preprocessor's order."""
-
-    quote: tuple[str, ...]  # -iquote
-    angle: tuple[str, ...]  # -I, CPATH, -isystem, CPLUS_INCLUDE_PATH, the built-in folders, -idirafter
-    system: frozenset[str]  # the folders whose headers are system headers
-    boost_roots: tuple[str, ...]  # folders holding Boost.Statechart
-
-
-def compiler_folders(sysroot: str = "") -> list[str]:
-    """Where clang may find ``<...>`` headers beyond the flags' folders: libstdc++ (newest
-    GCC first), the resource headers of the libclang wheel and of installed compilers,
-    /usr/local/include and /usr/include (also under the sysroot).  A superset: a folder
-    clang does not search only makes the scanner follow a file clang would not read."""
-
-    def newest_first(pattern: str) -> list[str]:
-        found = glob.glob(pattern)
-        return sorted(found, key=lambda p: [int(n) for n in re.findall(r"\d+", p)], reverse=True)
-
-    folders: list[str] = []
-    for root in dict.fromkeys([sysroot, ""]):
-        for cxx in newest_first(f"{root}/usr/include/c++/*"):
-            version = os.path.basename(cxx)
-            folders += [cxx, *glob.glob(f"{root}/usr/include/*/c++/{version}"), f"{cxx}/backward"]
-    folders += wheel_resource_folders()
-    folders += newest_first("/usr/lib/llvm-*/lib/clang/*/include") + newest_first("/usr/lib/gcc/*/*/include")
-    for root in dict.fromkeys([sysroot, ""]):
-        folders += [f"{root}/usr/local/include", *glob.glob(f"{root}/usr/include/*-linux-gnu*"), f"{root}/usr/include"]
-    return [f for f in dict.fromkeys(folders) if os.path.isdir(f)]
-
-
-def wheel_resource_folders() -> list[str]:
-    """The libclang wheel's resource headers (stddef.h, ...), found without importing it."""
-    return [os.path.join(folder, "resource", "include") for folder in wheel_native_folders()]
 
 
 class Prefilter:
@@ -182,24 +145,14 @@ class Prefilter:
                 return "its flags name Boost.Statechart"
             if re.match(r"-DBOOST_\w+=[<\"]", arg):
                 return f"{arg} makes Boost include a header of the project"
-        values: dict[str, list[str]] = {flag: [] for flag in _FOLDER_FLAGS}
-        for flag, value in flag_values(args, _FOLDER_FLAGS):
-            values[flag].append(value)
-        sysroot = (values["--sysroot"] + values["-isysroot"] + [""])[-1]
-        env = {v: [f for f in os.environ.get(v, "").split(os.pathsep) if f] for v in ("CPATH", "CPLUS_INCLUDE_PATH")}
-        compiler = self._compilers.get(sysroot)
-        if compiler is None:
-            compiler = self._compilers[sysroot] = compiler_folders(sysroot)
-
-        def folders(*groups: list[str]) -> tuple[str, ...]:
-            return tuple(dict.fromkeys(os.path.normpath(f) for group in groups for f in group if f))
-
-        system = folders(values["-isystem"], env["CPLUS_INCLUDE_PATH"], compiler, values["-idirafter"])
-        angle = folders(values["-I"], env["CPATH"], system)
-        quote = folders(values["-iquote"])
-        boost_roots = tuple(f for f in dict.fromkeys(quote + angle) if holds_boost_statechart(f, self.is_file))
-        search = SearchPath(quote, angle, frozenset(system), boost_roots)
+        search = search_path(args, self.compiler_folders, self.is_file)
         return self._interned.setdefault(search, search)  # one object per distinct path: keys use its id
+
+    def compiler_folders(self, sysroot: str) -> list[str]:
+        known = self._compilers.get(sysroot)
+        if known is None:
+            known = self._compilers[sysroot] = compiler_folders(sysroot)
+        return known
 
     def is_file(self, path: str) -> bool:
         known = self._is_file.get(path)
@@ -240,18 +193,11 @@ class Prefilter:
 
     @staticmethod
     def _read(text: bytes) -> Scanned:
-        spliced = text.replace(b"\\\r\n", b"").replace(b"\\\n", b"") if b"\\\n" in text or b"\\\r\n" in text else text
-        includes, doubt = [], None
-        for match in _DIRECTIVE.finditer(spliced) if b"include" in spliced or b"import" in spliced else ():
-            directive, operand = match[1].decode(), match[2].strip()
-            if operand[:1] == b"<" and b">" in operand:
-                includes.append((directive, operand[1 : operand.index(b">")].decode("utf-8", "replace"), match.start()))
-            elif operand[:1] == b'"' and b'"' in operand[1:]:
-                name = operand[1 : operand.index(b'"', 1)].decode("utf-8", "replace")
-                includes.append((directive + '"', name, match.start()))
-            elif doubt is None and _IDENTIFIER.match(operand):
-                doubt = f"line {line_at(spliced, match.start())}: #{directive} of a macro, which sclint does not expand"
-            # anything else is no include clang could follow ("#include's" in a comment)
+        includes, computed, spliced = include_lines(text)
+        doubt = None
+        if computed:
+            directive, offset = computed
+            doubt = f"line {line_at(spliced, offset)}: #{directive} of a macro, which sclint does not expand"
         if doubt is None and b"import" in spliced and _MODULE_IMPORT.search(spliced):
             doubt = "a C++20 import, which sclint does not follow"
         if doubt is None and b"BOOST_" in spliced and (hook := _BOOST_HOOK.search(spliced)):
@@ -324,17 +270,17 @@ class Prefilter:
                 project.append(path)
             if depth >= MAX_DEPTH:
                 return Verdict(True, f"its #includes nest more than {MAX_DEPTH} deep", doubt=True), project
-            for directive, name, offset in scanned.includes:
-                for found, in_system in self.resolve(path, directive, name, search, system):
+            for include in scanned.includes:
+                for found, in_system in self.resolve(path, include, search, system):
                     if found is None:
                         if system:
                             continue  # see the module's doc: clang could not read it either
-                        at = f"{shown(path)}:{line_at(scanned.text, offset)}"
-                        why = f"{at}: '{name}' is in none of its include folders"
+                        at = f"{shown(path)}:{line_at(scanned.text, include.offset)}"
+                        why = f"{at}: '{include.name}' is in none of its include folders"
                         return Verdict(True, why, doubt=True), project
                     kind = self.classify(found, search)
                     if kind == "statechart":
-                        at = f"{shown(path)}:{line_at(scanned.text, offset)}"
+                        at = f"{shown(path)}:{line_at(scanned.text, include.offset)}"
                         return Verdict(True, f"{at} includes a Boost.Statechart header"), project
                     if kind == "boost" or found in seen:
                         continue
@@ -345,13 +291,13 @@ class Prefilter:
                         pending.append((found, depth + 1, in_system))
         return None, project
 
-    def resolve(self, includer: str, directive: str, name: str, search: SearchPath, system: bool):
+    def resolve(self, includer: str, include: Include, search: SearchPath, system: bool):
         """(path or None, is a system header) of what an include names: the first folder
         holding it, as the preprocessor looks; for ``#include_next``, every folder but
         the includer's own (more files, never fewer)."""
-        quoted = directive.endswith('"')
+        name, quoted = include.name, include.quoted
         here = os.path.dirname(includer)
-        if directive.startswith("include_next"):
+        if include.directive == "include_next":
             folders = [*search.quote, *search.angle] if quoted else list(search.angle)
             found = []
             for folder in folders:
@@ -362,8 +308,7 @@ class Prefilter:
         key = (here if quoted else "", name, id(search))
         hit = self._found.get(key, False)
         if hit is False:
-            folders = ([here, *search.quote] if quoted else []) + list(search.angle)
-            located = self.find(name, folders)
+            located = self.find(name, search.folders(quoted, here))
             hit = self._found[key] = located and (located[0], located[1] in search.system)
         if not hit:
             return [(None, system)]

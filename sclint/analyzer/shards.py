@@ -38,11 +38,12 @@ from dataclasses import dataclass
 from stat import S_ISREG
 
 from sclint import __version__
-from sclint.analyzer import Analysis, AnalysisError, Request, display_path, factsdata, plan
+from sclint.analyzer import AnalysisError, Request, display_path, factsdata, plan
 from sclint.analyzer.cache import ROOT_MARK, analyzer_digest, relocate, relocate_text
 from sclint.analyzer.compdb import CompileCommand
 from sclint.analyzer.facts import TUFacts
 from sclint.analyzer.factsdata import FactsDataError
+from sclint.analyzer.run import Analysis
 from sclint.model import Failure
 
 SCHEMA = "sclint-shard/1"

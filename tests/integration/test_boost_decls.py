@@ -24,9 +24,11 @@ from boost_examples import PROGRAMS
 from fixture_cases import CASES, comparable
 from models import model_of
 from paths import FIXTURES
-from sclint.analyzer import BUNDLED_BOOST, Request, analyze_one, boost_include_flags, plan
+from sclint.analyzer import Request, includes, plan
 from sclint.analyzer.facts import TUFacts
+from sclint.analyzer.flags import BUNDLED_BOOST, boost_include_flags
 from sclint.analyzer.merge import Merger
+from sclint.analyzer.unit import analyze_one
 from sclint.config import Config
 from sclint.lint import lint
 
@@ -74,7 +76,7 @@ def test_cases_cover_every_fixture_set():
 @pytest.fixture
 def no_boost(tmp_path, monkeypatch):
     """A machine where clang finds no Boost: empty standard folders, no CPATH."""
-    monkeypatch.setattr(analyzer, "STANDARD_INCLUDE_DIRS", (str(tmp_path / "usr" / "include"),))
+    monkeypatch.setattr(includes, "STANDARD_INCLUDE_DIRS", (str(tmp_path / "usr" / "include"),))
     for variable in ("CPATH", "CPLUS_INCLUDE_PATH"):
         monkeypatch.delenv(variable, raising=False)
     return tmp_path
@@ -108,7 +110,7 @@ def test_auto_uses_them_only_when_no_folder_has_boost(no_boost, monkeypatch):
 def test_auto_looks_in_the_standard_folders_under_the_sysroot(no_boost, monkeypatch):
     sysroot = no_boost / "sysroot"
     installed_boost(sysroot / "usr" / "include")
-    monkeypatch.setattr(analyzer, "STANDARD_INCLUDE_DIRS", ("/usr/include",))
+    monkeypatch.setattr(includes, "STANDARD_INCLUDE_DIRS", ("/usr/include",))
     assert boost_include_flags((f"--sysroot={sysroot}",)) == ()
     assert boost_include_flags(("-isysroot", str(sysroot))) == ()
     assert boost_include_flags((f"--sysroot={no_boost / 'bare'}",)) == BUNDLED

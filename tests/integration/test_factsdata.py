@@ -12,9 +12,10 @@ import pytest
 
 from cli_process import GOOD_CHART
 from paths import FIXTURES
-from sclint.analyzer import Request, analyze_one, factsdata, plan
+from sclint.analyzer import Request, factsdata, plan
 from sclint.analyzer.facts import TUFacts
 from sclint.analyzer.factsdata import FactsDataError, from_data, loads, to_data
+from sclint.analyzer.unit import analyze_one
 
 #: TUs whose facts hold every kind of fact: react() bodies and transits, history,
 #: orthogonal regions, posted events, an async machine, clang's diagnostics.

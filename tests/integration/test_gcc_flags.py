@@ -16,7 +16,6 @@ import pytest
 
 from paths import FIXTURES
 from sclint import cli
-from sclint.analyzer import analyze_one
 from sclint.analyzer.compdb import (
     ANALYSIS_FLAGS,
     CompileCommand,
@@ -24,6 +23,7 @@ from sclint.analyzer.compdb import (
     unknown_flags,
     without_error_policy,
 )
+from sclint.analyzer.unit import analyze_one
 
 GCC_BUILD = FIXTURES / "real" / "gcc_build"
 KETTLE = GCC_BUILD / "kettle.cpp"

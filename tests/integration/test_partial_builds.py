@@ -18,7 +18,8 @@ import pytest
 from expected_models import comparable
 from paths import FIXTURES, ROOT
 from sclint import cli
-from sclint.analyzer import Request, analyze, boost_include_flags
+from sclint.analyzer import Request, analyze
+from sclint.analyzer.flags import boost_include_flags
 from sclint.analyzer.prefilter import Prefilter
 from sclint.analyzer.statechart import is_boost_header
 from sclint.config import Config

@@ -18,10 +18,12 @@ import pytest
 from fixture_cases import CASES, comparable
 from models import model_of
 from paths import FACTS_CACHE, ROOT
-from sclint.analyzer import Request, analyze, analyze_one, boost_include_flags, plan
+from sclint.analyzer import Request, analyze, plan
 from sclint.analyzer.compdb import CompileCommand, load_database
 from sclint.analyzer.facts import TUFacts
+from sclint.analyzer.flags import boost_include_flags
 from sclint.analyzer.prefilter import Prefilter, Screening
+from sclint.analyzer.unit import analyze_one
 from sclint.config import Config
 from sclint.lint import lint
 

@@ -12,12 +12,13 @@ import time
 import pytest
 
 from paths import FIXTURES
-from sclint.analyzer import Request, analyze, analyze_one, plan
+from sclint.analyzer import Request, analyze, plan
 from sclint.analyzer.cache import FactsCache
 from sclint.analyzer.compdb import CompileCommand
 from sclint.analyzer.facts import TUFacts
 from sclint.analyzer.merge import Merger
 from sclint.analyzer.runner import run_parallel
+from sclint.analyzer.unit import analyze_one
 from sclint.model import Failure
 
 OUT_OF_LINE = FIXTURES / "constructs" / "custom_reaction_out_of_line"
@@ -283,7 +284,7 @@ def test_other_flags_are_another_entry(project, tmp_path):
 def test_skipping_is_tried_only_without_quoted_header_bodies_and_with_enough_to_instantiate(tmp_path):
     """The prediction only spares a parse; either way the facts are whole (the
     extractor re-parses when a skipped body turns out to be a project's)."""
-    from sclint.analyzer import SKIPPING_PAYS_FROM, skipping_preamble_bodies_pays
+    from sclint.analyzer.preamble import SKIPPING_PAYS_FROM, skipping_preamble_bodies_pays
 
     (tmp_path / "inc").mkdir()
     (tmp_path / "decls.hpp").write_text('#include "more.hpp"\nstruct S { void f(); };\n')
@@ -324,7 +325,8 @@ def parsed_through_skipping(folder, monkeypatch, unsaved=None):
     """analyze_one of a main.cpp that posts enough to make skipping the preamble's
     bodies pay, with ``-I folder`` (where machine.hpp is): (whether each parse skipped,
     the one reaction of its facts as (kind, targets, results))."""
-    from sclint.analyzer import SKIPPING_PAYS_FROM, libclang
+    from sclint.analyzer import libclang
+    from sclint.analyzer.preamble import SKIPPING_PAYS_FROM
 
     events = "m.process_event( EvGo() ); " * SKIPPING_PAYS_FROM
     (folder / "main.cpp").write_text(f"#include <machine.hpp>\nvoid run() {{ M m; m.initiate(); {events}}}\n")

@@ -14,9 +14,11 @@ import pytest
 
 from fixture_cases import CASES, comparable
 from models import model_of
-from sclint.analyzer import Request, analyze_one, plan, skipping_preamble_bodies_pays
+from sclint.analyzer import Request, plan
 from sclint.analyzer.facts import TUFacts
 from sclint.analyzer.merge import Merger
+from sclint.analyzer.preamble import skipping_preamble_bodies_pays
+from sclint.analyzer.unit import analyze_one
 from sclint.config import Config
 from sclint.lint import lint
 

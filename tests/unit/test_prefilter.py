@@ -9,9 +9,10 @@ from pathlib import Path
 
 import pytest
 
-from sclint.analyzer import Request, analyze, boost_include_flags
+from sclint.analyzer import Request, analyze
 from sclint.analyzer.compdb import DEFAULT_FLAGS, CompileCommand
 from sclint.analyzer.facts import EventFact, TUFacts
+from sclint.analyzer.flags import boost_include_flags
 from sclint.analyzer.prefilter import Prefilter, Screening
 from sclint.model import Location
 

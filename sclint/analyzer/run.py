@@ -1,0 +1,134 @@
+"""A run: every planned translation unit's facts, from the cache, parsed in worker
+processes, or skipped by the pre-filter, merged into one model."""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from functools import partial
+from typing import TYPE_CHECKING
+
+from sclint.analyzer.compdb import CompileCommand
+from sclint.analyzer.planning import plan
+from sclint.analyzer.request import Request
+from sclint.model import Failure, Model
+
+if TYPE_CHECKING:  # the facts' classes load with the parse: a run whose findings are reused needs none
+    from sclint.analyzer.facts import TUFacts
+
+
+def analyze(request: Request, progress: Callable[[int, int], None] | None = None) -> Model:
+    """The model of every planned translation unit: from the cache where it is still
+    valid, else parsed in worker processes.  ``progress(done, total)`` follows the run.
+    With ``request.facts``, the model of the shard files ``sclint facts`` wrote instead
+    (shards.py): what this run would have analysed, read back."""
+    if request.facts:
+        from sclint.analyzer.shards import merged_analysis
+
+        return merged_analysis(request, progress).model()
+    commands = plan(request)
+    analysis = Analysis(request, commands, progress)
+    analysis.run(range(len(commands)))
+    return analysis.model()
+
+
+class Analysis:
+    """One run's results by plan number: from the cache, parsed, or skipped by the
+    pre-filter.  ``run`` analyses some of the plan's TUs (all of them, or a shard's)."""
+
+    def __init__(self, request: Request, commands: list[CompileCommand], progress=None):
+        from sclint.analyzer.cache import FactsCache
+
+        self.request, self.commands, self.progress = request, commands, progress
+        self.cache = FactsCache(request.cache_dir, root=request.root) if request.cache_dir is not None else None
+        self.results: dict[int, TUFacts | Failure] = {}
+        self.from_cache: list[int] = []
+        self.screening = None
+
+    def run(self, numbers, prefilter=None) -> None:
+        """Analyse the TUs ``numbers``; ``prefilter``: one that has read their files already."""
+        from sclint.analyzer.prefilter import Screening
+
+        commands, cache, results, unsaved = self.commands, self.cache, self.results, self.request.unsaved
+        for number in numbers:
+            cached = cache.get(commands[number]) if cache and commands[number].file not in unsaved else None
+            if cached is not None and not self.reads_unsaved(cached):
+                results[number] = cached
+                self.from_cache.append(number)
+        todo = [n for n in numbers if n not in results]
+        self.report_progress()
+        # an unsaved TU is always parsed; the pre-filter reads the editor's text of the headers
+        screened = [n for n in todo if commands[n].file not in unsaved]
+        self.screening = Screening(commands, screened, prefilter, unsaved) if self.request.prefilter else None
+        always = [n for n in todo if commands[n].file in unsaved]
+        self.parse(always + self.screening.to_parse if self.screening else todo)
+        if self.screening:
+            self.parse_named_and_skip()
+        if cache:
+            cache.evict()
+
+    def parse_named_and_skip(self) -> None:
+        """After the pre-filter's TUs: those that name a class of the results (they may post
+        its event), then the others are skipped, with no facts."""
+        from sclint.analyzer.facts import TUFacts
+
+        self.parse(self.screening.also_to_parse(self.results.values()))
+        for number in self.screening.skipped:
+            self.results[number] = TUFacts(self.commands[number].file)
+        self.report_progress()
+
+    def reads_unsaved(self, facts: TUFacts) -> bool:
+        """Whether the TU is, or includes, a file of ``request.unsaved``."""
+        unsaved = self.request.unsaved
+        return facts.file in unsaved or not unsaved.keys().isdisjoint(facts.includes)
+
+    def report_progress(self) -> None:
+        if self.progress:
+            self.progress(len(self.results), len(self.commands))
+
+    def parse(self, numbers: list[int]) -> None:
+        if numbers:
+            # Load the bindings and libclang.so here, once: every worker is forked from this
+            # process and inherits them, instead of each paying the import (30-40 ms a TU).
+            import sclint.analyzer.extract  # noqa: F401
+        from sclint.analyzer.runner import default_jobs, run_parallel
+        from sclint.analyzer.unit import analyze_one
+
+        commands, results = self.commands, self.results
+        by_command = {id(commands[n]): n for n in numbers}
+        to_parse = [commands[n] for n in numbers]
+        jobs = self.request.jobs or default_jobs()
+        unsaved = self.request.unsaved
+        analyse = partial(analyze_one, unsaved=unsaved) if unsaved else analyze_one
+        while_waiting, self.request.while_parsing = self.request.while_parsing, None
+        for command, result in run_parallel(to_parse, analyse, jobs, self.request.tu_timeout, while_waiting):
+            results[by_command[id(command)]] = result
+            if self.cache and not isinstance(result, Failure) and not self.reads_unsaved(result):
+                self.cache.put(command, result)
+            self.report_progress()
+
+    def model(self) -> Model:
+        # here, not at the top: planning a run, and a run whose findings are reused, need none of them
+        from sclint.analyzer.factsdata import files_named
+        from sclint.analyzer.merge import Merger
+
+        merger = Merger()
+        failures = []
+        for number in range(len(self.commands)):  # in plan order, so that the model is deterministic
+            result = self.results[number]
+            if isinstance(result, Failure):
+                failures.append(result)
+            else:
+                merger.add(result)
+        model = merger.build(failures)
+        model.from_cache = sorted(merger.display(self.commands[n].file) for n in self.from_cache)
+        if self.screening:
+            shown = [merger.display(command.file) for command in self.commands]
+            model.skipped = sorted(shown[n] for n in self.screening.skipped)
+            model.in_doubt = sorted((shown[n], why) for n, why in self.screening.doubts.items())
+        # every file the run read, for the findings memo's stamps
+        inputs = set(self.screening.prefilter.files_read()) if self.screening else set()
+        for result in self.results.values():
+            if not isinstance(result, Failure):
+                inputs.update((result.file, *result.includes), files_named(result))
+        model.inputs = sorted(inputs - {""})
+        return model

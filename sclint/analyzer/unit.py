@@ -1,0 +1,100 @@
+"""The facts of one translation unit: its parse and extraction, in a worker process."""
+
+from __future__ import annotations
+
+import os
+from dataclasses import replace
+from typing import TYPE_CHECKING
+
+from sclint.analyzer.compdb import CompileCommand, surely_known, unknown_flags
+from sclint.analyzer.flags import ignored_flag_note, parse_arguments
+from sclint.analyzer.preamble import skipping_preamble_bodies_pays
+from sclint.model import Diagnostic, Failure
+
+if TYPE_CHECKING:
+    from sclint.analyzer.facts import TUFacts
+
+#: Said under ``check -v`` of a unit that names Boost.Statechart and gave nothing: a
+#: machine lost to a parse that went wrong must not go unnoticed.
+NOTHING_FOUND = "it mentions Boost.Statechart, but sclint found no state machine and no state in it"
+STATECHART_FOLDER = os.path.join("boost", "statechart", "")
+
+
+def mentions_statechart(facts: TUFacts) -> bool:
+    """Whether the unit includes a Boost.Statechart header, or names one in its text
+    (an include clang could not find)."""
+    if any(STATECHART_FOLDER in path for path in facts.includes):
+        return True
+    try:
+        with open(facts.file, "rb") as f:
+            return b"statechart" in f.read()
+    except OSError:
+        return False
+
+
+def analyze_one(
+    command: CompileCommand,
+    boost_headers: str = "auto",
+    skip_preamble_bodies: bool | None = None,
+    unsaved: dict[str, str] | None = None,
+) -> TUFacts | Failure:
+    """Facts of one translation unit, or a Failure; never raises.  ``boost_headers``:
+    see ``boost_include_flags``; ``skip_preamble_bodies``: whether to try skipping the
+    preamble's bodies first (None: when ``skipping_preamble_bodies_pays``; tests
+    compare both ways); ``unsaved``: see ``Request.unsaved``, whose text the prediction
+    and the extractor's check of a skipped body read instead of the file on disk."""
+    import stat
+
+    from sclint.analyzer import libclang
+    from sclint.analyzer.extract import Extractor
+
+    try:
+        os.fsencode(command.file).decode("utf-8")
+    except UnicodeDecodeError:  # the bindings take and give names as UTF-8 only
+        shown = os.fsencode(command.file).decode("utf-8", "backslashreplace")  # text every output can hold
+        return Failure(shown, "cannot analyse: its name is not UTF-8, which libclang requires")
+    try:
+        if not unsaved or command.file not in unsaved:  # else clang reads the editor's text: not saved yet, perhaps
+            # opening a FIFO or a device would block or never end: only regular files are read
+            if not stat.S_ISREG(os.stat(command.file).st_mode):
+                return Failure(command.file, "cannot read: not a regular file")
+            with open(command.file, "rb"):
+                pass
+    except OSError as err:
+        return Failure(command.file, f"cannot read: {err.strerror or err}")
+    args = parse_arguments(command, boost_headers)
+    try:
+        # Without the preamble's function bodies when that pays; again in full when a
+        # project body was among them (see libclang.SKIP_PREAMBLE_BODIES).
+        if skip_preamble_bodies is None:
+            skip_preamble_bodies = skipping_preamble_bodies_pays(command, unsaved)
+        # A parse that builds a preamble drops clang's word on the flags, so it is asked
+        # then anyway; else only when some flag may be one clang does not know.
+        flag_diagnostics, ignored = [], []
+        if skip_preamble_bodies or not surely_known(args):
+            flag_diagnostics = Extractor(libclang.parse_flags_alone(args)).run().diagnostics
+            ignored = unknown_flags([d.message for d in flag_diagnostics], args)
+            args = [arg for arg in args if arg not in ignored]
+        facts, missed = extracted(command.file, args, skip_preamble_bodies, unsaved)
+        if missed:  # a project body was among those skipped
+            facts, _ = extracted(command.file, args, False, unsaved)
+        elif skip_preamble_bodies:
+            kept = [d for d in flag_diagnostics if not unknown_flags([d.message], ignored)]
+            facts.diagnostics += [replace(d, file=facts.file) for d in kept]
+        facts.diagnostics += [ignored_flag_note(facts.file, flag) for flag in ignored]
+        if not facts.machines and not facts.states and mentions_statechart(facts):
+            facts.diagnostics.append(Diagnostic(facts.file, 0, 0, "note", NOTHING_FOUND, True))
+        return facts
+    except Exception as err:  # libclang reports a failed parse as a bare error
+        return Failure(command.file, f"clang could not parse it ({err})")
+
+
+def extracted(file: str, args: list[str], skip_preamble_bodies: bool, unsaved: dict[str, str] | None):
+    """(the facts of one parse, whether a project body was among the preamble's bodies
+    skipped); the translation unit is freed before this returns."""
+    from sclint.analyzer import libclang
+    from sclint.analyzer.extract import Extractor
+
+    tu = libclang.parse(file, args, skip_preamble_bodies=skip_preamble_bodies, unsaved=unsaved)
+    extractor = Extractor(tu, bodies_skipped_in_preamble=skip_preamble_bodies, unsaved=unsaved)
+    return extractor.run(), extractor.missed_project_bodies

@@ -218,8 +218,9 @@ def test_the_script_ends_a_completed_run_at_once_and_any_other_as_python_does(co
 
 def test_the_script_writes_all_its_output_before_it_ends():
     """The end without shutdown flushes what stdout buffers: all of a long output, as
-    main() in a process that exits as Python does writes it."""
-    argv = ["model", "--no-cache", "fixtures/document"]
+    main() in a process that exits as Python does writes it.  (The rules reference is
+    long and needs no analysis.)"""
+    argv = ["rules", "--markdown"]
     run = partial(subprocess.run, cwd=ROOT, capture_output=True, check=True, env=BUFFERED)
     script = run([sys.executable, "-m", "sclint", *argv])
     through_main = "import sys; from sclint.cli import main; sys.exit(main(sys.argv[1:]))"

@@ -8,7 +8,7 @@ import sys
 
 import pytest
 
-from paths import FIXTURES, ROOT
+from paths import FACTS_CACHE, FIXTURES, ROOT
 from sclint import __version__
 from sclint.cli import main
 
@@ -89,9 +89,10 @@ def test_flags_after_double_dash_reach_clang(tmp_path, capsys, monkeypatch):
 
 
 def test_a_reader_that_stops_early_gets_no_traceback():
-    """`sclint model | head`: the pipe closes under us; exit as a SIGPIPE'd tool would."""
+    """`sclint model | head`: the pipe closes under us; exit as a SIGPIPE'd tool would.
+    (The facts come from the cache the other tests share: the analysis is not the point.)"""
     process = subprocess.Popen(
-        [sys.executable, "-m", "sclint", "model", "fixtures/document"],
+        [sys.executable, "-m", "sclint", "model", "--cache-dir", str(FACTS_CACHE), "fixtures/document"],
         cwd=ROOT,
         stdout=subprocess.PIPE,
         stderr=subprocess.PIPE,

@@ -605,6 +605,13 @@ def add_diagram_arguments(parser: argparse.ArgumentParser) -> None:
         action="store_true",
         help="write nothing; exit 1 when a file on disk differs from what would be written (for pre-commit and CI)",
     )
+    parser.add_argument(
+        "--group-shared",
+        type=positive_int,
+        metavar="N",
+        help="draw a reaction that N or more states of one region share (same event, same target there) "
+        "as one arrow through a junction",
+    )
 
 
 #: The one placeholder of diagram -o: each machine's name, giving one file per machine.
@@ -695,9 +702,13 @@ def run_diagram(args, extra) -> int:
 
     for path, machines in diagram_outputs(model, args.output, args.machine):
         if fmt == "mermaid":
-            emit(path, to_mermaid(model, findings, machines=machines))
+            emit(path, to_mermaid(model, findings, machines=machines, shared_from=args.group_shared))
             continue
-        dot_text = to_dot(model, findings, machines=machines, link_from=links_from(path))
+        clickable = fmt in ("dot", "svg")  # a PNG's or a PDF's legend does not say "click"
+        shared = args.group_shared
+        dot_text = to_dot(
+            model, findings, machines=machines, link_from=links_from(path), clickable=clickable, shared_from=shared
+        )
         if fmt == "dot":
             emit(path, dot_text)
             continue
@@ -822,7 +833,7 @@ def run_diff(args, extra) -> int:
         blocks = {drawing.name: mermaid_of([drawing]) for drawing in drawings}
         write_output(args.output, diff_reporter.render_markdown(data, blocks))
         return EXIT_CLEAN
-    dot_text = dot_of(drawings, link_from=links_from(args.output))
+    dot_text = dot_of(drawings, link_from=links_from(args.output), clickable=args.format in ("dot", "svg"))
     try:
         write_output(args.output, dot_text if args.format == "dot" else render(dot_text, args.format))
     except (GraphvizMissing, RenderError) as err:
@@ -860,7 +871,7 @@ def run_report(args, extra) -> int:
             usr: render(to_dot(model, findings, machines=[usr], link_from=folder, show_legend=False), "svg").decode()
             for usr in model.machines
         }
-        legend = render(dot_of([]), "svg").decode()
+        legend = render(dot_of([], clickable=False), "svg").decode()  # a click in the report selects
     except (GraphvizMissing, RenderError) as err:
         print(f"sclint: error: {err}; no report written", file=sys.stderr)
         return EXIT_FAILURE

@@ -14,7 +14,7 @@ from dataclasses import dataclass
 
 from sclint.findings import Finding
 from sclint.fingerprint import Fingerprint
-from sclint.model import Machine, Model, Reaction, State
+from sclint.model import Machine, Model, Reaction, State, natural_key
 
 SCHEMA = "sclint-diff/1"
 #: What a state is, apart from its reactions: compared by name across revisions.
@@ -34,7 +34,7 @@ ReactionKey = tuple[str, str, str, tuple[str, ...]]  # (state, kind, event, targ
 
 
 def reaction_key(model: Model, reaction: Reaction) -> ReactionKey:
-    targets = tuple(sorted(model.name(t) for t in reaction.targets))
+    targets = tuple(sorted((model.name(t) for t in reaction.targets), key=natural_key))
     return (model.name(reaction.state), reaction.kind, model.name(reaction.event), targets)
 
 
@@ -123,7 +123,7 @@ def machine_diff(base: Side, old: Machine | None, head: Side, new: Machine | Non
     new_states = {s.name: s for s in new.states.values()} if new else {}
     states: dict[str, list] = {"added": [], "removed": [], "changed": []}
     reactions: dict[str, list] = {"added": [], "removed": [], "changed": []}
-    for name in sorted(old_states.keys() | new_states.keys()):
+    for name in sorted(old_states.keys() | new_states.keys(), key=natural_key):
         was, now = old_states.get(name), new_states.get(name)
         if was is None:
             states["added"].append(name)
@@ -170,7 +170,7 @@ def compare(base: Side, head: Side, base_name: str, head_name: str) -> dict:
     new = {m.name: m for m in head.model.machines.values()}
     findings = changed_findings(base, head)
     machines = []
-    for name in sorted(old.keys() | new.keys()):
+    for name in sorted(old.keys() | new.keys(), key=natural_key):
         entry = machine_diff(base, old.get(name), head, new.get(name))
         entry["findings"] = findings.get(name, {"new": [], "fixed": []})
         if not is_empty(entry):

@@ -28,6 +28,13 @@ REACTION_KINDS = ("transition", "custom", "deferral", "in_state", "termination")
 RESULT_KINDS = ("transit", "discard", "forward", "defer", "terminate")
 
 
+def natural_key(name: str) -> tuple:
+    """The order of names in the model and so in every listing: runs of digits by their
+    value (S2 before S10, as a person reads them), the rest character by character."""
+    parts = re.split(r"(\d+)", name)
+    return (tuple(int(part) if index % 2 else part for index, part in enumerate(parts)), name)
+
+
 @dataclass(frozen=True, order=True)
 class Location:
     """A place in a source file: 1-based line and column, as clang counts them."""

@@ -8,8 +8,8 @@
 // and region landed) or NAME.error.txt (Mermaid's message); beside each diagram (NAME.svg)
 // NAME.geometry.json: in page pixels, with the diagram drawn at its own size at the page's
 // top left, the box of every edge label, the line of every edge (points along its path and
-// arrowhead; Graphviz's with its <title>), the box of every node and of every frame (a
-// cluster: machine, composite, region, legend).  tests/renderers.py reads them.
+// arrowhead), the box of every node and of every frame (a cluster: machine, composite,
+// region, legend).  tests/renderers.py reads them.
 //
 // Mermaid is drawn mermaid-cli's way (the Mermaid that @mermaid-js/mermaid-cli depends on,
 // initialised as mmdc does, in a headless chromium launched with puppeteer-config.json),
@@ -80,32 +80,33 @@ function measure() {
   const nodes = [];
   const frames = [];
   if (svg.querySelector("g.graph")) {
-    // Graphviz: g.edge (its path, arrowhead and label text), g.node, g.cluster; our ids
-    // (the report's SVG has no ids: there an edge is its place in the SVG; its <title>,
-    // "tail->head", says which edges join at an invisible detour point)
-    [...svg.querySelectorAll("g.edge")].forEach((edge, index) => {
-      const key = edge.id || `#${index}`;
+    // Graphviz: g.edge (its path, arrowhead and label text), g.node, g.cluster, each
+    // named by its <title> (the report's SVG has no ids): "tail->head" for an edge.  An
+    // arrow's label is a node of its own, "ID.label", that its edges run through.
+    const title = (element) => element.querySelector("title")?.textContent ?? "";
+    for (const edge of svg.querySelectorAll("g.edge")) {
       const points = [...edge.querySelectorAll("path, polygon")].flatMap(linePoints);
-      lines.push({ edge: key, title: edge.querySelector("title")?.textContent ?? "", points });
-      const texts = [...edge.querySelectorAll("text")].map(rect).filter((b) => !empty(b));
-      if (texts.length) {
-        const text = [...edge.querySelectorAll("text")].map((t) => t.textContent).join("\n");
-        labels.push({ edge: key, text, box: union(texts) });
-      }
-    });
+      lines.push({ edge: title(edge), points });
+      const texts = [...edge.querySelectorAll("text")];
+      const boxes = texts.map(rect).filter((b) => !empty(b));
+      if (boxes.length) labels.push({ edge: title(edge), text: texts.map((t) => t.textContent).join("\n"), box: union(boxes) });
+    }
     for (const node of svg.querySelectorAll("g.node")) {
       const shapes = [...node.querySelectorAll("path, polygon, ellipse, text")].map(rect).filter((b) => !empty(b));
-      if (shapes.length) nodes.push({ id: node.id, box: union(shapes) });
+      if (!shapes.length) continue;
+      if (title(node).endsWith(".label")) {
+        const texts = [...node.querySelectorAll("text")];
+        labels.push({ edge: title(node), text: texts.map((t) => t.textContent).join("\n"), box: union(texts.map(rect)) });
+      } else nodes.push({ id: title(node), box: union(shapes) });
     }
     for (const cluster of svg.querySelectorAll("g.cluster")) {
       const outline = cluster.querySelector("path, polygon");
-      const title = cluster.querySelector("title")?.textContent ?? "";
-      if (outline) frames.push({ id: cluster.id, title, box: rect(outline) });
+      if (outline) frames.push({ id: title(cluster), box: rect(outline) });
     }
   } else {
     // Mermaid: path[data-id] in g.edgePaths, its label g.label[data-id] in g.edgeLabels
     for (const path of svg.querySelectorAll("g.edgePaths path[data-id]")) {
-      lines.push({ edge: path.dataset.id, title: "", points: linePoints(path) });
+      lines.push({ edge: path.dataset.id, points: linePoints(path) });
     }
     for (const label of svg.querySelectorAll("g.edgeLabels g.label[data-id]")) {
       const box = rect(label);
@@ -120,7 +121,7 @@ function measure() {
     for (const cluster of svg.querySelectorAll("g.statediagram-cluster")) {
       const divider = cluster.querySelector("rect.divider");
       const outline = divider ?? cluster.querySelector("rect.outer");
-      if (outline) frames.push({ id: cluster.dataset.id ?? cluster.id, title: divider ? "region" : "", box: rect(outline) });
+      if (outline) frames.push({ id: divider ? `region of ${cluster.dataset.id}` : cluster.dataset.id, box: rect(outline) });
     }
   }
   return { labels, lines, nodes, frames };

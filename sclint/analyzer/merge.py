@@ -23,6 +23,7 @@ from sclint.model import (
     ReactMethod,
     State,
     Unplaced,
+    natural_key,
 )
 
 
@@ -165,7 +166,7 @@ class Merger:
         self.use_declared_names()
         self.bind_machine_parameters()
         model = Model(names=dict(self.names))
-        for usr, fact in sorted(self.machines.items(), key=lambda item: item[1].name):
+        for usr, fact in sorted(self.machines.items(), key=lambda item: natural_key(item[1].name)):
             model.machines[usr] = Machine(
                 usr,
                 fact.name,
@@ -174,11 +175,11 @@ class Merger:
                 [fact.initial] if fact.initial else [],
                 recovered=fact.recovered,
             )
-        for fact in sorted(self.states.values(), key=lambda s: s.name):
+        for fact in sorted(self.states.values(), key=lambda s: natural_key(s.name)):
             machine = self.machine_of(fact)
             if machine is not None:
                 model.machines[machine].states[fact.usr] = self.state(fact, machine)
-        for usr, fact in sorted(self.events.items(), key=lambda item: item[1].name):
+        for usr, fact in sorted(self.events.items(), key=lambda item: natural_key(item[1].name)):
             posted = sorted(self.loc(loc) for loc in self.posts.get(usr, ()))
             model.events[usr] = Event(usr, fact.name, self.loc(fact.location), posted)
         model.diagnostics = sorted(

@@ -4,7 +4,7 @@ A pure function of (model, findings).  Writers (dot, Mermaid; later a diff and t
 HTML report) only turn it into syntax: which nodes exist (states, composites, history
 pseudo-states, final states), in which region of which container they sit, which
 reactions become edges and to what, how names and labels read, and which findings
-mark which state, by USR.  Everything is in model order (sorted by name), so the same
+mark which state, by USR.  Everything is in model order (sorted by name, see ``natural_key``), so the same
 model always gives the same diagram.
 
 States are identified by USR.  Pseudo-states are listed by their container (the
@@ -18,11 +18,18 @@ from __future__ import annotations
 from dataclasses import dataclass, field, replace
 
 from sclint.findings import Finding
-from sclint.model import EVENT_BASE_USR, Location, Machine, Model, Reaction, State
+from sclint.model import EVENT_BASE_USR, Location, Machine, Model, Reaction, State, natural_key
 from sclint.reporters.names import Namer
 
-#: Rule ids whose findings the writers draw on states (each in its own way).
-UNREACHABLE, DEAD_END, NO_REACTIONS = "SC101", "SC102", "SC202"
+#: Rule ids whose findings the writers draw on states (each in its own way).  (Ids, not
+#: the rules' objects: importing a writer loads no rule module.)
+UNREACHABLE, DEAD_END = "SC101", "SC102"
+#: The rules that say Boost runs none of a state's reactions, or not one of them, as the
+#: source lists it: no ``reactions`` typedef, a misnamed one, a custom reaction without
+#: ``react()``.  Drawn alike (a red outline); the last two also name what they found
+#: under the state's name.
+NO_REACTIONS, MISNAMED, NO_REACT = "SC202", "SC203", "SC204"
+NOT_AS_LISTED = frozenset({NO_REACTIONS, MISNAMED, NO_REACT})
 #: The rule of reactions Boost never uses, which the writers draw as shadowed edges.
 DUPLICATE = "SC201"
 
@@ -115,6 +122,48 @@ class Edge:
     change: str | None = None  # in a diff: one of CHANGES
 
 
+@dataclass(frozen=True)
+class Arrow:
+    """Edges drawn as one arrow: the reactions of one state that lead to the same place
+    with the same line (custom, shadowed, changed in a diff).  Its label lists theirs, one
+    a line (as the 2013 viewer's figures do), so that a machine with many parallel
+    reactions stays legible and no two labels of one pair of states overlap."""
+
+    edges: tuple[Edge, ...]  # in the state's list order; a shared arrow's, in state order
+
+    @property
+    def first(self) -> Edge:
+        return self.edges[0]
+
+    @property
+    def sources(self) -> tuple[str, ...]:
+        """The states it leaves: one, or for a shared arrow (see MachineDiagram.arrows) each
+        state that shares its reaction."""
+        return tuple(dict.fromkeys(edge.source for edge in self.edges))
+
+    @property
+    def custom(self) -> bool:
+        return self.first.kind == "custom"
+
+    @property
+    def labels(self) -> tuple[str, ...]:
+        return tuple(dict.fromkeys(edge.label for edge in self.edges))
+
+
+def arrow_key(edge: Edge) -> tuple:
+    """What edges drawn as one arrow share."""
+    return (
+        edge.source,
+        edge.target_kind,
+        edge.target,
+        edge.history,
+        edge.default,
+        edge.kind == "custom",
+        edge.shadowed,
+        edge.change,
+    )
+
+
 @dataclass
 class MachineDiagram:
     """A machine as every diagram format draws it: its nodes, regions and edges."""
@@ -132,6 +181,8 @@ class MachineDiagram:
     #: initial state), index order.
     regions: dict[str, list[Region]] = field(default_factory=dict)
     edges: list[Edge] = field(default_factory=list)  # in state order, then list order
+    #: Draw a reaction that this many states or more share as one arrow (see arrows).
+    shared_from: int | None = None
 
     def node(self, usr: str) -> Node:
         """The node of a state."""
@@ -153,12 +204,40 @@ class MachineDiagram:
         """The display name of the machine or one of its states."""
         return self.display if usr == self.usr else self.node(usr).name
 
+    def arrows(self) -> list[Arrow]:
+        """The edges as drawn: those with the same ends and line as one arrow, in the
+        order of their first edge.
+
+        With ``shared_from`` N, a reaction (same event and action, same target and line)
+        of N or more states of one region, to a state of that region, is one shared arrow
+        from all of them, through a junction, as statechart editors group them: GPS's
+        eleven ``Ev_gps_word_invalid`` transitions back to ``S0`` were a thicket.
+        """
+        shared: dict[tuple, list[Edge]] = {}
+        if self.shared_from:
+            for edge in self.edges:
+                if edge.target_kind == "state" and edge.target in self.states:
+                    source, target = self.node(edge.source), self.node(edge.target)
+                    if (source.parent, source.region) == (target.parent, target.region):
+                        shared.setdefault((*arrow_key(edge)[1:], edge.label, source.parent, source.region), []).append(
+                            edge
+                        )
+            shared = {key: edges for key, edges in shared.items() if len({e.source for e in edges}) >= self.shared_from}
+        in_shared = {id(edge) for edges in shared.values() for edge in edges}
+        grouped: dict[tuple, list[Edge]] = {}
+        for edge in self.edges:
+            if id(edge) not in in_shared:
+                grouped.setdefault(arrow_key(edge), []).append(edge)
+        return [Arrow(tuple(edges)) for edges in [*grouped.values(), *shared.values()]]
+
 
 class _Builder:
-    def __init__(self, model: Model, machine: Machine, marks: dict[str, Mark]):
+    def __init__(self, model: Model, machine: Machine, marks: dict[str, Mark], flagged: set[tuple[str, Location]]):
         self.model = model
         self.machine = machine
         self.marks = marks
+        #: (rule id, location) of each finding: which reaction or list a finding is about
+        self.flagged = flagged
         self.namer = Namer(model, machine)
         #: States drawn as composites: those with inner initial states, and those holding
         #: states without one (SC402), so that their states are drawn inside them.
@@ -258,7 +337,7 @@ class _Builder:
                 0,
                 self.location_of(container),
                 history=mode,
-                defaults=tuple(sorted(chosen, key=self.display)),
+                defaults=tuple(sorted(chosen, key=lambda usr: natural_key(self.display(usr)))),
             )
             diagram.pseudo_states.setdefault(container, []).append(history)
         for container in sorted({edge.target for edge in edges if edge.target_kind == "final"}):
@@ -274,7 +353,11 @@ class _Builder:
         for reaction in state.reactions:
             if reaction.kind not in ("transition", "termination", "custom"):
                 continue
-            inside = [t for t in sorted(reaction.targets, key=self.display) if t in self.machine.states]
+            inside = [
+                t
+                for t in sorted(reaction.targets, key=lambda usr: natural_key(self.display(usr)))
+                if t in self.machine.states
+            ]
             ends: list[tuple[str, str, str | None]] = []  # (target kind, target, default)
             if reaction.kind == "termination":
                 ends.append(("final", state.parent, None))
@@ -307,7 +390,8 @@ class _Builder:
     def listed(self, state: State, edges: list[Edge]) -> tuple[str, ...]:
         """The reactions a diagram lists in the state rather than draws as edges, as the
         2013 viewer wrote them: ``E / defer``, ``E / in state``, and custom reactions that
-        give no edge (they only discard, forward or defer)."""
+        give no edge (they only discard, forward or defer); and what the findings of
+        NO_REACT and MISNAMED are about, as they say it."""
         drawn = {id(edge.reaction) for edge in edges if edge.source == state.usr}
         lines = []
         for reaction in state.reactions:
@@ -316,16 +400,25 @@ class _Builder:
                 lines.append(f"{event} / defer")
             elif reaction.kind == "in_state":
                 lines.append(f"{event} / in state" + (f": {self.display(reaction.action)}" if reaction.action else ""))
+            elif reaction.kind == "custom" and (NO_REACT, reaction.location) in self.flagged:
+                lines.append(f"{event} / no react() ({NO_REACT})")
             elif reaction.kind == "custom" and id(reaction) not in drawn:
                 lines.append(f"{event} / {', '.join(sorted(reaction.results)) or 'react()'}")
+        for member in state.misnamed_reactions:
+            if (MISNAMED, member.location) in self.flagged:
+                lines.append(f"{member.member}: not read ({MISNAMED})")
         return tuple(lines)
 
 
-def diagram(model: Model, findings: list[Finding], machines: list[str] | None = None) -> list[MachineDiagram]:
-    """The diagram of each machine named by USR (default: all), in model order."""
+def diagram(
+    model: Model, findings: list[Finding], machines: list[str] | None = None, *, shared_from: int | None = None
+) -> list[MachineDiagram]:
+    """The diagram of each machine named by USR (default: all), in model order;
+    ``shared_from``: see MachineDiagram.arrows."""
     marks = marks_by_usr(findings)
+    flagged = {(finding.rule, finding.location) for finding in findings}
     return [
-        _Builder(model, machine, marks).build()
+        replace(_Builder(model, machine, marks, flagged).build(), shared_from=shared_from)
         for usr, machine in model.machines.items()
         if machines is None or usr in machines
     ]

@@ -6,8 +6,10 @@ filled bullet points to each initial state, initial states are double-outlined, 
 pseudo-states (H, H*) sit inside their composite, and termination ends in a bullseye.
 Transitions to and from composites are clipped at the cluster border (``lhead`` /
 ``ltail``, which need an endpoint node inside the cluster: the bullet of its first
-region); one that meets a composite's frame from inside (a self-transition of the
-composite) goes out to an invisible point beside it and back onto the frame.  What is
+region).  A transition's label is a node of its own that its line runs through (see
+``MachineDrawing.label_home``), so that dot keeps it near its line and off every frame;
+one that meets a composite's frame from inside (a self-transition of the composite) goes
+out to its label beside the composite and back onto the frame.  What is
 drawn is the diagram model's (``sclint.reporters.diagram``); this module only writes it
 as dot.  Findings are drawn on the states they are about.  Every node and edge links to
 its source line.  Ids derive from USRs and everything is emitted in model order (sorted
@@ -23,7 +25,20 @@ import urllib.parse
 
 from sclint.findings import Finding
 from sclint.model import Location, Model
-from sclint.reporters.diagram import DEAD_END, DUPLICATE, NO_REACTIONS, UNREACHABLE, Edge, MachineDiagram, Node, diagram
+from sclint.reporters.diagram import (
+    DEAD_END,
+    DUPLICATE,
+    MISNAMED,
+    NO_REACT,
+    NO_REACTIONS,
+    NOT_AS_LISTED,
+    UNREACHABLE,
+    Arrow,
+    Edge,
+    MachineDiagram,
+    Node,
+    diagram,
+)
 
 GREY = "gray55"
 ADDED, REMOVED = "green4", "red"  # a diff's changes (sclint diff)
@@ -80,25 +95,9 @@ class MachineDrawing:
         #: Edges are emitted after every node: an edge inside a cluster would pull a
         #: node it names first into that cluster.
         self.edges: list[str] = []
-        #: A state's edges, grouped as drawn (see draw_edges), in state order.
-        self.groups: dict[str, dict[tuple, list[Edge]]] = {}
-        for edge in diagram.edges:
-            key = (*self.edge_ends(edge), edge.kind == "custom", edge.shadowed, edge.change)
-            self.groups.setdefault(edge.source, {}).setdefault(key, []).append(edge)
-        #: The drawn edges that meet a composite's frame from inside it (a self-transition
-        #: of the composite, an inner state's transition to it, its transition to an inner
-        #: state): dot clips at a cluster only the end outside it, so such an edge goes out
-        #: to an invisible point beside the composite and from there onto the frame.
-        #: The point of each such group (by its key), and the points beside each composite.
-        self.detour: dict[tuple, str] = {}
-        self.detours: dict[str, list[str]] = {}
-        for source, groups in self.groups.items():
-            for key, group in groups.items():
-                composite = self.framed_from_inside(group[0])
-                if composite:
-                    point = f"{dot_id(source)}.reaction{group[0].reaction.index}.{key[2]}.detour"
-                    self.detour[key] = point
-                    self.detours.setdefault(composite, []).append(point)
+        #: The arrows (see diagram.Arrow), each with where its label is declared.
+        self.arrows = diagram.arrows()
+        self.label_homes = [self.label_home(arrow.first) for arrow in self.arrows]
 
     # -- links and ids --------------------------------------------------------------
 
@@ -148,8 +147,8 @@ class MachineDrawing:
         self.graph(2, label=label, **frame, id=dot_id(diagram.usr), **link)
         self.draw_contents(diagram.usr, 2)
         self.emit(1, "}")
-        for source, groups in self.groups.items():
-            self.draw_edges(source, groups)
+        for arrow in self.arrows:
+            self.draw_arrow(arrow)
         self.draw_history_defaults()
         return self.lines + self.edges
 
@@ -185,6 +184,8 @@ class MachineDrawing:
                 self.node(inner, bullet, shape="point", width=0.12, color="black", **self.link(location, what))
             for usr in region.states:
                 self.draw_state(self.diagram.node(usr), inner)
+            if len(regions) > 1:
+                self.draw_labels(container, region.index, inner)
             if region.initial and region.entered_through:  # through the H / H* pseudo-state
                 head = self.history_id(container, region.entered_through)
                 what = f"initial state of {self.display(container)}: {self.display(region.initial)}"
@@ -196,9 +197,23 @@ class MachineDrawing:
                 self.edge(bullet, head, lhead=lhead, id=f"{bullet}.to.{head}", **self.link(location, what))
             if len(regions) > 1:
                 self.emit(depth, "}")
+        self.draw_labels(container, None, depth)
+        if len(regions) > 1:
+            # dot lays sibling clusters out in an order of its own (Keyboard's regions came
+            # out last first; invisible edges between them in one rank do not hold them):
+            # the container's anchor points at each region's bullet in turn, and the graph
+            # keeps every node's out-edges in the order they are written (ordering=out)
+            # (a region named beyond the initial states, SC402, has no bullet: its first state)
+            for region in regions:
+                first = self.bullet_id(container, region.index) if region.initial_declared else None
+                if first is None and region.states:
+                    first = self.endpoint(region.states[0])[0]
+                if first:
+                    self.edge(self.anchor_id(container), first, style="invis")
 
     def label(self, node: Node) -> str:
-        rows = [f"<B>{html.escape(node.name)}</B>"]
+        name = html.escape(node.name)
+        rows = [f"<B><S>{name}</S></B>" if node.change == "removed" else f"<B>{name}</B>"]
         rows += [f'<FONT POINT-SIZE="{SMALL}">{html.escape(line)}</FONT>' for line in node.listed]
         if DEAD_END in node.mark.rules:
             rows.append(f'<FONT POINT-SIZE="{SMALL}"><I>dead end</I></FONT>')
@@ -215,13 +230,12 @@ class MachineDrawing:
         if DEAD_END in rules:
             styles.append("filled")
             attrs["fillcolor"] = DEAD_END_FILL
-        if NO_REACTIONS in rules:
+        if rules & NOT_AS_LISTED:
             attrs.update(color="red", penwidth="1.5")
         if node.change == "added":
             attrs.update(color=ADDED, fontcolor=ADDED, penwidth="2")
-        elif node.change == "removed":
-            styles.append("dashed")
-            attrs.update(color=REMOVED, fontcolor=REMOVED)
+        elif node.change == "removed":  # struck through, not dashed: dashed is unreachable
+            attrs.update(color=REMOVED, fontcolor=REMOVED, penwidth="2")
         return {"style": ",".join(styles), **attrs}
 
     def tooltip_subject(self, node: Node) -> str:
@@ -235,8 +249,6 @@ class MachineDrawing:
             attrs = {"label": self.label(node), "shape": "box", "peripheries": peripheries, "id": dot_id(node.usr)}
             self.node(depth, dot_id(node.usr), **attrs, **self.style(node), **link)
             return
-        for point in self.detours.get(node.usr, ()):
-            self.node(depth, point, shape="point", style="invis", width=0.01, label="", **link)
         # dot gives clusters a single outline: an initial composite gets its second
         # outline from a tight unlabelled cluster around it.
         if node.initial:
@@ -276,63 +288,115 @@ class MachineDrawing:
         """The cluster an edge to or from a state clips at: a composite's."""
         return f"cluster.{dot_id(usr)}" if self.diagram.node(usr).kind == "composite" else None
 
-    def inside(self, owner: str, composite: str) -> bool:
-        """Whether a node owned by ``owner`` (a state, or the machine) lies in ``composite``'s cluster."""
-        if owner not in self.diagram.states:
-            return False
-        return owner == composite or composite in self.diagram.ancestors(owner)
+    def place(self, usr: str, kind: str = "state") -> list[tuple[str, int | None]]:
+        """Where an end of an edge is drawn, innermost first: (container, region) of each
+        container around it, region None for a container of one region or for a node
+        outside its regions.  A composite counts as the node it is in its parent (its
+        edges meet its frame from outside); a history or final node (``kind``) sits in
+        the container ``usr`` itself, outside its regions."""
+        chain: list[tuple[str, int | None]] = []
+        if kind != "state":
+            chain.append((usr, None))
+            if usr == self.diagram.usr:
+                return chain
+        node = self.diagram.node(usr)
+        while True:
+            several = len(self.diagram.regions[node.parent]) > 1
+            chain.append((node.parent, node.region if several else None))
+            if node.parent not in self.diagram.states:
+                return chain
+            node = self.diagram.node(node.parent)
 
-    def framed_from_inside(self, edge: Edge) -> str | None:
-        """The composite whose frame the edge meets from inside it, if any."""
-        if edge.target_kind != "state":
-            return None
-        if edge.target_composite and self.inside(edge.source, edge.target):
-            return edge.target  # a self-transition, or an inner state's to its composite
-        if edge.source_composite and self.inside(edge.target, edge.source):
-            return edge.source  # to one of its inner states
-        return None
+    def label_home(self, edge: Edge) -> tuple[str, int | None]:
+        """Where an arrow's label is declared: in the innermost container (and region)
+        around both its ends.
 
-    def draw_edges(self, source: str, shared: dict[tuple, list[Edge]]) -> None:
-        """A state's edges; edges with the same ends and style share one dot edge whose
-        label lists their events (as the 2013 viewer's figures do), so a machine with many
-        parallel transitions stays legible."""
-        for key, group in shared.items():
-            tail, ltail, head, lhead, custom, shadowed, change = key
-            tooltips = [
-                f"{'custom reaction' if custom else edge.kind}: {self.display(source)} --{edge.label}--> "
-                f"{self.target_description(edge)} ({edge.reaction.location.file}:{edge.reaction.location.line})"
-                + (f"\n{SHADOWED}" if shadowed else "")
-                for edge in group
-            ]
-            first = group[0].reaction
-            ident = self.group_id(source, key, group)
-            style = "dashed" if custom or shadowed or change == "removed" else None
-            color = {"added": ADDED, "removed": REMOVED}.get(change, GREY if shadowed else None)
-            link = {"href": self.link(first.location, "")["href"], "tooltip": "\n".join(tooltips)}
-            point = self.detour.get(key)
-            if point:  # out to the point beside the composite, and from there onto the frame
+        Every label is a node of its own that the arrow runs through, not dot's edge
+        label: dot places an edge label beside the middle of the line it routes between
+        the edge's nodes, before it clips that line at a composite's frame (``lhead``,
+        ``ltail``) and without regard to frames, so the label of an edge to or from a
+        composite sat inside the composite by its initial bullet, and labels of other
+        edges on or over frames (bench/RESULTS.md measures both ways).  A node, dot keeps
+        inside its own container and out of every other frame; and an arrow that meets a
+        composite's frame from inside (a self-transition, an inner state's to it) goes out
+        to its label and back.
+        """
+        tail = self.place(edge.source)
+        head = self.place(edge.target, edge.target_kind)
+        containers = [container for container, _ in head]
+        for container, region in tail:
+            if container in containers:
+                other = head[containers.index(container)][1]
+                return container, region if region == other else None
+        return self.diagram.usr, None  # not reached: the machine holds both ends
+
+    def draw_labels(self, container: str, region: int | None, depth: int) -> None:
+        """The labels declared in a container (outside its regions when ``region`` is
+        None): text only, the line of its arrow running through it."""
+        for arrow, home in zip(self.arrows, self.label_homes, strict=True):
+            if home == (container, region):
+                ident = self.arrow_id(arrow)
+                attrs = {"shape": "plaintext", "fontsize": SMALL, "width": 0, "height": 0, "margin": "0.03,0.02"}
+                attrs |= {"label": "\n".join(arrow.labels), "fontcolor": self.color(arrow), "id": f"{ident}.label"}
+                self.node(depth, f"{ident}.label", **attrs, **self.arrow_link(arrow))
+                if len(arrow.sources) > 1:  # where a shared arrow's lines meet
+                    junction = {"shape": "diamond", "style": "filled", "fillcolor": "black", "width": 0.14}
+                    junction |= {"height": 0.14, "label": "", "id": f"{ident}.junction"}
+                    self.node(depth, f"{ident}.junction", **junction, **self.arrow_link(arrow))
+
+    def color(self, arrow: Arrow) -> str | None:
+        shadowed = GREY if arrow.first.shadowed else None
+        return {"added": ADDED, "removed": REMOVED}.get(arrow.first.change or "", shadowed)
+
+    def arrow_link(self, arrow: Arrow) -> dict[str, str]:
+        """The source line of the arrow's first reaction; the tooltip names each."""
+        tooltips = [
+            f"{'custom reaction' if arrow.custom else edge.kind}: {self.display(edge.source)} --{edge.label}--> "
+            f"{self.target_description(edge)} ({edge.reaction.location.file}:{edge.reaction.location.line})"
+            + (f"\n{SHADOWED}" if edge.shadowed else "")
+            for edge in arrow.edges
+        ]
+        return {"href": self.link(arrow.first.reaction.location, "")["href"], "tooltip": "\n".join(tooltips)}
+
+    def draw_arrow(self, arrow: Arrow) -> None:
+        """Two dot edges: from the state to the arrow's label, and on to its target; a shared
+        arrow's states each join a junction first."""
+        edge = arrow.first
+        tail, _ = self.endpoint(edge.source)
+        head = self.head(edge)
+        ident = self.arrow_id(arrow)
+        style = "dashed" if arrow.custom or edge.shadowed else None
+        line = {"style": style, "color": self.color(arrow), "penwidth": 2 if edge.change else None}
+        link = self.arrow_link(arrow)
+        label = f"{ident}.label"
+        if len(arrow.sources) > 1:  # each state to the junction, and from it one line on
+            for index, source in enumerate(arrow.sources):
+                start, _ = self.endpoint(source)
                 ltail = self.cluster_of(source)
-                self.edge(tail, point, style=style, color=color, dir="none", ltail=ltail, id=f"{ident}.out", **link)
-                tail, ltail, lhead = point, None, self.cluster_of(group[0].target)
-            self.edge(
-                tail,
-                head,
-                label="\n".join(edge.label for edge in group),
-                style=style,
-                color=color,
-                fontcolor=color,
-                ltail=ltail,
-                lhead=lhead,
-                id=ident,
-                penwidth=2 if change == "added" else None,
-                **link,
-            )
+                self.edge(
+                    start, f"{ident}.junction", dir="none", ltail=ltail, id=f"{ident}.from{index}", **line, **link
+                )
+            self.edge(f"{ident}.junction", label, dir="none", id=f"{ident}.out", **line, **link)
+        else:
+            self.edge(tail, label, dir="none", ltail=self.cluster_of(edge.source), id=f"{ident}.out", **line, **link)
+        lhead = self.cluster_of(edge.target) if edge.target_kind == "state" else None
+        self.edge(label, head, lhead=lhead, id=ident, **line, **link)
 
-    def group_id(self, source: str, key: tuple, group: list[Edge]) -> str:
-        """The id of a group's dot edge (``.out`` added for the half to a detour point):
-        what a page that shows the SVG finds the reactions of an edge by."""
-        head, change = key[2], key[6]
-        return f"{dot_id(source)}.reaction{group[0].reaction.index}.{head}" + (f".{change}" if change else "")
+    def head(self, edge: Edge) -> str:
+        """The node an edge points at."""
+        if edge.target_kind == "final":
+            return self.final_id(edge.target)
+        if edge.target_kind == "history":
+            return self.history_id(edge.target, edge.history)
+        return self.endpoint(edge.target)[0]
+
+    def arrow_id(self, arrow: Arrow) -> str:
+        """The id of an arrow's dot edge into its target (``.out`` added for the edge to
+        its label, ``.label`` for the label): what a page that shows the SVG finds the
+        reactions of an arrow by."""
+        edge = arrow.first
+        change = f".{edge.change}" if edge.change else ""
+        return f"{dot_id(edge.source)}.reaction{edge.reaction.index}.{self.head(edge)}{change}"
 
     def target_description(self, edge: Edge) -> str:
         if edge.target_kind == "final":
@@ -340,24 +404,6 @@ class MachineDrawing:
         if edge.target_kind == "history":
             return f"{edge.history} history of {self.display(edge.target)}"
         return self.display(edge.target)
-
-    def edge_ends(self, edge: Edge) -> tuple[str, str | None, str, str | None]:
-        """(tail, ltail, head, lhead) of one edge."""
-        tail, ltail = self.endpoint(edge.source)
-        if edge.target_kind == "final":
-            head, lhead = self.final_id(edge.target), None
-        elif edge.target_kind == "history":
-            head, lhead = self.history_id(edge.target, edge.history), None
-        else:
-            head, lhead = self.endpoint(edge.target)
-        # dot refuses to clip at a cluster that contains the other end; such an edge
-        # (leaving to an inner state, re-entering the own container) is drawn through a
-        # detour point outside the cluster (see MachineDrawing.detours).
-        if ltail and self.inside(edge.target, edge.source):
-            ltail = None
-        if lhead and self.inside(edge.source, edge.target):
-            lhead = None
-        return tail, ltail, head, lhead
 
     def draw_history_defaults(self) -> None:
         """A dotted edge from each history pseudo-state to the defaults given for it."""
@@ -374,7 +420,7 @@ class MachineDrawing:
 
 
 LEGEND_ROWS = (
-    ('<TD BORDER="1" STYLE="rounded">state</TD>', "click: its source"),
+    ('<TD BORDER="1" STYLE="rounded">state</TD>', "state (a composite frames its states)"),
     (
         '<TD BORDER="1" STYLE="rounded"><TABLE BORDER="1" STYLE="rounded" CELLBORDER="0" CELLPADDING="0">'
         "<TR><TD>initial</TD></TR></TABLE></TD>",
@@ -384,6 +430,7 @@ LEGEND_ROWS = (
     ("<TD>\u21e2</TD>", "custom reaction, per transit&lt;&gt;"),
     (f'<TD><FONT COLOR="{GREY}">\u21e2</FONT></TD>', SHADOWED),
     ("<TD>H, H*</TD>", "shallow, deep history"),
+    ("<TD>H \u00b7\u00b7\u00b7&gt;</TD>", "history's default: entered when none is stored"),
     ("<TD>\u25c9</TD>", "final: termination"),
     ("<TD>E / defer</TD>", "deferral, in-state reaction"),
     (
@@ -391,19 +438,34 @@ LEGEND_ROWS = (
         f"unreachable ({UNREACHABLE})",
     ),
     (f'<TD BORDER="1" STYLE="rounded" BGCOLOR="{DEAD_END_FILL}">state</TD>', f"dead end ({DEAD_END})"),
-    ('<TD BORDER="1" STYLE="rounded" COLOR="red">state</TD>', f"no reactions ({NO_REACTIONS})"),
+    (
+        '<TD BORDER="1" STYLE="rounded" COLOR="red">state</TD>',
+        f"no reactions ({NO_REACTIONS}), misnamed ({MISNAMED}), no react() ({NO_REACT})",
+    ),
 )
 
+
+#: The legend's row for a drawing whose parts link to the source (an SVG; not a PNG or PDF,
+#: nor the HTML report's, where a click selects).
+CLICK_ROW = ("<TD>click</TD>", "a state or an arrow: its source line")
 
 #: The legend's rows for a diff's drawing (sclint diff).
 CHANGE_LEGEND_ROWS = (
     (f'<TD BORDER="1" STYLE="rounded" COLOR="{ADDED}"><FONT COLOR="{ADDED}">state</FONT></TD>', "added"),
-    (f'<TD BORDER="1" STYLE="rounded,dashed" COLOR="{REMOVED}"><FONT COLOR="{REMOVED}">state</FONT></TD>', "removed"),
+    (f'<TD BORDER="1" STYLE="rounded" COLOR="{REMOVED}"><FONT COLOR="{REMOVED}"><S>state</S></FONT></TD>', "removed"),
 )
 
 
-def legend(extra_rows: tuple[tuple[str, str], ...] = ()) -> list[str]:
-    rows = "".join(f'<TR>{symbol}<TD ALIGN="LEFT">{text}</TD></TR>' for symbol, text in LEGEND_ROWS + extra_rows)
+#: The legend's row for a drawing with shared arrows (diagram --group-shared).
+SHARED_ROW = ("<TD>\u25c6</TD>", "junction: the reaction each state joined to it has")
+
+
+def legend(*, clickable: bool, changed: bool, shared: bool = False) -> list[str]:
+    """The legend's cluster: CLICK_ROW for a drawing whose parts link, SHARED_ROW for one
+    with shared arrows, the changes' rows for a diff's."""
+    chosen = ((CLICK_ROW,) if clickable else ()) + LEGEND_ROWS + ((SHARED_ROW,) if shared else ())
+    chosen += CHANGE_LEGEND_ROWS if changed else ()
+    rows = "".join(f'<TR>{symbol}<TD ALIGN="LEFT">{text}</TD></TR>' for symbol, text in chosen)
     heading = '<TR><TD COLSPAN="2"><B>legend</B></TD></TR>'
     table = f'<<TABLE BORDER="0" CELLSPACING="2" CELLPADDING="1">{heading}{rows}</TABLE>>'
     return [
@@ -421,21 +483,36 @@ def to_dot(
     machines: list[str] | None = None,
     link_from: str = ".",
     show_legend: bool = True,
+    clickable: bool = True,
+    shared_from: int | None = None,
 ) -> str:
     """The dot text of the machines named by USR (default: all), each in its own frame.
 
     ``link_from`` is the folder the drawing will be written to: links to the sources
-    are relative to it, so clicking a state in the SVG opens its file.
+    are relative to it, so clicking a state in the SVG opens its file.  ``clickable``:
+    the legend says so (not for a PNG or a PDF).  ``shared_from``: see
+    diagram.MachineDiagram.arrows.
     """
-    return dot_of(diagram(model, findings, machines), link_from=link_from, show_legend=show_legend)
+    drawn = diagram(model, findings, machines, shared_from=shared_from)
+    return dot_of(drawn, link_from=link_from, show_legend=show_legend, clickable=clickable)
 
 
-def dot_of(diagrams: list[MachineDiagram], *, link_from: str = ".", show_legend: bool = True) -> str:
+def dot_of(
+    diagrams: list[MachineDiagram], *, link_from: str = ".", show_legend: bool = True, clickable: bool = True
+) -> str:
     """The dot text of these machine diagrams (the diagram model's, perhaps marked by a diff)."""
     lines = [
         "digraph statechart {",
         "  graph "
-        + attributes(compound="true", fontname=FONT, nodesep=0.4, ranksep=0.45, newrank="true", tooltip="statechart")
+        + attributes(
+            compound="true",
+            fontname=FONT,
+            nodesep=0.4,
+            ranksep=0.45,
+            newrank="true",
+            ordering="out",
+            tooltip="statechart",
+        )
         + ";",
         f"  node {attributes(fontname=FONT, fontsize=11)};",
         f"  edge {attributes(fontname=FONT, fontsize=SMALL, arrowsize=0.8)};",
@@ -445,6 +522,7 @@ def dot_of(diagrams: list[MachineDiagram], *, link_from: str = ".", show_legend:
     if show_legend:
         parts = [node for d in diagrams for node in d.states.values()] + [edge for d in diagrams for edge in d.edges]
         changed = any(part.change for part in parts)
-        lines += legend(CHANGE_LEGEND_ROWS if changed else ())
+        shared = any(len(arrow.sources) > 1 for d in diagrams for arrow in d.arrows())
+        lines += legend(clickable=clickable, changed=changed, shared=shared)
     lines.append("}")
     return "\n".join(lines) + "\n"

@@ -1,7 +1,8 @@
 """The statechart model as a Mermaid ``stateDiagram-v2``, which GitHub renders in Markdown.
 
 Composite states are ``state ... { }`` blocks, orthogonal regions are separated by
-``--``, termination goes to ``[*]``.  Mermaid has no history pseudo-states and no dashed
+``--``, termination goes to ``[*]``; a composite's deferrals and in-state reactions are an
+unframed text inside it.  Mermaid has no history pseudo-states and no dashed
 transitions: a history transition points at its default state with ``(H)``/``(H*)`` after
 the event, a custom reaction's transitions say ``(custom)``, and a ``%%`` comment says
 so.  A transition is written in the innermost block holding both its ends (and in the
@@ -18,7 +19,18 @@ import string
 
 from sclint.findings import Finding
 from sclint.model import Model
-from sclint.reporters.diagram import DEAD_END, DUPLICATE, NO_REACTIONS, UNREACHABLE, MachineDiagram, Node, diagram
+from sclint.reporters.diagram import (
+    DEAD_END,
+    DUPLICATE,
+    MISNAMED,
+    NO_REACT,
+    NO_REACTIONS,
+    UNREACHABLE,
+    Arrow,
+    MachineDiagram,
+    Node,
+    diagram,
+)
 
 _ID_CHARS = frozenset(string.ascii_letters + string.digits)
 #: After the label of a reaction Boost never uses (SC201), with a ``%%`` comment: Mermaid
@@ -26,19 +38,31 @@ _ID_CHARS = frozenset(string.ascii_letters + string.digits)
 SHADOWED = f" (shadowed, {DUPLICATE})"
 INDENT = "    "
 
-#: Mermaid classes for the findings drawn on states (as in the dot drawing).
+#: Mermaid classes for the findings drawn on states (as in the dot drawing: the rules of
+#: diagram.NOT_AS_LISTED share one).
 CLASSES = {
     UNREACHABLE: ("unreachable", "fill:#f4f4f4,stroke:#999,stroke-dasharray:5 5,color:#999"),
     DEAD_END: ("deadEnd", "fill:#fde8cf"),
     NO_REACTIONS: ("noReactions", "stroke:red,stroke-width:2px"),
+    MISNAMED: ("noReactions", "stroke:red,stroke-width:2px"),
+    NO_REACT: ("noReactions", "stroke:red,stroke-width:2px"),
 }
 
 #: Mermaid classes for a diff's changes on leaf states; Mermaid can style neither
 #: composites nor transitions, so those say "(added)" or "(removed)" after their name.
 CHANGE_CLASSES = {
     "added": ("added", "fill:#e6f4e6,stroke:green,stroke-width:3px"),
-    "removed": ("removed", "stroke:red,stroke-dasharray:5 5,color:red"),
+    "removed": ("removed", "stroke:red,stroke-width:3px,color:red,text-decoration:line-through"),
 }
+
+
+#: The class of a composite's listed reactions (deferrals, in-state reactions): text alone.
+LISTED = ("listed", "fill:none,stroke:none,font-size:12px")
+
+
+def listed(composite: str) -> str:
+    """The key in ``mermaid_ids`` of a composite's listed reactions."""
+    return f"{composite} listed"
 
 
 #: Words Mermaid's state grammar reserves; an id spelled like one gets a ``_`` appended.
@@ -54,6 +78,12 @@ def mermaid_ids(diagrams: list[MachineDiagram]) -> dict[str, str]:
     taken: set[str] = set()
     qualified = [(d.usr, d.name) for d in diagrams]
     qualified += [(n.usr, n.qualified) for d in diagrams for n in d.states.values()]
+    qualified += [
+        (listed(n.usr), f"{n.qualified}_listed")
+        for d in diagrams
+        for n in d.states.values()
+        if n.kind == "composite" and n.listed
+    ]
     for usr, name in qualified:
         base = "".join(ch if ch in _ID_CHARS or ch == "_" else "_" for ch in name) or "state"
         base += "_" if base in KEYWORDS else ""
@@ -79,6 +109,12 @@ def label(value: str) -> str:
     return text(value).replace(":", "#58;")
 
 
+def lines_of(labels: tuple[str, ...], after: str) -> list[str]:
+    """The lines of a transition's label (Mermaid breaks them at ``<br/>``), ``after``
+    ending the last."""
+    return [label(text) for text in (*labels[:-1], labels[-1] + after)]
+
+
 _ENTITIES = str.maketrans({"#": "#35;", ";": "#59;", '"': "#quot;", "<": "#lt;", ">": "#gt;"})
 
 
@@ -89,6 +125,9 @@ class MachineWriter:
         self.ids = ids
         self.lines: list[str] = []
         self.history_notes: list[str] = []
+        self.junctions: dict[str, int] = {}  # shared arrows by the id of their target
+        #: A leaf's self-transitions, listed in it: "↺ event / action", by its USR.
+        self.loops: dict[str, list[str]] = {}
         #: Transitions by the block (machine or composite) and region they are written in.
         self.transitions: dict[tuple[str, int], list[str]] = {}
         self.collect_transitions()
@@ -109,34 +148,71 @@ class MachineWriter:
         return next((a for a in [usr, *self.diagram.ancestors(usr)] if self.diagram.node(a).parent == container), usr)
 
     def collect_transitions(self) -> None:
-        for edge in self.diagram.edges:
+        """One transition per pair of states drawn: the arrows of the diagram model from
+        one to the other share it, its label listing their reactions a line each (Mermaid
+        draws each transition's label on its own, parallel ones over each other, and can
+        tell no line from another: a custom or shadowed one says so in its label)."""
+        #: (block, source id, target id) -> the label's lines, in the order first seen
+        drawn: dict[tuple[tuple[str, int], str, str], list[str]] = {}
+        for arrow in self.diagram.arrows():
+            edge = arrow.first
             shadowed = SHADOWED if edge.shadowed else ""
-            words = edge.label + (" (custom)" if edge.kind == "custom" else "") + shadowed
+            if len(arrow.sources) > 1:
+                self.shared(arrow)
+                continue
             change = f" ({edge.change})" if edge.change else ""  # a diff's (Mermaid cannot style an arrow)
             if edge.target_kind == "final":
                 block = (edge.target, self.diagram.node(edge.source).region)
-                words += change
-                self.transitions.setdefault(block, []).append(f"{self.ids[edge.source]} --> [*] : {label(words)}")
+                words = lines_of(arrow.labels, (" (custom)" if arrow.custom else "") + shadowed + change)
+                drawn.setdefault((block, self.ids[edge.source], "[*]"), []).extend(words)
                 continue
             target = edge.default if edge.target_kind == "history" else edge.target
+            after = (" (custom)" if arrow.custom else "") + shadowed
             if edge.target_kind == "history":
-                words = edge.label + (" (H)" if edge.history == "shallow" else " (H*)") + shadowed
-                self.history_notes.append(
-                    f"%% {self.display(edge.source)} --{edge.event_name}--> {edge.history} "
-                    f"history of {self.display(edge.target)} (default {self.display(target)}): "
-                    "Mermaid has no history pseudo-state, the arrow points at the default"
-                )
+                after = (" (H)" if edge.history == "shallow" else " (H*)") + shadowed
+                for each in arrow.edges:
+                    self.history_notes.append(
+                        f"%% {self.display(each.source)} --{each.event_name}--> {each.history} "
+                        f"history of {self.display(each.target)} (default {self.display(target)}): "
+                        "Mermaid has no history pseudo-state, the arrow points at the default"
+                    )
             block = self.block_of(edge.source, target)
             # Mermaid moves a state named in a block into that block, out of its own
             # composite: the arrow joins the outermost composite it leaves or enters, and
             # the label names the state inside.
             source, drawn_target = self.child_towards(block[0], edge.source), self.child_towards(block[0], target)
             if source != edge.source:
-                words += f" (from {self.display(edge.source)})"
+                after += f" (from {self.display(edge.source)})"
             if drawn_target != target:
-                words += f" (to {self.display(target)})"
-            line = f"{self.ids[source]} --> {self.ids[drawn_target]} : {label(words + change)}"
+                after += f" (to {self.display(target)})"
+            if source == drawn_target and source not in self.diagram.regions:
+                # Mermaid puts a leaf's self-transition label over its other labels: the
+                # loop is drawn bare and the state lists it (a composite has no list)
+                self.loops.setdefault(source, []).extend(f"\u21ba {text}{after}{change}" for text in arrow.labels)
+                drawn.setdefault((block, self.ids[source], self.ids[source]), [])
+                continue
+            drawn.setdefault((block, self.ids[source], self.ids[drawn_target]), []).extend(
+                lines_of(arrow.labels, after + change)
+            )
+        for (block, source_id, target_id), words in drawn.items():
+            line = f"{source_id} --> {target_id}" + (f" : {'<br/>'.join(words)}" if words else "")
             self.transitions.setdefault(block, []).append(line)
+
+    def shared(self, arrow: Arrow) -> None:
+        """A shared arrow (its states and target in one region): each state to a
+        junction, a choice pseudo-state (Mermaid has no junction), one labelled
+        transition from it."""
+        edge = arrow.first
+        node = self.diagram.node(edge.source)
+        block = (node.parent, node.region)
+        target = self.ids[edge.target]
+        self.junctions[target] = self.junctions.get(target, 0) + 1
+        junction = f"{target}_shared{self.junctions[target]}"
+        lines = self.transitions.setdefault(block, [])
+        lines.append(f"state {junction} <<choice>>")
+        lines += [f"{self.ids[source]} --> {junction}" for source in arrow.sources]
+        after = (" (custom)" if arrow.custom else "") + (SHADOWED if edge.shadowed else "")
+        lines.append(f"{junction} --> {self.ids[edge.target]} : {'<br/>'.join(lines_of(arrow.labels, after))}")
 
     def emit(self, depth: int, line: str) -> None:
         self.lines.append(INDENT * depth + line)
@@ -161,19 +237,21 @@ class MachineWriter:
             self.emit(depth, f"%% {message}")
         if node.usr not in self.diagram.regions:  # a composite, or a state holding states (SC402)
             self.emit(depth, f'state "{name}" as {ident}')
-            for line in node.listed:
+            for line in [*node.listed, *self.loops.get(node.usr, ())]:
                 self.emit(depth, f"{ident} : {label(line)}")
             return
         if node.change:
             name += f" ({node.change})"
         self.emit(depth, f'state "{name}" as {ident} {{')
+        if node.listed:
+            # Mermaid shows no description on a composite, and puts a note beside it
+            # anywhere, even outside the machine's frame: the lines stand inside it, as an
+            # unframed text (class listed) that no transition joins
+            self.emit(
+                depth + 1, f'state "{"<br/>".join(text(line) for line in node.listed)}" as {self.ids[listed(node.usr)]}'
+            )
         self.draw_block(node.usr, depth + 1)
         self.emit(depth, "}")
-        if node.listed:  # Mermaid shows no description on a composite: a note instead
-            self.emit(depth, f"note right of {ident}")
-            for line in node.listed:
-                self.emit(depth + 1, label(line))
-            self.emit(depth, "end note")
 
     def draw(self, framed: bool) -> list[str]:
         location = self.diagram.location
@@ -193,19 +271,25 @@ class MachineWriter:
         return self.lines
 
     def classes(self) -> dict[str, list[str]]:
-        """Leaf states by finding class (Mermaid cannot style composite states)."""
+        """Leaf states by finding class (Mermaid cannot style composite states), and the
+        composites' listed lines."""
         found: dict[str, list[str]] = {}
         for node in self.diagram.states.values():
+            if node.kind == "composite" and node.listed:
+                found.setdefault(LISTED[0], []).append(self.ids[listed(node.usr)])
             if node.kind == "state":
-                for rule in sorted(node.mark.rules & CLASSES.keys()):
-                    found.setdefault(CLASSES[rule][0], []).append(self.ids[node.usr])
+                for name in sorted({CLASSES[rule][0] for rule in node.mark.rules & CLASSES.keys()}):
+                    found.setdefault(name, []).append(self.ids[node.usr])
                 if node.change:
                     found.setdefault(CHANGE_CLASSES[node.change][0], []).append(self.ids[node.usr])
         return found
 
 
-def to_mermaid(model: Model, findings: list[Finding], *, machines: list[str] | None = None) -> str:
-    return mermaid_of(diagram(model, findings, machines))
+def to_mermaid(
+    model: Model, findings: list[Finding], *, machines: list[str] | None = None, shared_from: int | None = None
+) -> str:
+    """``shared_from``: see diagram.MachineDiagram.arrows."""
+    return mermaid_of(diagram(model, findings, machines, shared_from=shared_from))
 
 
 def mermaid_of(chosen: list[MachineDiagram]) -> str:
@@ -218,7 +302,7 @@ def mermaid_of(chosen: list[MachineDiagram]) -> str:
         lines += writer.draw(framed=len(chosen) > 1)
         for name, states in writer.classes().items():
             classes.setdefault(name, []).extend(states)
-    for name, style in sorted(CLASSES.values()) + list(CHANGE_CLASSES.values()):
+    for name, style in sorted(set(CLASSES.values())) + list(CHANGE_CLASSES.values()) + [LISTED]:
         if name in classes:
             lines.append(f"{INDENT}classDef {name} {style}")
             lines.append(f"{INDENT}class {','.join(classes[name])} {name}")

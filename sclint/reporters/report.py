@@ -23,7 +23,7 @@ from importlib import resources
 
 from sclint import __version__
 from sclint.findings import SEVERITIES, Finding
-from sclint.model import Location, Model
+from sclint.model import Location, Model, natural_key
 from sclint.reporters import table
 from sclint.reporters.diagram import MachineDiagram, diagram
 from sclint.reporters.dot import MachineDrawing, dot_id, source_href
@@ -60,7 +60,7 @@ class Page:
         self.model = model
         self.link_from = link_from
         #: machines in the table reporter's order, so that statistics columns line up
-        self.machines = sorted(model.machines.values(), key=lambda m: m.name)
+        self.machines = sorted(model.machines.values(), key=lambda m: natural_key(m.name))
         self.diagrams = {d.usr: d for d in diagram(model, findings)}
         self.machine_key = {m.usr: f"m{i}" for i, m in enumerate(self.machines)}
         self.state_key = {usr: f"m{i}-s{j}" for i, m in enumerate(self.machines) for j, usr in enumerate(m.states)}
@@ -140,7 +140,7 @@ def interactive_svg(svg: str, page: Page, drawing: MachineDiagram) -> str:
             group.set("tabindex", "0")
             group.set("role", "button")
             group.set("aria-label", f"state {page.data['states'][key]['name']}")
-        elif kind == "edge" and group.get("id") in edges:
+        elif kind in ("edge", "node") and group.get("id") in edges:  # an arrow's edges and label
             source, targets = edges[group.get("id")]
             group.set("data-from", page.state_key[source])
             group.set("data-to", " ".join(page.state_key[t] for t in targets))
@@ -149,14 +149,14 @@ def interactive_svg(svg: str, page: Page, drawing: MachineDiagram) -> str:
 
 
 def edge_ends(drawing: MachineDiagram) -> dict[str, tuple[str, list[str]]]:
-    """The dot edge ids of the machine's reactions: (source state, target states)."""
+    """The dot ids of the parts of each arrow (its two edges and its label): (source
+    state, target states)."""
     dot = MachineDrawing(drawing, ".")
     found = {}
-    for source, groups in dot.groups.items():
-        for key, group in groups.items():
-            ident = dot.group_id(source, key, group)
-            targets = sorted({e.target for e in group if e.target_kind != "final" and e.target in drawing.states})
-            found[ident] = found[f"{ident}.out"] = (source, targets)
+    for arrow in dot.arrows:
+        ident = dot.arrow_id(arrow)
+        ends = (arrow.first.source, sorted({e.target for e in arrow.edges if e.target_kind == "state"}))
+        found[ident] = found[f"{ident}.out"] = found[f"{ident}.label"] = ends
     return found
 
 

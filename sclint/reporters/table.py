@@ -18,7 +18,7 @@ from collections import Counter
 from dataclasses import dataclass, field
 
 from sclint.findings import SEVERITIES, Finding
-from sclint.model import EVENT_BASE_USR, Location, Machine, Model, Reaction
+from sclint.model import EVENT_BASE_USR, Location, Machine, Model, Reaction, natural_key
 from sclint.reporters.names import Namer
 
 FORMATS = ("text", "markdown", "csv", "json")
@@ -72,7 +72,7 @@ class Row:
 
 
 def targets(namer: Namer, reaction: Reaction) -> tuple[str, ...]:
-    shown = sorted(namer.path(usr) for usr in reaction.targets)
+    shown = sorted((namer.path(usr) for usr in reaction.targets), key=natural_key)
     if reaction.history:
         shown = [f"{path} ({reaction.history} history)" for path in shown]
     if reaction.kind == "custom":
@@ -84,7 +84,7 @@ def machine_rows(model: Model, machine: Machine) -> list[Row]:
     """The machine's reactions: states by path, each state's reactions in list order."""
     namer = Namer(model, machine)
     found = []
-    for state in sorted(machine.states.values(), key=lambda s: namer.path(s.usr)):
+    for state in sorted(machine.states.values(), key=lambda s: natural_key(namer.path(s.usr))):
         effective = {id(reaction) for reaction in state.effective_reactions()}
         found += [
             Row(
@@ -105,7 +105,7 @@ def machine_rows(model: Model, machine: Machine) -> list[Row]:
 
 def rows(model: Model) -> list[Row]:
     """Every reaction of every machine: machines by name, then as ``machine_rows``."""
-    machines = sorted(model.machines.values(), key=lambda m: m.name)
+    machines = sorted(model.machines.values(), key=lambda m: natural_key(m.name))
     return [row for machine in machines for row in machine_rows(model, machine)]
 
 
@@ -180,7 +180,7 @@ def statistics(model: Model, findings: list[Finding]) -> dict:
     how many are defined in the project and how many of those no machine reacts to.
     The total counts every finding, also those about events or about no machine.
     """
-    machines = sorted(model.machines.values(), key=lambda m: m.name)
+    machines = sorted(model.machines.values(), key=lambda m: natural_key(m.name))
     total = count_statistics(machines, findings)
     used = used_events(model.reactions())
     total["events_defined"] = len(model.events)

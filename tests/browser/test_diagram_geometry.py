@@ -10,79 +10,37 @@ the line it names.
 
 from __future__ import annotations
 
+import re
+
 import pytest
 
-from renderers import PICTURES, diagram_name, drawn_inputs, measured
+from renderers import (
+    NEAR,
+    PICTURES,
+    Box,
+    Geometry,
+    Label,
+    diagram_name,
+    distance,
+    drawn_inputs,
+    geometry,
+    line_of,
+    measured,
+    overlap,
+)
+from sclint.reporters.dot import dot_id
 
 #: (input, renderer) pairs drawn hard to read today, with what is wrong (strict: a fix
 #: fails the test until its mark is removed).
 DEFECTS: dict[tuple[str, str], str] = {
-    ("boost:PingPong", "mermaid"): "1 overlapping",
-    ("constructs/context_outer_state.cpp", "graphviz"): "2 crossing",
-    ("constructs/context_outer_state.cpp", "report"): "2 crossing",
-    ("constructs/custom_reaction_results.cpp", "mermaid"): "3 overlapping",
-    ("constructs/history_deep.cpp", "graphviz"): "1 far",
-    ("constructs/history_deep.cpp", "mermaid"): "1 overlapping",
-    ("constructs/history_deep.cpp", "report"): "1 far",
-    ("constructs/history_full.cpp", "graphviz"): "1 crossing",
-    ("constructs/history_full.cpp", "report"): "1 crossing",
-    ("constructs/history_shallow.cpp", "graphviz"): "1 crossing",
-    ("constructs/history_shallow.cpp", "report"): "1 crossing",
-    ("constructs/orthogonal_regions.cpp", "graphviz"): "2 crossing",
-    ("constructs/orthogonal_regions.cpp", "report"): "2 crossing",
-    ("constructs/several_machines.cpp", "graphviz"): "1 crossing",
-    ("constructs/several_machines.cpp", "report"): "1 crossing",
-    ("constructs/termination.cpp", "graphviz"): "2 crossing",
-    ("constructs/termination.cpp", "report"): "2 crossing",
-    ("constructs/timer_wrapper.cpp", "graphviz"): "1 crossing",
-    ("constructs/timer_wrapper.cpp", "report"): "1 crossing",
-    ("constructs/transition_action.cpp", "graphviz"): "1 far",
-    ("constructs/transition_action.cpp", "report"): "1 far",
-    ("constructs/transition_into_nested.cpp", "graphviz"): "6 crossing, 2 far",
-    ("constructs/transition_into_nested.cpp", "mermaid"): "1 overlapping",
-    ("constructs/transition_into_nested.cpp", "report"): "6 crossing, 2 far",
-    ("document/competition.cpp", "graphviz"): "1 crossing, 1 far",
-    ("document/competition.cpp", "report"): "1 crossing, 1 far",
-    ("document/motion_new.cpp", "graphviz"): "3 crossing",
-    ("document/motion_new.cpp", "mermaid"): "6 overlapping",
-    ("document/motion_new.cpp", "report"): "3 crossing",
-    ("document/motion_old.cpp", "graphviz"): "3 crossing",
-    ("document/motion_old.cpp", "mermaid"): "8 overlapping, 1 far",
-    ("document/motion_old.cpp", "report"): "3 crossing",
-    ("document/traffic_light.cpp", "graphviz"): "1 crossing, 1 far",
-    ("document/traffic_light.cpp", "report"): "1 crossing, 1 far",
-    ("document/two_machines.cpp", "graphviz"): "4 crossing",
-    ("document/two_machines.cpp", "report"): "4 crossing",
-    ("real/aliased_boost_event/control.cpp", "mermaid"): "1 overlapping",
-    ("real/history_as_initial_state/vault.cpp", "graphviz"): "1 crossing",
-    ("real/history_as_initial_state/vault.cpp", "report"): "1 crossing",
-    ("real/machine_nested_in_missing_class/table.cpp", "mermaid"): "1 overlapping",
-    ("real/reaction_helper_templates/session.cpp", "mermaid"): "1 overlapping, 1 far",
-    ("real/variadic_state_wrapper/scrubber.cpp", "graphviz"): "1 crossing",
-    ("real/variadic_state_wrapper/scrubber.cpp", "report"): "1 crossing",
-    ("rules/dead-end-state/clean.cpp", "mermaid"): "1 overlapping",
-    ("rules/duplicate-reaction/duplicate.cpp", "mermaid"): "2 overlapping",
-    ("rules/equivalent-events/clean.cpp", "mermaid"): "1 overlapping, 1 far",
-    ("rules/equivalent-events/equivalent.cpp", "graphviz"): "1 crossing",
-    ("rules/equivalent-events/equivalent.cpp", "mermaid"): "1 overlapping",
-    ("rules/equivalent-events/equivalent.cpp", "report"): "1 crossing",
-    ("rules/event-never-posted/passed_as_argument.cpp", "mermaid"): "1 overlapping",
-    ("rules/history-not-enabled/clean.cpp", "graphviz"): "2 crossing, 1 far",
-    ("rules/history-not-enabled/clean.cpp", "report"): "2 crossing, 1 far",
-    ("rules/history-not-enabled/not_enabled.cpp", "graphviz"): "2 crossing",
-    ("rules/history-not-enabled/not_enabled.cpp", "report"): "2 crossing",
-    ("rules/invalid-orthogonal-region/invalid_region.cpp", "graphviz"): "2 crossing, 2 far",
-    ("rules/invalid-orthogonal-region/invalid_region.cpp", "mermaid"): "1 overlapping",
-    ("rules/invalid-orthogonal-region/invalid_region.cpp", "report"): "2 crossing, 2 far",
-    ("rules/unreachable-state/clean.cpp", "graphviz"): "1 crossing",
+    ("constructs/custom_reaction_results.cpp", "mermaid"): "1 overlapping",
+    ("document/motion_new.cpp", "mermaid"): "2 overlapping",
+    ("document/motion_old.cpp", "mermaid"): "2 overlapping",
+    ("rules/dead-end-state/clean.cpp", "mermaid"): "3 far (27-30 px)",
+    ("rules/equivalent-events/clean.cpp", "mermaid"): "1 overlapping",
+    ("rules/invalid-orthogonal-region/invalid_region.cpp", "mermaid"): "1 crossing",
     ("rules/unreachable-state/clean.cpp", "mermaid"): "1 overlapping",
-    ("rules/unreachable-state/clean.cpp", "report"): "2 crossing",
-    ("rules/unreachable-state/restored.cpp", "graphviz"): "3 crossing",
-    ("rules/unreachable-state/restored.cpp", "mermaid"): "1 overlapping, 1 crossing, 1 far",
-    ("rules/unreachable-state/restored.cpp", "report"): "3 crossing",
-    ("rules/unreachable-state/unreachable.cpp", "mermaid"): "1 overlapping",
-    ("rules/unused-suppression/clean.cpp", "graphviz"): "1 crossing",
-    ("rules/unused-suppression/clean.cpp", "report"): "1 crossing",
+    ("rules/unreachable-state/restored.cpp", "mermaid"): "1 crossing",
 }
 
 
@@ -96,3 +54,81 @@ DEFECTS: dict[tuple[str, str], str] = {
 def test_edge_labels_neither_overlap_nor_cross_frames_nor_stray(pictures, name, renderer):
     found = measured(pictures / diagram_name(name), renderer)
     assert found.counts() == (0, 0, 0), "\n".join(found.overlaps + found.crossings + found.far)
+
+
+def frame(drawing: Geometry, name: str) -> Box:
+    [box] = [box for frame_name, box in drawing.frames if frame_name == name]
+    return box
+
+
+def label_of(drawing: Geometry, text: str) -> Label:
+    [found] = [label for label in drawing.labels if label.text == text]
+    return found
+
+
+def near_its_line(drawing: Geometry, label: Label) -> bool:
+    return min(distance(label.box, point) for point in line_of(drawing, label.edge)) <= NEAR
+
+
+def test_an_arrow_into_a_composite_is_labelled_outside_it_by_its_line(pictures):
+    """Issue 30, 1: dot placed the label of an edge clipped at a composite's frame beside
+    the unclipped line, inside the composite by its initial bullet (the traffic light's
+    evStartStop read as the label of the initial arrow)."""
+    drawing = geometry(pictures / "document", "traffic_light.graphviz")
+    running = frame(drawing, f"cluster.{dot_id('c:@S@running')}")
+    labels = [label for label in drawing.labels if label.text == "evStartStop"]
+    assert len(labels) == 2  # stopped -> running, running -> stopped
+    for label in labels:
+        assert not overlap(label.box, running), f"{label.text} lies on or in running's frame"
+        assert near_its_line(drawing, label)
+
+
+def test_a_label_stays_inside_the_frames_around_its_line(pictures):
+    """Issue 30, 2: dot placed labels over the frames of composites and of the machine
+    (motion_old's three-event label crossed two)."""
+    drawing = geometry(pictures / "document", "motion_old.graphviz")
+    labels = [label for label in drawing.labels if label.text == "evTrajectoryDone\nevMotionDoneAndClose\nevMoveStop"]
+    assert len(labels) == 2  # from close_to_target and from movement
+    for label in labels:
+        for name in ("c:@S@MotionBase", "c:@S@FSMMotion"):
+            assert label.box.inside(frame(drawing, f"cluster.{dot_id(name)}"))
+    camera = geometry(pictures / "boost", "Camera.graphviz")
+    label = label_of(camera, "EvInFocus / Shooting::DisplayFocused")
+    assert label.box.inside(frame(camera, f"cluster.{dot_id('c:@S@Shooting')}"))
+
+
+def test_mermaid_draws_parallel_reactions_as_one_labelled_transition(pictures):
+    """Issue 30, 3: Mermaid drew one transition per event, their labels over each other
+    ("evMoveStopMotionDoneAndClose"); and the note listing a composite's reactions landed
+    outside the machine."""
+    mmd = (pictures / "document" / "motion_old.mmd").read_text()
+    assert mmd.count("close_to_target --> wait_for_command") == 1
+    drawing = geometry(pictures / "document", "motion_old")
+    line = min(other.box.bottom - other.box.top for other in drawing.labels)
+    for label in (label for label in drawing.labels if label.text == "evTrajectoryDoneevMotionDoneAndCloseevMoveStop"):
+        assert label.box.bottom - label.box.top >= 3 * line - 1, "not three lines"
+    pairs = re.findall(r"^\s*(\S+ --> \S+)", mmd, re.M)
+    assert len(pairs) == len(set(pairs)), "two transitions join the same states"
+    [listed] = [box for node, box in drawing.nodes if "MotionBase_listed" in node]
+    assert listed.inside(frame(drawing, "MotionBase"))
+
+
+def test_a_composites_self_transition_loops_out_of_its_frame(pictures):
+    """Issue 30, 5: StopWatch's Active --EvReset--> Active was a spike out of empty space
+    beside the initial bullet; it leaves the frame, passes its label and comes back."""
+    drawing = geometry(pictures / "boost", "StopWatch.graphviz")  # two programs, an Active each
+    resets = [label for label in drawing.labels if label.text == "EvReset"]
+    assert len(resets) == 2
+    for label in resets:
+        active = frame(drawing, f"cluster.{label.edge.split('.reaction')[0]}")
+        assert not overlap(label.box, active) and near_its_line(drawing, label)
+        line = line_of(drawing, label.edge)
+        ends = [point for point in line if point.box(0).inside(active, slack=3)]
+        assert ends and all(on_frame(point, active) for point in ends), "the loop does not start and end on the frame"
+
+
+def on_frame(point, box: Box, slack: float = 3.0) -> bool:
+    return (
+        min(abs(point.x - box.left), abs(box.right - point.x), abs(point.y - box.top), abs(box.bottom - point.y))
+        <= slack
+    )

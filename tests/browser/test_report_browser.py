@@ -280,7 +280,10 @@ def test_the_focus_view_shows_a_state_with_its_parents_and_neighbours(chromium, 
         focused = part.locator("g.state.in-focus").evaluate_all("nodes => nodes.map(n => n.getAttribute('aria-label'))")
         assert {label.rpartition("/")[2].removeprefix("state ") for label in focused} == expected
         into = [r for r in machine.reactions() if usr in r.targets]
-        assert part.locator("g.edge.in-focus").count() == len(into) + len(machine.states[usr].reactions) == 10
+        # each arrow: its label (a node of its own) and the two edges through it
+        arrows = len(into) + len(machine.states[usr].reactions)
+        assert part.locator("g.node.in-focus[data-from]").count() == arrows == 10
+        assert part.locator("g.edge.in-focus").count() == 2 * arrows
         far = state_node(part, "Phase3/Step3_8")
         assert far.evaluate("n => getComputedStyle(n).opacity") == "0.12"
         card = part.locator(".focus-card")

@@ -102,3 +102,80 @@ def test_a_rules_findings_carry_its_name_and_severity(in_root):
     assert (finding.rule_name, finding.severity, finding.subject.kind) == ("duplicate-reaction", "warning", "state")
     assert finding.subject.usr in {s.usr for s in model.states()}
     assert to_dot(model, [finding]).count("SC201: ") == 1
+
+
+def test_states_and_listings_follow_the_natural_order_of_names(tmp_path):
+    """Issue 30, 6 and issue 32, 9: S0, S1, S2, S10, not S0, S1, S10, S2: in the model,
+    so in the diagrams, the table and every listing."""
+    from sclint.model import natural_key
+    from sclint.reporters.mermaid import to_mermaid
+
+    assert sorted(["S10", "S2", "S1", "S0", "S11", "Ev2a", "Ev10"], key=natural_key) == [
+        "Ev2a", "Ev10", "S0", "S1", "S2", "S10", "S11",
+    ]  # fmt: skip
+    names = ["S0", "S1", "S2", "S10", "S11"]
+    states = "".join(f"struct {n} : sc::simple_state< {n}, M > {{}};\n" for n in reversed(names))
+    source = tmp_path / "numbered.cpp"
+    source.write_text(
+        "#include <boost/statechart/state_machine.hpp>\n#include <boost/statechart/simple_state.hpp>\n"
+        "namespace sc = boost::statechart;\n"
+        f"{''.join(f'struct {n};' for n in names)}\nstruct M : sc::state_machine< M, S0 > {{}};\n{states}"
+    )
+    model = model_of(source)
+    (machine,) = model.machines.values()
+    assert [state.name for state in machine.states.values()] == names
+    mermaid = to_mermaid(model, [])
+    assert [mermaid.index(f'state "{n}"') for n in names] == sorted(mermaid.index(f'state "{n}"') for n in names)
+    rows = [row.cells()[0] for row in table.machine_rows(model, machine)]
+    assert rows == sorted(rows, key=natural_key)
+
+
+def test_findings_of_misnamed_lists_and_missing_react_are_drawn_on_their_states():
+    """Issue 30, 6: a state whose list Boost never reads (SC203), or whose custom reaction
+    has no react() (SC204), was drawn as if all were well ("EvCheck / react()")."""
+    from sclint.reporters.mermaid import to_mermaid
+
+    for path, line in [
+        (FIXTURES / "rules/custom-reaction-without-react/missing_react.cpp", "EvCheck / no react() (SC204)"),
+        (FIXTURES / "rules/misnamed-reactions-typedef/misnamed.cpp", "not read (SC203)"),
+    ]:
+        model = model_of(path)
+        findings = run_all(model)
+        drawn = [n for d in diagram(model, findings) for n in d.states.values() if any(line in x for x in n.listed)]
+        assert drawn, f"{path.name}: no state lists {line!r}"
+        dot_text = to_dot(model, findings)
+        assert line in dot_text and 'color="red"' in dot_text
+        mermaid = to_mermaid(model, findings)
+        assert "class " in mermaid and "noReactions" in mermaid
+
+
+def test_the_legend_says_click_only_where_a_click_leads_to_the_source_and_explains_history_defaults():
+    """Issue 30, 6: a PNG's legend said "click: its source"; nothing said what the dotted
+    edge from H is."""
+    from sclint.reporters.dot import dot_of
+
+    assert "click" in dot_of([]) and "click" not in dot_of([], clickable=False)
+    assert "history's default" in dot_of([], clickable=False)
+
+
+def test_a_removed_state_is_not_drawn_dashed_as_an_unreachable_one_is():
+    """Issue 30, 6: in a diff's drawing an unreachable added state was green and dashed,
+    a removed one red and dashed: dashed now means unreachable alone."""
+    from dataclasses import replace
+
+    from sclint.reporters.diagram import with_changes
+    from sclint.reporters.dot import dot_of
+
+    model = model_of(FIXTURES / "document" / "traffic_light.cpp")
+    (head,) = diagram(model, [])
+    green = next(usr for usr, node in head.states.items() if node.name == "green")
+    regions = {
+        container: [replace(region, states=tuple(s for s in region.states if s != green)) for region in regions]
+        for container, regions in head.regions.items()
+    }
+    states = {usr: node for usr, node in head.states.items() if usr != green}
+    edges = [edge for edge in head.edges if green not in (edge.source, edge.target)]
+    smaller = replace(head, states=states, regions=regions, edges=edges)
+    text = dot_of([with_changes(smaller, head)])
+    [removed] = [line for line in text.splitlines() if "<S>green</S>" in line]
+    assert 'color="red"' in removed and "dashed" not in removed

@@ -400,7 +400,10 @@ def test_markdown_of_an_empty_diff(repo, capsys, tmp_path):
     assert "```mermaid" not in out
 
 
-def test_svg_through_real_dot_draws_added_green_and_removed_red_dashed(repo, capsys, tmp_path):
+def test_svg_through_real_dot_draws_added_green_and_removed_red_and_struck_through(repo, capsys, tmp_path):
+    """Removed parts are red and bold, not dashed: dashed is an unreachable state's, and
+    an unreachable added state was green and dashed beside a removed red and dashed one
+    (issue 30, 6); a removed state's name is struck through."""
     renamed_door(repo)
     picture = tmp_path / "diff.svg"
     code, out, err = diff(capsys, tmp_path, "--base", "HEAD", "--format", "svg", "-o", str(picture))
@@ -414,13 +417,14 @@ def test_svg_through_real_dot_draws_added_green_and_removed_red_dashed(repo, cap
         assert {p.get("stroke") for p in group.iter(f"{SVG}path")} == {GREEN4}
     for group in removed:
         [path] = group.iter(f"{SVG}path")
-        assert path.get("stroke") == "red" and path.get("stroke-dasharray")
-    states = {title(g): g for g in svg.iter(f"{SVG}g") if g.get("class") == "node"}
+        assert path.get("stroke") == "red" and not path.get("stroke-dasharray")
+    states = {title(g): g for g in svg.iter(f"{SVG}g") if g.get("class") == "node" and not title(g).endswith(".label")}
     ajar = [s for name, s in states.items() if "Ajar" in name]
     opened = [s for name, s in states.items() if "Opened" in name]
     assert [shape.get("stroke") for shape in ajar[0].iter(f"{SVG}path")] == [GREEN4]
     [outline] = opened[0].iter(f"{SVG}path")
-    assert outline.get("stroke") == "red" and outline.get("stroke-dasharray")
+    assert outline.get("stroke") == "red" and not outline.get("stroke-dasharray")
+    assert opened[0].find(f".//{SVG}text[@text-decoration='line-through']") is not None
 
 
 SVG = "{http://www.w3.org/2000/svg}"
@@ -507,7 +511,9 @@ def test_a_removed_composite_is_drawn_with_its_states_and_history(repo, capsys, 
     assert code == 0, err
     svg = ElementTree.parse(picture).getroot()
     frame = [g for g in svg.iter(f"{SVG}g") if g.get("class") == "cluster" and "Frame" in title(g)]
-    assert frame and all(p.get("stroke") == "red" and p.get("stroke-dasharray") for p in frame[0].iter(f"{SVG}path"))
+    assert frame and all(
+        p.get("stroke") == "red" and not p.get("stroke-dasharray") for p in frame[0].iter(f"{SVG}path")
+    )
     removed = [g for g in svg.iter(f"{SVG}g") if g.get("class") == "edge" and g.get("id", "").endswith(".removed")]
     assert len(removed) == 4  # Frame -> Outside, Closed <-> Opened, Outside -> Frame's history
 

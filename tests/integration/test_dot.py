@@ -49,16 +49,25 @@ def edges(text: str, tail: str, head: str) -> list[str]:
     return re.findall(rf'^\s*"{re.escape(tail)}" -> "{re.escape(head)}" \[.*\];$', text, re.M)
 
 
+def arrows(text: str, tail: str, head: str) -> list[str]:
+    """Each arrow from ``tail`` to ``head``: its label's node statement, then its edge on
+    from the label to ``head`` (the edge from ``tail`` to the label is drawn alike)."""
+    found = []
+    for label in re.findall(rf'^\s*"{re.escape(tail)}" -> "([^"]+\.label)" \[', text, re.M):
+        found += [f"{statement(text, label)}\n{onward}" for onward in edges(text, label, head)]
+    return found
+
+
 def test_composite_state_is_a_cluster_and_never_a_node(in_root):
     text = drawing(DOCUMENT / "traffic_light.cpp")
     running = dot_id("c:@S@running")
     assert f'subgraph "cluster.{running}" {{' in text
     assert not re.search(rf'^\s*"{re.escape(running)}" \[', text, re.M)
-    # transitions to and from it are clipped at its border
-    [entering] = edges(text, dot_id("c:@S@stopped"), f"{running}.initial0")
-    assert f'lhead="cluster.{running}"' in entering
-    [leaving] = edges(text, f"{running}.initial0", dot_id("c:@S@stopped"))
-    assert f'ltail="cluster.{running}"' in leaving
+    # transitions to and from it are clipped at its border, through their label
+    entering = f"{dot_id('c:@S@stopped')}.reaction0.{running}.initial0"
+    assert f'lhead="cluster.{running}"' in edges(text, f"{entering}.label", f"{running}.initial0")[0]
+    leaving = f"{running}.reaction0.{dot_id('c:@S@stopped')}"
+    assert f'ltail="cluster.{running}"' in edges(text, f"{running}.initial0", f"{leaving}.label")[0]
 
 
 def test_initial_states_are_double_outlined_and_bullets_point_at_them(in_root):
@@ -86,9 +95,9 @@ def test_history_pseudo_states_sit_inside_their_composite(in_root):
     body = cluster_body(text, f"cluster.{tuner}")
     assert 'label="H",' in statement(body, f"{tuner}.H")
     assert 'label="H*",' in statement(body, f"{tuner}.Hstar")
-    [hang_up] = edges(text, dot_id("c:@N@radio@S@Call"), f"{tuner}.H")
+    [hang_up] = arrows(text, dot_id("c:@N@radio@S@Call"), f"{tuner}.H")
     assert 'label="EvHangUp"' in hang_up
-    [resume] = edges(text, dot_id("c:@N@radio@S@Call"), f"{tuner}.Hstar")
+    [resume] = arrows(text, dot_id("c:@N@radio@S@Call"), f"{tuner}.Hstar")
     assert 'label="EvResume"' in resume
 
 
@@ -96,25 +105,26 @@ def test_termination_ends_in_a_bullseye_of_the_terminating_states_container(in_r
     text = drawing(CONSTRUCTS / "termination.cpp")
     alive, machine = dot_id("c:@N@proc@S@Alive"), dot_id("c:@N@proc@S@Process")
     assert 'peripheries="2"' in statement(cluster_body(text, f"cluster.{alive}"), f"{alive}.final")
-    [exit_edge] = edges(text, dot_id("c:@N@proc@S@Working"), f"{alive}.final")
+    [exit_edge] = arrows(text, dot_id("c:@N@proc@S@Working"), f"{alive}.final")
     assert 'label="EvExit"' in exit_edge
-    [kill] = edges(text, f"{alive}.initial0", f"{machine}.final")
-    assert f'ltail="cluster.{alive}"' in kill
+    [kill] = arrows(text, f"{alive}.initial0", f"{machine}.final")
+    [to_label] = edges(text, f"{alive}.initial0", f"{alive}.reaction0.{machine}.final.label")
+    assert f'ltail="cluster.{alive}"' in to_label and "EvKill" in kill
 
 
 def test_custom_reaction_is_one_dashed_edge_per_possible_target(in_root):
     text = drawing(CONSTRUCTS / "custom_reaction_results.cpp")
     ready = dot_id("c:@N@job@S@Ready")
     for head in (dot_id("c:@N@job@S@Running"), dot_id("c:@N@job@S@Suspended"), f"{dot_id('c:@N@job@S@Shell')}.final"):
-        [edge] = edges(text, ready, head)
+        [edge] = arrows(text, ready, head)
         assert 'style="dashed"' in edge and 'label="EvCommand"' in edge
 
 
 def test_parallel_reactions_share_one_edge_listing_their_events(in_root):
     text = drawing(DOCUMENT / "motion_new.cpp")
-    [edge] = edges(text, dot_id("c:@S@movement"), dot_id("c:@S@wait_and_try_again"))
+    [edge] = arrows(text, dot_id("c:@S@movement"), dot_id("c:@S@wait_and_try_again"))
     assert 'label="evObstacle\\nevObstacleSide\\nevObstacleBehind"' in edge
-    assert edge.count(".cpp:") == 3  # the tooltip names each reaction's line
+    assert edge.splitlines()[0].count(".cpp:") == 3  # the label's tooltip names each reaction's line
 
 
 def test_deferrals_and_in_state_reactions_are_listed_in_the_label(in_root):
@@ -173,7 +183,7 @@ def hand_made_model() -> Model:
 
 def test_dot_keywords_and_cxx_punctuation_are_quoted_and_escaped():
     text = to_dot(hand_made_model(), [])
-    assert '"c_3A.S.node" -> "c_3A.S.edge_3E_23I"' in text
+    assert '"c_3A.S.node.reaction0.c_3A.S.edge_3E_23I.label" -> "c_3A.S.edge_3E_23I"' in text
     assert "edge&lt;&quot;1&quot;&gt;" in text and "strict&amp; / defer" in text
     assert 'label="subgraph / a<b>"' in text
     done = subprocess.run(["dot", "-Tsvg"], input=text, capture_output=True, text=True)
@@ -201,18 +211,15 @@ def on_border(point: Point, box: Box, slack: float = 2.0) -> bool:
     return point.box(0).inside(box, slack) and min(abs(d) for d in edges) <= slack
 
 
-def joined_at_detours(picture: DotPicture) -> list[tuple[Point, Point]]:
-    """The edges, those whose line ends on no node but where another starts (at an invisible
-    point, as an edge meeting a composite's frame from inside goes) counted as one."""
-    nodes = [box for _, box, kind in picture.parts if kind == "node"]
-    ends = []
-    for start, tip in picture.edges:
-        onward = [
-            t for s, t in picture.edges if abs(s.x - tip.x) < 1 and abs(s.y - tip.y) < 1 and (s, t) != (start, tip)
-        ]
-        on_node = any(tip.box(0).inside(box, slack=2) for box in nodes)
-        ends += [(start, t) for t in onward] if onward and not on_node else [(start, tip)]
-    return ends
+def joined_at_labels(picture: DotPicture) -> list[tuple[Point, Point]]:
+    """The edges, an arrow's two (``ID.out`` to its label, ``ID`` on from it) counted as
+    one, from where the first starts to where the second points."""
+    ends = dict(zip(picture.edge_ids, picture.edges, strict=True))
+    return [
+        (ends[f"{ident}.out"][0], tip) if f"{ident}.out" in ends else (start, tip)
+        for ident, (start, tip) in ends.items()
+        if not ident.endswith(".out")
+    ]
 
 
 @pytest.mark.parametrize(
@@ -242,7 +249,7 @@ def test_graphviz_draws_every_state_in_its_parent_and_every_transition(in_root, 
             assert around and box.inside(around), f"{state.name} is drawn outside {model.name(state.parent)}"
         drawn = {
             (usrs.get(picture.at(start, usrs.keys())), usrs.get(picture.at(tip, usrs.keys())))
-            for start, tip in joined_at_detours(picture)
+            for start, tip in joined_at_labels(picture)
         }
         #: edge id -> the composite whose frame its arrow is clipped at
         clipped = {ident: lhead for lhead, ident in re.findall(r'lhead="cluster\.([^"]+)", id="([^"]+)"', text)}
@@ -291,10 +298,10 @@ def test_dot_snapshot(in_root, path):
 def test_a_shadowed_reaction_is_drawn_dashed_and_grey_and_the_legend_says_so(in_root):
     text = drawing(FIXTURES / "rules" / "duplicate-reaction" / "duplicate.cpp")
     idle, moving = dot_id("c:@N@duplicated@S@Idle"), dot_id("c:@N@duplicated@S@Moving")
-    [shadowed] = edges(text, idle, idle)
-    assert 'style="dashed", color="gray55", fontcolor="gray55"' in shadowed
+    [shadowed] = arrows(text, idle, idle)
+    assert 'fontcolor="gray55"' in shadowed and 'style="dashed", color="gray55"' in shadowed
     assert "shadowed (SC201): Boost never uses it" in shadowed
-    [live] = edges(text, idle, moving)
+    [live] = arrows(text, idle, moving)
     assert "style=" not in live and "color=" not in live
     assert "shadowed (SC201): Boost never uses it" in statement(text, "legend")
 
@@ -331,3 +338,117 @@ def test_a_source_path_holding_markup_still_gives_a_valid_svg(tmp_path):
     svg = render(to_dot(model, []), "svg").decode()
     assert 'href="src/%3Ca%20href%3D%22x%22%3E/odd.cpp#L3"' in svg
     ET.fromstring(svg)
+
+
+@pytest.mark.parametrize(
+    "name", [n for n in drawn_inputs() if "orthogonal" in n or "Keyboard" in n or "keyboard" in n or "region" in n]
+)
+def test_graphviz_draws_orthogonal_regions_in_source_order(in_root, name):
+    """Issue 30, 4: dot drew Keyboard's regions ScrollLock | CapsLock | NumLock, the
+    reverse of the source (Mermaid keeps it): region 0 is leftmost."""
+    model = model_of(drawn_path(name))
+    picture = render_dot(to_dot(model, []))
+    checked = 0
+    for drawing in diagram(model, []):
+        for container, regions in drawing.regions.items():
+            if len(regions) > 1:
+                boxes = [picture.box(f"{dot_id(container)}.region{r.index}", "cluster") for r in regions]
+                lefts = [box.left for box in boxes]
+                assert lefts == sorted(lefts), f"regions of {drawing.display_of(container)} are drawn out of order"
+                checked += 1
+    assert checked
+
+
+def with_state_beside(model: Model, machine_usr: str, name: str) -> Model:
+    """A copy of the model with one more state, named ``name``, directly in the machine,
+    joined to nothing: an edit far from the rest of the machine."""
+    import copy
+
+    from sclint.model import natural_key
+
+    edited = copy.deepcopy(model)
+    machine = edited.machines[machine_usr]
+    added = State(f"c:@S@{name}", name, machine.usr, machine.usr, machine.location, has_reactions_typedef=True)
+    states = [*machine.states.values(), added]
+    machine.states = {s.usr: s for s in sorted(states, key=lambda s: natural_key(s.name))}
+    edited.names[added.usr] = name
+    return edited
+
+
+def relative_order(picture: DotPicture, ids: list[str]) -> set[tuple[str, str, str]]:
+    """Which of each two states is left of, and which above, the other."""
+    centres = {}
+    for ident in ids:
+        box = picture.box(ident, "node") or picture.box(ident, "cluster")
+        centres[ident] = ((box.left + box.right) / 2, (box.top + box.bottom) / 2)
+    found = set()
+    for a in ids:
+        for b in ids:
+            if centres[a][0] < centres[b][0] - 1:
+                found.add((a, "left of", b))
+            if centres[a][1] < centres[b][1] - 1:
+                found.add((a, "above", b))
+    return found
+
+
+@pytest.mark.parametrize("name", ["document/motion_old.cpp", "document/competition.cpp", "boost:Camera"])
+def test_an_unrelated_state_changes_neither_the_rest_of_the_text_nor_its_layout(in_root, name):
+    """Same machine, same picture: a state added beside the others (joined to nothing)
+    only adds lines to the dot and Mermaid text, and leaves every other state where it
+    was relative to the others, so that a committed diagram's diff stays small."""
+    from sclint.reporters.mermaid import to_mermaid
+
+    model = model_of(drawn_path(name))
+    (machine,) = model.machines.values()
+    edited = with_state_beside(model, machine.usr, "Afaraway")
+    for write in (lambda m: to_dot(m, [], show_legend=False), lambda m: to_mermaid(m, [])):
+        before, after = write(model).splitlines(), write(edited).splitlines()
+        assert [line for line in after if line in before] == before, "lines of the other states changed"
+    ids = [dot_id(usr) for usr in machine.states]
+    before = relative_order(render_dot(to_dot(model, [])), ids)
+    after = relative_order(render_dot(to_dot(edited, [])), ids)
+    assert before == after, f"moved: {sorted(before ^ after)[:6]}"
+
+
+def receiver_model() -> Model:
+    """A receiver that five states leave for Idle on EvGarbled (as a GPS reader's machine
+    returns to its first state on every invalid word): the thicket of issue 30, 7."""
+    at = Location("receiver.cpp", 3, 1)
+    machine = Machine("c:@S@Receiver", "Receiver", "sync", at, initial=["c:@S@Idle"])
+    names = ["Idle", "Header", "Length", "Payload", "Checksum", "Trailer"]
+    states = {
+        f"c:@S@{n}": State(f"c:@S@{n}", n, machine.usr, machine.usr, at, has_reactions_typedef=True) for n in names
+    }
+    for here, there in zip(names, [*names[1:], names[1]], strict=True):  # Trailer starts over at Header
+        states[f"c:@S@{here}"].reactions = [
+            Reaction(f"c:@S@{here}", "transition", "c:@S@EvNext", at, targets=(f"c:@S@{there}",))
+        ]
+    for name in names[1:]:
+        garbled = Reaction(f"c:@S@{name}", "transition", "c:@S@EvGarbled", at, targets=("c:@S@Idle",), index=1)
+        states[f"c:@S@{name}"].reactions.append(garbled)
+    machine.states = states
+    events = {"c:@S@EvNext": "EvNext", "c:@S@EvGarbled": "EvGarbled"}
+    return Model(
+        machines={machine.usr: machine},
+        names={machine.usr: "Receiver", **{u: s.name for u, s in states.items()}, **events},
+    )
+
+
+def test_group_shared_draws_a_reaction_many_states_share_as_one_arrow():
+    """Issue 30, 7: many states' reactions to one event and target (GPS: eleven
+    Ev_gps_word_invalid back to S0) made a thicket; --group-shared N draws them as one
+    arrow through a junction, in dot and in Mermaid."""
+    from sclint.reporters.mermaid import to_mermaid
+
+    model = receiver_model()
+    assert to_dot(model, []).count('label="EvGarbled"') == 5
+    text = to_dot(model, [], shared_from=3)
+    assert text.count('label="EvGarbled"') == 1 and text.count('shape="diamond"') == 1
+    junction = next(re.finditer(r'"([^"]+\.junction)" \[', text)).group(1)
+    assert len(re.findall(rf'-> "{re.escape(junction)}"', text)) == 5
+    picture = render_dot(text)
+    assert picture.box(junction, "node") is not None
+    assert to_dot(model, [], shared_from=6).count('label="EvGarbled"') == 5  # only five share it
+    mermaid = to_mermaid(model, [], shared_from=3)
+    assert mermaid.count("<<choice>>") == 1 and mermaid.count(": EvGarbled") == 1
+    assert mermaid.count("--> Idle_shared1") == 5

@@ -53,7 +53,8 @@ def test_an_orthogonal_states_transitions_stand_in_their_region(in_root):
 
 def test_an_arrow_into_a_nested_state_meets_its_outermost_composite(in_root):
     text = to_mermaid(model_of(CONSTRUCTS / "transition_into_nested.cpp"), [])
-    assert "player__Paused --> player__Playback : EvPause (to Stopped)" in text
+    # one transition for the two reactions from Paused into Playback (issue 30, 3)
+    assert "player__Paused --> player__Playback : EvPlay (to Playing)<br/>EvPause (to Stopped)" in text
     assert "player__Standby --> player__Powered : EvPower (to Stopped)" in text
     assert "player__Stopped" not in text[text.index('    }\n    state "Standby"') :]
 
@@ -122,6 +123,10 @@ def test_mermaid_snapshot(in_root, path):
 def test_a_shadowed_reaction_says_so_on_its_transition(in_root):
     """Mermaid cannot grey out one transition: the label and a comment say it is never used."""
     text = to_mermaid(model_of(FIXTURES / "rules" / "duplicate-reaction" / "duplicate.cpp"), [])
-    assert "duplicated__Idle --> duplicated__Idle : EvGo (shadowed, SC201)" in text
+    # a leaf's self-transition is a bare loop, listed in the state (issue 30: Mermaid put
+    # the loop's label over the state's other labels)
+    assert (
+        "duplicated__Idle : \u21ba EvGo (shadowed, SC201)" in text and "duplicated__Idle --> duplicated__Idle\n" in text
+    )
     assert "duplicated__Idle --> duplicated__Moving : EvGo\n" in text
     assert "%% (shadowed, SC201): a reaction Boost never uses" in text

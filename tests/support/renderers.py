@@ -228,9 +228,11 @@ def render_dot(dot_text: str) -> DotPicture:
     assert not done.stderr, done.stderr  # a warning (e.g. an ignored lhead) is a drawing bug
     groups = [g for g in ET.fromstring(done.stdout).iter(f"{SVG}g") if g.get("class") in ("node", "edge", "cluster")]
     return DotPicture(
-        parts=[(g.get("id"), bounds(shape_points(g)), g.get("class")) for g in groups if g.get("class") != "edge"],
-        edges=[edge_ends(g) for g in groups if g.get("class") == "edge"],
-        edge_ids=[g.get("id") for g in groups if g.get("class") == "edge"],
+        # (an arrow's label is a node of text alone: no shape to take a box of)
+        parts=[(g.get("id"), bounds(points), g.get("class")) for g in groups if (points := shape_points(g))],
+        # (an invisible edge, which orders regions, draws no line)
+        edges=[edge_ends(g) for g in groups if g.get("class") == "edge" and g.find(f".//{SVG}path") is not None],
+        edge_ids=[g.get("id") for g in groups if g.get("class") == "edge" and g.find(f".//{SVG}path") is not None],
     )
 
 
@@ -293,12 +295,12 @@ class Geometry:
     """A diagram as chromium laid it out (NAME.geometry.json), in page pixels."""
 
     labels: list[Label]
-    #: (edge id, title, points along its line and arrowhead) of every edge; a dot edge's
-    #: title is "tail->head"
-    lines: list[tuple[str, str, list[Point]]]
+    #: (edge, points along its line and arrowhead) of every edge: Mermaid's by its id,
+    #: dot's by its title, "tail->head"
+    lines: list[tuple[str, list[Point]]]
     nodes: list[tuple[str, Box]]
-    #: (id, title, box) of every frame: machine, composite, region, legend
-    frames: list[tuple[str, str, Box]]
+    #: (name, box) of every frame: machine, composite, region, legend
+    frames: list[tuple[str, Box]]
 
 
 def geometry(folder: Path, name: str) -> Geometry:
@@ -306,9 +308,9 @@ def geometry(folder: Path, name: str) -> Geometry:
     data = json.loads((folder / f"{name}.geometry.json").read_text())
     return Geometry(
         labels=[Label(label["edge"], label["text"], Box(*label["box"])) for label in data["labels"]],
-        lines=[(line["edge"], line["title"], [Point(*p) for p in line["points"]]) for line in data["lines"]],
+        lines=[(line["edge"], [Point(*p) for p in line["points"]]) for line in data["lines"]],
         nodes=[(node["id"], Box(*node["box"])) for node in data["nodes"]],
-        frames=[(frame["id"], frame["title"], Box(*frame["box"])) for frame in data["frames"]],
+        frames=[(frame["id"], Box(*frame["box"])) for frame in data["frames"]],
     )
 
 
@@ -339,17 +341,11 @@ class Legibility:
 
 
 def line_of(drawing: Geometry, edge: str) -> list[Point]:
-    """The points of an edge's line; a dot edge drawn in two halves through an invisible
-    detour point (``tail->X.detour``, ``X.detour->head``) is one line."""
-    points, tails = [], set()
-    for ident, title, drawn in drawing.lines:
-        if ident == edge:
-            points += drawn
-            tails.add(title.split("->")[0])
-    for _, title, drawn in drawing.lines:
-        if title.endswith(".detour") and title.split("->")[-1] in tails:
-            points += drawn
-    return points
+    """The points of the line a label names: its edge's, or for a dot label drawn as a
+    node of its own (``ID.label``), the two edges that run through it."""
+    if edge.endswith(".label"):
+        return [p for name, drawn in drawing.lines if edge in name.split("->") for p in drawn]
+    return [p for name, drawn in drawing.lines if name == edge for p in drawn]
 
 
 def legibility(drawing: Geometry) -> Legibility:
@@ -364,11 +360,11 @@ def legibility(drawing: Geometry) -> Legibility:
             if overlap(label.box, box):
                 found.overlaps.append(f"label {name} overlaps node {node}")
         line = line_of(drawing, label.edge)
-        for frame, title, box in drawing.frames:
+        for frame, box in drawing.frames:
             if overlap(label.box, box) and not label.box.inside(box, slack=TOUCH):
-                found.crossings.append(f"label {name} crosses the border of {title or frame}")
+                found.crossings.append(f"label {name} crosses the border of {frame}")
             elif line and all(p.box(0).inside(box, slack=TOUCH) for p in line) and not label.box.inside(box, TOUCH):
-                found.crossings.append(f"label {name} lies outside {title or frame}, which holds its line")
+                found.crossings.append(f"label {name} lies outside {frame}, which holds its line")
         if not line:
             found.far.append(f"label {name} names no line ({label.edge})")
         else:

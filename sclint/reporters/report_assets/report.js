@@ -312,7 +312,7 @@
       for (const key of around) {
         this.states.get(key)?.classList.add("in-focus");
       }
-      for (const edge of this.svg.querySelectorAll("g.edge[data-from]")) {
+      for (const edge of this.svg.querySelectorAll("g.edge[data-from], g.node[data-from]")) {
         const targets = edge.dataset.to.split(" ");
         const touches = edge.dataset.from === this.selected || targets.includes(this.selected);
         if (touches && around.has(edge.dataset.from)) {

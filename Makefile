@@ -9,12 +9,19 @@ INSTALLED := $(VENV)/.installed
 # the Boost.Statechart examples that Debian ships in libboost1.74-doc, configure the
 # CMake project of fixtures/projects with cmake, build a clang plugin with gcc (to show
 # that sclint loads none), and draw the Mermaid diagrams and pages in Debian's chromium,
-# through node (tools/package.json).
+# through node (tools/package.json); Java runs PlantUML's jar, which Maven fetches, and
+# doxygen builds the documentation project of docs/doxygen.md.
 DEMO_PACKAGES := libboost-dev graphviz
-TEST_PACKAGES := $(DEMO_PACKAGES) libboost1.74-doc cmake gcc chromium nodejs
+TEST_PACKAGES := $(DEMO_PACKAGES) libboost1.74-doc cmake gcc chromium nodejs default-jre-headless maven doxygen
 JOBS ?= 2
-# The real Mermaid (mermaid-cli and puppeteer, pinned by tools/package-lock.json).
+# The real Mermaid (mermaid-cli and puppeteer), SCXML interpreter (SCION) and XState,
+# pinned by tools/package-lock.json.
 RENDERERS := tools/node_modules/.installed
+# PlantUML itself, which draws the PlantUML export in the tests: the MIT-licensed build of
+# its jar from Maven Central, by version and checksum, fetched by Maven's own client.
+PLANTUML_VERSION := 1.2026.10
+PLANTUML_SHA256 := b0387a5d8edf062a288017fa1b52aa1774ae6f7e90705194eaecff5ab8b80662
+PLANTUML := tools/plantuml/plantuml-mit-$(PLANTUML_VERSION).jar
 
 .PHONY: demo test test-fast lint soak debian-packages clean
 
@@ -43,7 +50,7 @@ demo: debian-packages $(INSTALLED)
 # The tests also pip-install sclint into a venv of the oldest and of the newest Python
 # they find (pyenv's, else python3.X on PATH; tests/integration/test_python_versions.py).
 test: PACKAGES = $(TEST_PACKAGES)
-test: debian-packages $(INSTALLED) $(RENDERERS)
+test: debian-packages $(INSTALLED) $(RENDERERS) $(PLANTUML)
 	$(BIN)/ruff check .
 	$(BIN)/pytest -n $(JOBS) -q
 
@@ -90,5 +97,15 @@ $(RENDERERS): tools/package.json tools/package-lock.json
 	cd tools && PUPPETEER_SKIP_DOWNLOAD=1 npm ci --no-audit --no-fund --loglevel=error
 	@touch $@
 
+# The jar goes to a folder of its own (the tests take the one jar in it), checked before
+# it is moved there.
+$(PLANTUML):
+	@command -v mvn >/dev/null || { echo "sclint's tests need Maven (sudo apt-get install maven)"; exit 1; }
+	rm -rf tools/plantuml && mkdir -p tools/plantuml/.download
+	mvn -q -B org.apache.maven.plugins:maven-dependency-plugin:3.6.1:copy \
+	  -Dartifact=net.sourceforge.plantuml:plantuml-mit:$(PLANTUML_VERSION) -DoutputDirectory=tools/plantuml/.download
+	echo "$(PLANTUML_SHA256)  tools/plantuml/.download/plantuml-mit-$(PLANTUML_VERSION).jar" | sha256sum --check --quiet
+	mv tools/plantuml/.download/plantuml-mit-$(PLANTUML_VERSION).jar $@ && rm -rf tools/plantuml/.download
+
 clean:
-	rm -rf $(VENV) out .sclint_cache tools/node_modules
+	rm -rf $(VENV) out .sclint_cache tools/node_modules tools/plantuml

@@ -8,7 +8,12 @@ so that same-named states in different composites stay apart.
 
 from __future__ import annotations
 
+from collections.abc import Callable, Iterable
+from typing import TypeVar
+
 from sclint.model import Machine, Model
+
+K = TypeVar("K")
 
 
 def split_scope(name: str) -> list[str]:
@@ -48,3 +53,22 @@ class Namer:
             return self.model.name(state_usr)
         chain = [state_usr, *self.machine.ancestors(state_usr)]
         return "/".join(self.name(usr) for usr in reversed(chain))
+
+
+def distinct_ids(named: Iterable[tuple[K, str]], mangle: Callable[[str], str], joiner: str = "_") -> dict[K, str]:
+    """An identifier for each key from its name by a format's rule (``mangle``); names
+    that the rule makes alike (``a::S`` and ``a_S``) stay apart by a number after the
+    later ones (``a_S``, ``a_S_2``).  A name the rule leaves as it is keeps it (``a_S``);
+    the others take theirs in the order given, so the same model always gives the same
+    identifiers."""
+    pairs = [(key, name, mangle(name)) for key, name in named]
+    ids: dict[K, str] = {}
+    taken: set[str] = set()
+    for key, _, base in sorted(pairs, key=lambda pair: pair[1] != pair[2]):  # stable: in order otherwise
+        ident, n = base, 1
+        while ident in taken:
+            n += 1
+            ident = f"{base}{joiner}{n}"
+        ids[key] = ident
+        taken.add(ident)
+    return {key: ids[key] for key, _, _ in pairs}

@@ -372,3 +372,67 @@ def legibility(drawing: Geometry) -> Legibility:
             if gap > NEAR:
                 found.far.append(f"label {name} lies {gap:.0f} px from its line")
     return found
+
+# --- PlantUML -------------------------------------------------------------------------
+
+#: The one PlantUML jar the Makefile fetched (its version and checksum are the Makefile's).
+PLANTUML_FOLDER = TOOLS / "plantuml"
+
+
+def plantuml_jar() -> Path:
+    jars = sorted(PLANTUML_FOLDER.glob("plantuml-mit-*.jar"))
+    if len(jars) != 1 or not Path("/usr/bin/java").exists():
+        pytest.fail("PlantUML is not installed: run `make test` (it fetches the jar; Debian's Java runs it)")
+    return jars[0]
+
+
+def render_plantuml(files: list[Path]) -> subprocess.CompletedProcess:
+    """Draw .puml files as SVG beside them, in one Java process: ``-failfast2`` checks
+    every file before drawing any and fails on the first error."""
+    command = ["java", "-Djava.awt.headless=true", "-jar", str(plantuml_jar()), "-failfast2", "-tsvg"]
+    return subprocess.run([*command, *map(str, files)], capture_output=True, text=True, timeout=600)
+
+
+@dataclass
+class PlantumlPicture:
+    """PlantUML's SVG read back: the box of each state by the tooltip sclint gives it
+    (its qualified name, then its place in parentheses), and the dashed lines PlantUML parts regions with."""
+
+    states: dict[str, Box]
+    dividers: list[Box]
+
+    def regions_of(self, composite: Box) -> list[Box]:
+        """The regions PlantUML drew in a composite: its box cut at the dividers inside
+        it (those inside an inner composite are that one's)."""
+        inner = [box for box in self.states.values() if box.inside(composite) and box != composite]
+        own = [d for d in self.dividers if d.inside(composite) and not any(d.inside(b) for b in inner)]
+        if not own:
+            return [composite]
+        horizontal = all(d.bottom - d.top < d.right - d.left for d in own)
+        cuts = sorted((d.top if horizontal else d.left) for d in own)
+        start, end = (composite.top, composite.bottom) if horizontal else (composite.left, composite.right)
+        edges = [start, *cuts, end]
+        if horizontal:
+            return [Box(composite.left, a, composite.right, b) for a, b in zip(edges, edges[1:], strict=False)]
+        return [Box(a, composite.top, b, composite.bottom) for a, b in zip(edges, edges[1:], strict=False)]
+
+
+def plantuml_picture(svg: str) -> PlantumlPicture:
+    """States are the links around rectangles (sclint links every state to its source);
+    a link's title is the state's qualified name and its place in parentheses."""
+    root = ET.fromstring(svg)
+    states: dict[str, Box] = {}
+    for link in root.iter(f"{SVG}a"):
+        title = link.get("title") or ""
+        rects = [[float(r.get(k)) for k in ("x", "y", "width", "height")] for r in link.iter(f"{SVG}rect")]
+        if not rects or not title.endswith(")"):
+            continue
+        # a composite's outline is its largest rectangle (others fill its name and description)
+        x, y, w, h = max(rects, key=lambda r: r[2] * r[3])
+        states.setdefault(title.rpartition(" (")[0], Box(x, y, x + w, y + h))
+    dividers = []
+    for line in root.iter(f"{SVG}line"):
+        if "stroke-dasharray" in (line.get("style") or ""):
+            x1, y1, x2, y2 = (float(line.get(k)) for k in ("x1", "y1", "x2", "y2"))
+            dividers.append(Box(min(x1, x2), min(y1, y2), max(x1, x2), max(y1, y2)))
+    return PlantumlPicture(states, dividers)

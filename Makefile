@@ -10,7 +10,7 @@ INSTALLED := $(VENV)/.installed
 # CMake project of fixtures/projects with cmake, build a clang plugin with gcc (to show
 # that sclint loads none), and draw the Mermaid diagrams and pages in Debian's chromium,
 # through node (tools/package.json); Java runs PlantUML's jar, which Maven fetches, and
-# doxygen builds the documentation project of docs/doxygen.md.
+# doxygen builds the project of docs/documentation-tools.md.
 DEMO_PACKAGES := libboost-dev graphviz
 TEST_PACKAGES := $(DEMO_PACKAGES) libboost1.74-doc cmake gcc chromium nodejs default-jre-headless maven doxygen
 JOBS ?= 2

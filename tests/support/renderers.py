@@ -373,6 +373,7 @@ def legibility(drawing: Geometry) -> Legibility:
                 found.far.append(f"label {name} lies {gap:.0f} px from its line")
     return found
 
+
 # --- PlantUML -------------------------------------------------------------------------
 
 #: The one PlantUML jar the Makefile fetched (its version and checksum are the Makefile's).

@@ -137,7 +137,9 @@ class XstateWriter:
         assert reaction is not None
         found: dict = {}
         if transition.target is not None:
-            found["target"] = "#" + self.node_id(transition.target)
+            # Boost exits the reacting state even when the target is inside it or is it
+            # (as SCXML's external transitions do); XState v5 does so only when told
+            found.update(target="#" + self.node_id(transition.target), reenter=True)
         if transition.result:
             result = transition.result
             if transition.target is not None and result == "transit":

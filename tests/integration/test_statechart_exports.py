@@ -13,7 +13,7 @@ import random
 from hypothesis import HealthCheck, Phase, given, settings
 from hypothesis import strategies as st
 
-from charts import charts, expected_model
+from charts import Chart, ReactionSpec, StateSpec, charts, expected_model
 from interpreters import exported, random_runs, run_interpreters
 from models import model_of
 from renderers import drawn_inputs, drawn_path
@@ -57,6 +57,24 @@ def test_every_fixture_machine_loads_and_runs_alike_in_scion_and_xstate(in_root)
     scion, xstate = run_interpreters(machines, runs)
     wrong = disagreements(machines, runs, scion, xstate)
     assert not wrong, "\n".join(wrong)
+
+
+def test_a_transition_into_the_reacting_state_exits_it_first():
+    """Boost exits the reacting state for a target inside it (here its own deep history),
+    so that the history it stores on the way is what the target restores; SCXML's
+    external transitions do so, XState v5's only with ``reenter``."""
+    outer = StateSpec("Outer", None, 0, 0, initial=["Middle"], history="deep")
+    middle = StateSpec("Middle", "Outer", 0, 0, initial=["Inner"])
+    inner = StateSpec("Inner", "Middle", 0, 0)
+    other = StateSpec("Other", "Outer", 0, 0)
+    outer.reactions.append(ReactionSpec("transition", "EvBack", target="Other", history="deep"))
+    model = expected_model([Chart("back", "Machine", "Outer", ["EvBack"], [outer, middle, inner, other])])
+    (usr,) = model.machines
+    machine = exported(model, usr, "back")
+    scion, xstate = run_interpreters([machine], [[[("back::EvBack", None)]]])
+    for runs in (scion[0], xstate[0]):
+        assert runs.error is None
+        assert runs.configurations == [[{("state", "back::Inner", None)}] * 2]
 
 
 def test_generated_machines_load_and_run_alike_in_scion_and_xstate():

@@ -36,6 +36,7 @@ DEFECTS: dict[tuple[str, str], str] = {
     ("constructs/custom_reaction_results.cpp", "mermaid"): "1 overlapping",
     ("document/motion_new.cpp", "mermaid"): "2 overlapping",
     ("document/motion_old.cpp", "mermaid"): "2 overlapping",
+    ("real/metaprogrammed_reactions/pump.cpp", "mermaid"): "1 overlapping",
     ("rules/dead-end-state/clean.cpp", "mermaid"): "3 far (27-30 px)",
     ("rules/equivalent-events/clean.cpp", "mermaid"): "1 overlapping",
     ("rules/invalid-orthogonal-region/invalid_region.cpp", "mermaid"): "1 crossing",

@@ -7,9 +7,8 @@ working tree's (build folders are not in git): each entry's paths below the repo
 top folder are moved below the temporary checkout's, and entries whose file the revision
 does not have are left out (that revision has no such TU).
 
-subprocess, tempfile and shutil are imported where git runs: every command imports this
-module for CheckoutError (cli.py's error handling), and a warm ``sclint check`` should
-not pay for what only ``sclint diff`` uses.
+subprocess, tempfile and shutil are imported where git runs: a warm ``sclint check``
+should not pay for what only ``sclint diff`` uses.
 """
 
 from __future__ import annotations

@@ -17,6 +17,7 @@ from __future__ import annotations
 from collections.abc import Callable
 
 from sclint import suppress
+from sclint.analyzer import in_scope
 from sclint.baseline import new_findings
 from sclint.config import Config
 from sclint.findings import Finding
@@ -29,11 +30,12 @@ def lint(
     model: Model,
     config: Config,
     *,
-    in_scope: Callable[[str], bool] | None = None,
+    scope: list[str] | None = None,
     baseline: set[Fingerprint] | None = None,
     read_source: Callable[[str], str] = suppress.read_source,
 ) -> list[Finding]:
-    """The findings to show, sorted by location.  ``read_source(path)`` gives the text
+    """The findings to show, sorted by location.  ``scope``: the paths whose findings
+    alone are kept (``Session.scope``; None: all); ``read_source(path)`` gives the text
     whose ``NOSCLINT`` comments count (an editor's unsaved text, for ``sclint lsp``)."""
     enabled = config.enabled_rules()
     findings = config.apply(run_all(model, enabled))
@@ -44,8 +46,8 @@ def lint(
         if current.phase == "suppressions":
             kept += config.apply(with_rule_defaults(current, current.check(comments)))
     kept.sort(key=Finding.sort_key)
-    if in_scope is not None:
-        kept = [f for f in kept if in_scope(f.location.file)]
+    if scope is not None:
+        kept = [f for f in kept if in_scope(f.location.file, scope)]
     if baseline is not None:
         kept = new_findings(kept, baseline)
     return kept

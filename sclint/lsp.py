@@ -30,13 +30,9 @@ from urllib.parse import unquote, urlparse
 from lsprotocol import types
 from pygls.lsp.server import LanguageServer
 
-from sclint import __version__, suppress
-from sclint.analyzer import HEADER_SUFFIXES, OTHER_CODE_SUFFIXES, SOURCE_SUFFIXES, AnalysisError, Request, analyze
-from sclint.analyzer.cache import default_dir as default_cache_dir
-from sclint.analyzer.compdb import DatabaseError
+from sclint import UserError, __version__, suppress
+from sclint.analyzer import HEADER_SUFFIXES, OTHER_CODE_SUFFIXES, SOURCE_SUFFIXES, analyze
 from sclint.analyzer.runner import default_jobs
-from sclint.cli import file_config
-from sclint.config import ConfigError
 from sclint.docs import help_uri
 from sclint.findings import Finding
 from sclint.lint import lint
@@ -47,6 +43,7 @@ from sclint.reporters.dot import to_dot
 from sclint.reporters.mermaid import to_mermaid
 from sclint.reporters.names import Namer
 from sclint.rules import find_rule
+from sclint.session import prepare
 
 #: After an edit, the analysis waits this long for the next keystroke (initializationOptions' debounceMs).
 DEBOUNCE_MS = 300
@@ -116,20 +113,16 @@ def run_analysis(texts: dict[str, str], settings: Settings) -> Analysis:
         path: text for path, text in texts.items() if not os.path.isfile(path) or suppress.read_source(path) != text
     }
     try:
-        config = file_config(sorted(texts))
-        request = Request(
-            paths=sorted(texts),
-            build_dir=settings.compile_commands_dir or config.compile_commands,
-            extra_args=config.extra_args + settings.flags,
+        session = prepare(
+            sorted(texts),
+            build_dir=settings.compile_commands_dir,
+            extra_args=settings.flags,
             jobs=default_jobs(),
-            cache_dir=default_cache_dir(),
             unsaved=unsaved,
         )
-        if config.exclude:
-            request.exclude = config.excluded
-        model = analyze(request)
-        findings = lint(model, config, read_source=lambda path: text_of(texts, path))
-    except (AnalysisError, DatabaseError, ConfigError) as err:
+        model = analyze(session.request)
+        findings = lint(model, session.config, read_source=lambda path: text_of(texts, path))
+    except UserError as err:  # a configuration, database or input sclint cannot use
         return Analysis(Model(), [], texts, problem=str(err))
     return Analysis(model, findings, texts)
 

@@ -172,6 +172,19 @@ def shard_document(analysis: Analysis, owned: list[int], shard: tuple[int, int])
     return factsdata.dumps({"schema": SCHEMA, **_encode(relocate(data, root, ROOT_MARK))})
 
 
+def shard_summary(analysis: Analysis, owned: list[int], shard: tuple[int, int]) -> str:
+    """What ``sclint facts`` says of its shard: how many of the plan's units it owned and
+    how each was had (parsed, from the cache, skipped by the pre-filter, no facts)."""
+    failed = sum(isinstance(analysis.results[n], Failure) for n in owned)
+    skipped = len(analysis.screening.skipped) if analysis.screening else 0
+    cached = len(analysis.from_cache)
+    return (
+        f"shard {shard[0]}/{shard[1]}: {len(owned)} of {len(analysis.commands)} translation units: "
+        f"{len(owned) - cached - skipped - failed} parsed, {cached} from the cache, {skipped} skipped by the "
+        f"pre-filter, {failed} gave no facts"
+    )
+
+
 def read_shard(path: str) -> Shard:
     """A shard file, checked whole and moved below the current folder; ShardError else."""
     try:

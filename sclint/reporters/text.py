@@ -7,9 +7,10 @@ path:line:col: note: related message
 from __future__ import annotations
 
 from collections import Counter
+from collections.abc import Callable
 
 from sclint.findings import SEVERITIES, Finding
-from sclint.model import Diagnostic, Location, Model
+from sclint.model import Diagnostic, Location, Model, project_errors
 
 
 def render(model: Model, findings: list[Finding]) -> str:
@@ -53,3 +54,43 @@ def summary(model: Model, findings: list[Finding]) -> str:
     counts = Counter(f.severity for f in findings)
     parts = [plural(counts[s], s) for s in reversed(SEVERITIES) if counts[s]]
     return f"{', '.join(parts) or 'no findings'} in {plural(len(model.files), 'file')}"
+
+
+def verbose_lines(model: Model, in_scope: Callable[[str], bool]) -> list[str]:
+    """What ``check -v`` prints on stderr: what sclint could not resolve or did not
+    parse, its notes on the parse (each once, with how many translation units it
+    concerns) and every error clang reported in a project file, also those SC001 sums up.
+    ``in_scope(path)``: whether the run reports on that file (``Session.in_scope``)."""
+    lines = []
+    for machine in model.machines.values():
+        if not machine.states:
+            at = machine.location
+            why = "no state sclint saw has it as context"
+            lines.append(f"sclint: unresolved: {at.file}:{at.line}: machine '{machine.name}': {why}")
+    for unplaced in model.unplaced:
+        at = unplaced.location
+        where = f"{at.file}:{at.line}: state '{unplaced.name}'"
+        lines.append(f"sclint: unresolved: {where} is in no machine: {unplaced.reason}")
+    for state in model.states():
+        for reason in state.unresolved:
+            at = state.location
+            lines.append(f"sclint: unresolved: {at.file}:{at.line}: state '{state.name}': {reason}")
+    if model.skipped:
+        lines.append(
+            f"sclint: skipped {len(model.skipped)} of {len(model.files)} translation units: "
+            "no file they include names Boost.Statechart or a class of the others' machines"
+        )
+    for file, why in model.in_doubt:
+        lines.append(f"sclint: parsed {file}, though it may not use Boost.Statechart: {why}")
+    notes: dict[str, list[str]] = {}
+    for diagnostic in model.diagnostics:
+        if diagnostic.severity == "note" and in_scope(diagnostic.file):
+            notes.setdefault(diagnostic.message, []).append(diagnostic.file)
+    for message, files in notes.items():
+        where = files[0] if len(files) == 1 else f"{len(files)} translation units"
+        lines.append(f"sclint: note: {where}: {message}")
+    for error in project_errors(model.diagnostics):
+        if in_scope(error.file):
+            at = f"{error.file}:{error.line}:{error.column}"
+            lines.append(f"sclint: clang: {at}: {error.severity}: {error.message}")
+    return lines

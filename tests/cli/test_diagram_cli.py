@@ -3,8 +3,9 @@
 from __future__ import annotations
 
 from paths import FIXTURES
-from sclint import cli
-from sclint.cli import machine_file_names, main
+from sclint.cli import diagram as diagram_command
+from sclint.cli import main
+from sclint.cli.diagram import machine_file_names
 from sclint.model import Location, Machine
 
 SEVERAL = str(FIXTURES / "constructs" / "several_machines.cpp")
@@ -120,7 +121,7 @@ def test_machines_named_alike_get_a_file_each_told_apart_by_source_and_the_run_s
     """The 2013 thesis's two versions of FSMMotion, two programs in one folder."""
     written = []
     monkeypatch.setattr(
-        cli, "write_output", lambda path, text: written.append(path) or (tmp_path / path).write_text(text)
+        diagram_command, "write_output", lambda path, text: written.append(path) or (tmp_path / path).write_text(text)
     )
     assert main(["diagram", str(FIXTURES / "document"), "-o", "{machine}.mmd"]) == 0
     assert len(written) == len(set(written)) == 9  # no file written twice

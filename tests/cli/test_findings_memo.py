@@ -19,6 +19,7 @@ import pytest
 from cli_process import GOOD_CHART
 from paths import FIXTURES
 from sclint import cli
+from sclint.cli import check as check_command
 from sclint.memo import FORMAT
 
 #: cli_process's machine split in two: Orphan, which nothing enters (SC101), in the
@@ -55,7 +56,7 @@ def check(capsys, *argv: str, cache: str = "../cache") -> tuple[int, str, list[s
 
 
 def reused(err: list[str]) -> bool:
-    return cli.REUSED in err
+    return check_command.REUSED in err
 
 
 def memo_entries(cache: Path) -> list[Path]:
@@ -68,12 +69,12 @@ def test_a_warm_run_with_nothing_changed_reuses_the_findings(project, capsys):
     assert not reused(first[2])
     second = check(capsys, "-v", ".")
     assert reused(second[2])
-    assert second == (first[0], first[1], [cli.REUSED, *first[2]])
+    assert second == (first[0], first[1], [check_command.REUSED, *first[2]])
     assert first[0] == cli.EXIT_FINDINGS and "[SC101 unreachable-state]" in first[1]
     assert any(line.startswith("sclint: skipped 1 of 2 translation units") for line in first[2])
 
 
-@pytest.mark.parametrize("output_format", cli.CHECK_FORMATS)
+@pytest.mark.parametrize("output_format", check_command.FORMATS)
 def test_reused_findings_show_as_the_full_pipeline_shows_them(output_format, tmp_path, monkeypatch, capsys):
     """Findings with notes (SC201), a clang error in a Boost header shown at the project
     line that instantiated it, a skipped TU: every format, the exit code and stderr."""
@@ -85,7 +86,7 @@ def test_reused_findings_show_as_the_full_pipeline_shows_them(output_format, tmp
     full = check(capsys, "--format", output_format, "-v", ".", cache="cache")
     again = check(capsys, "--format", output_format, "-v", ".", cache="cache")
     assert reused(again[2]) and not reused(full[2])
-    assert again == (full[0], full[1], [cli.REUSED, *full[2]])
+    assert again == (full[0], full[1], [check_command.REUSED, *full[2]])
     if output_format == "text":
         assert "instantiated from here" in full[1] and full[1].count("note:") == 2
 

@@ -24,7 +24,6 @@ import pytest
 
 from paths import ROOT
 from sclint import cli
-from sclint.reporters import table
 
 #: Modules whose import a command that parses nothing, or builds no graph, must not pay.
 HEAVY = ("networkx", "clang", "sclint.analyzer.libclang", "sclint.reporters")
@@ -79,10 +78,6 @@ def test_a_run_that_analyses_imports_what_it_needs(tmp_path):
     assert {"networkx", "clang.cindex", "sclint.reporters.text"} <= set(modules)
 
 
-def test_the_table_formats_the_parser_offers_are_the_reporters():
-    assert cli.TABLE_FORMATS == table.FORMATS
-
-
 def test_a_check_whose_findings_are_reused_imports_no_graph_library_parser_or_rule(tmp_path):
     source = tmp_path / "chart.cpp"
     source.write_text(CHART)
@@ -122,8 +117,8 @@ def test_the_parser_of_no_command_lists_every_command_and_adds_no_command_option
     with pytest.raises(SystemExit):
         parser.parse_args(["--help"])
     listed = " ".join(capsys.readouterr().out.split())
-    for name, (summary, _, _) in cli.COMMANDS.items():
-        assert f"{name} {summary}" in listed
+    for name, info in cli.COMMANDS.items():
+        assert f"{name} {info.summary}" in listed
 
 
 @pytest.mark.parametrize("command", sorted(cli.COMMANDS))
@@ -141,12 +136,6 @@ def test_a_command_line_is_read_with_the_options_of_the_command_it_names(command
     with pytest.raises(SystemExit):
         cli.parse_arguments([command, "--help"])
     assert capsys.readouterr().out.startswith(f"usage: sclint {command} ")
-
-
-def test_the_cache_settings_the_help_names_are_the_caches():
-    from sclint.analyzer import cache
-
-    assert (cli.CACHE_ENV, cli.CACHE_DEFAULT) == (cache.CACHE_ENV, cache.DEFAULT_DIR)
 
 
 @pytest.mark.parametrize("columns", ["50", "200", "", "junk"])

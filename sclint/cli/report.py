@@ -1,0 +1,53 @@
+"""``sclint report``: one self-contained HTML file with the diagrams, tables and findings."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+
+from sclint.cli import EXIT_CLEAN, EXIT_FAILURE
+from sclint.cli.inputs import (
+    add_findings_arguments,
+    add_input_arguments,
+    analyze_for_linting,
+    baseline_of,
+    print_failures,
+    session_of,
+)
+from sclint.cli.output import links_from, write_output
+from sclint.render import GraphvizMissing, RenderError, render
+from sclint.reporters.dot import dot_of, to_dot
+from sclint.reporters.report import render as html_report
+from sclint.reporters.text import summary as findings_summary
+
+
+def add_arguments(parser: argparse.ArgumentParser) -> None:
+    add_input_arguments(parser, "report")
+    parser.add_argument(
+        "-o", dest="output", metavar="FILE", required=True, help="the HTML file to write (- writes to stdout)"
+    )
+    add_findings_arguments(parser)
+
+
+def run(args: argparse.Namespace, extra: list[str]) -> int:
+    """The findings are check's (configuration, --select/--ignore, suppressions, scope,
+    baseline), the diagrams diagram's SVG.  Exit 0 when written; 2 when it could not be,
+    or when some file gave no facts (the report names them, as its summary's "failed")."""
+    session = session_of(args, extra)
+    baseline = baseline_of(args)
+    model, lint = analyze_for_linting(session)
+    findings = lint(model, session.config, scope=session.scope, baseline=baseline)
+    folder = links_from(args.output)
+    try:
+        svgs = {
+            usr: render(to_dot(model, findings, machines=[usr], link_from=folder, show_legend=False), "svg").decode()
+            for usr in model.machines
+        }
+        legend = render(dot_of([], clickable=False), "svg").decode()  # a click in the report selects
+    except (GraphvizMissing, RenderError) as err:
+        print(f"sclint: error: {err}; no report written", file=sys.stderr)
+        return EXIT_FAILURE
+    write_output(args.output, html_report(model, findings, svgs, legend=legend, link_from=folder))
+    print_failures(model)
+    print(findings_summary(model, findings), file=sys.stderr)
+    return EXIT_FAILURE if model.failures else EXIT_CLEAN

@@ -9,7 +9,8 @@ different namespaces stay two; ``name`` is the qualified display name.
 from __future__ import annotations
 
 import re
-from dataclasses import dataclass, field
+from collections.abc import Iterable
+from dataclasses import dataclass, field, replace
 from functools import cached_property
 from typing import TYPE_CHECKING
 
@@ -296,6 +297,12 @@ class Model:
 
     def reactions(self) -> list[Reaction]:
         return [r for m in self.machines.values() for r in m.reactions()]
+
+    def with_machines(self, usrs: Iterable[str]) -> Model:
+        """The same model showing only the machines ``usrs`` (events, diagnostics and the
+        rest as they are): what a command shows when it is asked for some machines."""
+        kept = set(usrs)
+        return replace(self, machines={usr: m for usr, m in self.machines.items() if usr in kept})
 
     def to_json(self) -> dict:
         """The public ``sclint model`` shape (schema ``SCHEMA``)."""

@@ -11,11 +11,20 @@ import sys
 from pathlib import Path
 
 from sclint.cli import EXIT_CLEAN, EXIT_FAILURE, EXIT_FINDINGS, UsageError, split_extra_args
-from sclint.cli.inputs import add_input_arguments, analyze_for_linting, print_failures, session_of
+from sclint.cli.inputs import (
+    add_input_arguments,
+    add_machine_argument,
+    analyze_for_linting,
+    chosen_machines,
+    print_failures,
+    session_of,
+)
 from sclint.cli.output import links_from, read_bytes, write_output
+from sclint.model import Machine, Model
 from sclint.render import GraphvizMissing, RenderError, render
 from sclint.reporters.dot import to_dot
 from sclint.reporters.mermaid import to_mermaid
+from sclint.session import Session
 
 #: Diagram formats by the output's extension; Graphviz renders all but dot and Mermaid.
 DIAGRAM_FORMATS = {".dot": "dot", ".svg": "svg", ".png": "png", ".pdf": "pdf", ".mmd": "mermaid"}
@@ -23,7 +32,7 @@ DIAGRAM_FORMATS = {".dot": "dot", ".svg": "svg", ".png": "png", ".pdf": "pdf", "
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     add_input_arguments(parser, "diagram")
-    parser.add_argument("--machine", metavar="NAME", help="draw only this machine (qualified or unqualified name)")
+    add_machine_argument(parser, "draw")
     parser.add_argument(
         "-o",
         dest="output",
@@ -82,17 +91,9 @@ def machine_file_names(machines) -> dict[str, str]:
     return names
 
 
-def diagram_outputs(model, output: str, wanted: str | None) -> list[tuple[str, list[str]]]:
+def diagram_outputs(machines: list[Machine], output: str) -> list[tuple[str, list[str]]]:
     """(file, machine USRs) pairs: one file per machine with ``{machine}``, else one for all.
     Machines whose names would give one file get one each, and a line says so."""
-    machines = list(model.machines.values())
-    if wanted:
-        machines = [m for m in machines if wanted in (m.name, m.name.rpartition("::")[2])]
-        if not machines:
-            known = ", ".join(m.name for m in model.machines.values()) or "none"
-            raise UsageError(f"no machine named '{wanted}' (machines: {known})")
-    if not machines:
-        raise UsageError("no state machine found in the input")
     if PLACEHOLDER not in output:
         return [(output, [m.usr for m in machines])]
     names = machine_file_names(machines)
@@ -105,6 +106,18 @@ def diagram_outputs(model, output: str, wanted: str | None) -> list[tuple[str, l
         told = ", ".join(f"{files[m.usr]} ({m.name} of {m.location.file})" for m in in_order)
         print(f"sclint: {len(group)} machines would share one file name; writing {told}", file=sys.stderr)
     return [(files[m.usr], [m.usr]) for m in machines]
+
+
+def drawn_machines(model: Model, session: Session, pattern: str | None) -> list[Machine]:
+    """The machines to draw (``chosen_machines``); a usage error when there are none."""
+    machines = chosen_machines(model, session, pattern)
+    if not machines and model.machines:
+        paths = ", ".join(session.request.paths)
+        known = ", ".join(m.name for m in model.machines.values())
+        raise UsageError(f"no machine has its class or a state in {paths} (machines: {known})")
+    if not machines:
+        raise UsageError("no state machine found in the input")
+    return machines
 
 
 def run(args: argparse.Namespace, extra: list[str]) -> int:
@@ -128,7 +141,7 @@ def run(args: argparse.Namespace, extra: list[str]) -> int:
         elif read_bytes(path) != (content.encode("utf-8") if isinstance(content, str) else content):
             stale.append(path)
 
-    for path, machines in diagram_outputs(model, args.output, args.machine):
+    for path, machines in diagram_outputs(drawn_machines(model, session, args.machine), args.output):
         if fmt == "mermaid":
             emit(path, to_mermaid(model, findings, machines=machines, shared_from=args.group_shared))
             continue

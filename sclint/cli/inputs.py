@@ -4,12 +4,14 @@ analysis with its progress bar and notes."""
 from __future__ import annotations
 
 import argparse
+import fnmatch
 import os
 import sys
 from collections.abc import Callable
 
 from sclint.analyzer.cache import CACHE_ENV, DEFAULT_DIR
-from sclint.model import Model
+from sclint.cli import UsageError
+from sclint.model import Machine, Model
 from sclint.session import Session, prepare
 
 #: Said under every command that parses code: argparse cannot show what follows ``--``.
@@ -20,9 +22,22 @@ CLANG_FLAGS_HELP = (
 
 
 def positive_int(text: str) -> int:
-    value = int(text)
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"'{text}' is not a whole number") from None
     if value < 1:
         raise argparse.ArgumentTypeError(f"must be at least 1, not {value}")
+    return value
+
+
+def positive_seconds(text: str) -> float:
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"'{text}' is not a number of seconds") from None
+    if not value > 0:  # also NaN
+        raise argparse.ArgumentTypeError(f"must be more than 0 seconds, not {text}")
     return value
 
 
@@ -44,7 +59,7 @@ def add_input_arguments(parser: argparse.ArgumentParser, command: str, merge: bo
     )
     parser.add_argument(
         "--tu-timeout",
-        type=float,
+        type=positive_seconds,
         default=300.0,
         metavar="SECONDS",
         help="give up a translation unit after this long (default: 300)",
@@ -174,3 +189,39 @@ def print_failures(model: Model) -> None:
     """One line on stderr for each translation unit that gave no facts."""
     for failure in model.failures:
         print(f"sclint: error: {failure.file}: {failure.message}", file=sys.stderr)
+
+
+def add_machine_argument(parser: argparse.ArgumentParser, verb: str) -> None:
+    parser.add_argument(
+        "--machine",
+        metavar="NAME",
+        help=f"{verb} only the machines of this name, qualified or not; a glob ('Cam*', 'robot::*')",
+    )
+
+
+def chosen_machines(model: Model, session: Session, pattern: str | None) -> list[Machine]:
+    """The machines a command shows: those ``--machine`` names (a glob matched against
+    the qualified and the unqualified name), and of those, when paths narrow the report
+    (a compile database's model, paths given), the ones with the machine class or a
+    state in a named file or folder.  A pattern that matches no machine is a usage
+    error naming the machines there are."""
+    machines = list(model.machines.values())
+    if pattern:
+        machines = [m for m in machines if matches_name(m.name, pattern)]
+        if not machines:
+            known = ", ".join(m.name for m in model.machines.values()) or "none"
+            raise UsageError(f"no machine named '{pattern}' (machines: {known})")
+    if session.scope is not None:
+        machines = [m for m in machines if any(session.in_scope(at.file) for at in parts_of(m))]
+    return machines
+
+
+def matches_name(name: str, pattern: str) -> bool:
+    return any(fnmatch.fnmatchcase(candidate, pattern) for candidate in (name, name.rpartition("::")[2]))
+
+
+def parts_of(machine: Machine):
+    """Where a machine is written: its class and each of its states."""
+    yield machine.location
+    for state in machine.states.values():
+        yield state.location

@@ -24,11 +24,17 @@ def write_output(path: str, text: str | bytes) -> None:
             sys.stdout.write(text)
         return
     folder = os.path.dirname(os.path.abspath(path))
+    make_folder(path, folder)
     # named before it exists (not mkstemp), so that an interrupt at any point knows what to remove
     tmp = os.path.join(folder, f".{os.path.basename(path)}.{os.urandom(6).hex()}.tmp")
     try:
-        os.makedirs(folder, exist_ok=True)
-        with open(tmp, "xb") as out:
+        try:
+            out = open(tmp, "xb")
+        except OSError as err:  # /proc, a read-only folder: say where, not only errno's words
+            raise OutputError(
+                f"cannot write {path}: cannot create a file in {folder} ({err.strerror or err})"
+            ) from None
+        with out:
             out.write(text.encode("utf-8") if isinstance(text, str) else text)
         os.chmod(tmp, existing_mode(path))  # a replaced file keeps its mode
         os.replace(tmp, path)
@@ -38,6 +44,28 @@ def write_output(path: str, text: str | bytes) -> None:
         if isinstance(err, OSError):
             raise OutputError(f"cannot write {path}: {err.strerror or err}") from None
         raise
+
+
+def make_folder(path: str, folder: str) -> None:
+    """The output's folder, made when missing; an OutputError naming the file in the way
+    when part of it is a file (errno says only "File exists" or "Not a directory")."""
+    try:
+        os.makedirs(folder, exist_ok=True)
+    except OSError as err:
+        blocking = next((p for p in (folder, *parents(folder)) if os.path.lexists(p) and not os.path.isdir(p)), None)
+        if blocking is not None:
+            shown = os.path.relpath(blocking)
+            shown = blocking if shown.startswith(os.pardir) else shown
+            raise OutputError(f"cannot write {path}: {shown} is a file, not a folder") from None
+        raise OutputError(f"cannot write {path}: cannot make the folder {folder} ({err.strerror or err})") from None
+
+
+def parents(path: str) -> list[str]:
+    found = []
+    while os.path.dirname(path) != path:
+        path = os.path.dirname(path)
+        found.append(path)
+    return found
 
 
 def existing_mode(path: str) -> int:

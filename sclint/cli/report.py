@@ -9,8 +9,10 @@ from sclint.cli import EXIT_CLEAN, EXIT_FAILURE
 from sclint.cli.inputs import (
     add_findings_arguments,
     add_input_arguments,
+    add_machine_argument,
     analyze_for_linting,
     baseline_of,
+    chosen_machines,
     print_failures,
     session_of,
 )
@@ -24,9 +26,10 @@ from sclint.reporters.text import summary as findings_summary
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     add_input_arguments(parser, "report")
     parser.add_argument(
-        "-o", dest="output", metavar="FILE", required=True, help="the HTML file to write (- writes to stdout)"
+        "-o", dest="output", metavar="FILE", required=True, help="the HTML file to write (required; - writes to stdout)"
     )
     add_findings_arguments(parser)
+    add_machine_argument(parser, "report on")
 
 
 def run(args: argparse.Namespace, extra: list[str]) -> int:
@@ -37,6 +40,7 @@ def run(args: argparse.Namespace, extra: list[str]) -> int:
     baseline = baseline_of(args)
     model, lint = analyze_for_linting(session)
     findings = lint(model, session.config, scope=session.scope, baseline=baseline)
+    model = model.with_machines(m.usr for m in chosen_machines(model, session, args.machine))
     folder = links_from(args.output)
     try:
         svgs = {

@@ -50,6 +50,17 @@ def check(model):
       > reactions;
     };
     ```
+
+    A state that is final by design (the end of a job, a fault that only destroying the
+    machine clears) is no mistake: when an event ends the machine there, say so with
+    `sc::termination< EvDone >` (a termination is a way out); otherwise mark the state
+    with a suppression comment on the line of its declaration, which says why to the
+    next reader too:
+    ```cpp
+    struct Failed : sc::simple_state< Failed, Robot > {  // NOSCLINT(SC102): cleared by a new Robot
+      typedef sc::in_state_reaction< EvFault > reactions;
+    };
+    ```
     """
     for machine, _, reachable in known_machines(model):
         leavers = {usr for usr in reachable if any(may_leave(r) for r in machine.states[usr].effective_reactions())}

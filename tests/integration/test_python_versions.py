@@ -91,6 +91,7 @@ def test_installs_as_the_readme_says_and_runs_the_demo_check(tmp_path, version, 
     for line in readme_install(way, repo):
         done = subprocess.run(shlex.split(line), cwd=work, env=env, capture_output=True, text=True)
         assert done.returncode == 0, f"{line}:\n{done.stdout}{done.stderr}"
+        assert "Warning" not in done.stderr, f"{line}: the build warns:\n{done.stderr}"  # e.g. setuptools' banners
     installed = demo_output([str(venv / "bin" / "sclint")], repo, ["--no-cache"], env)
     assert installed == demo_output([sys.executable, "-m", "sclint"], ROOT, ["--cache-dir", str(FACTS_CACHE)])
     assert installed[0] == 0 and " warning" in installed[2]

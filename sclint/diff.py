@@ -16,7 +16,7 @@ from sclint.findings import Finding
 from sclint.fingerprint import Fingerprint
 from sclint.model import Machine, Model, Reaction, State, natural_key
 
-SCHEMA = "sclint-diff/1"
+SCHEMA = "sclint-diff/2"  # the README's sclint diff section says what changed
 #: What a state is, apart from its reactions: compared by name across revisions.
 STATE_ASPECTS = ("parent", "region", "initial", "history")
 
@@ -33,9 +33,11 @@ class Side:
 ReactionKey = tuple[str, str, str, tuple[str, ...]]  # (state, kind, event, targets), by name
 
 
-def reaction_key(model: Model, reaction: Reaction) -> ReactionKey:
-    targets = tuple(sorted((model.name(t) for t in reaction.targets), key=natural_key))
-    return (model.name(reaction.state), reaction.kind, model.name(reaction.event), targets)
+def reaction_key(model: Model, reaction: Reaction, renamed: dict[str, str] | None = None) -> ReactionKey:
+    """``renamed``: the base's names of renamed states -> the head's, for a base reaction."""
+    named = (lambda usr: (renamed or {}).get(model.name(usr), model.name(usr))) if renamed else model.name
+    targets = tuple(sorted((named(t) for t in reaction.targets), key=natural_key))
+    return (named(reaction.state), reaction.kind, model.name(reaction.event), targets)
 
 
 def reaction_json(model: Model, reaction: Reaction) -> dict:
@@ -43,11 +45,13 @@ def reaction_json(model: Model, reaction: Reaction) -> dict:
     return {"state": state, "kind": kind, "event": event, "targets": list(targets), "action": reaction.action}
 
 
-def state_aspects(model: Model, state: State) -> dict:
+def state_aspects(model: Model, state: State, renamed: dict[str, str] | None = None) -> dict:
+    """``renamed``: the base's names of renamed states -> the head's, for a base state."""
+    names = renamed or {}
     return {
-        "parent": model.name(state.parent),
+        "parent": names.get(model.name(state.parent), model.name(state.parent)),
         "region": state.region,
-        "initial": [model.name(usr) for usr in state.initial],
+        "initial": [names.get(model.name(usr), model.name(usr)) for usr in state.initial],
         "history": state.history,
     }
 
@@ -87,18 +91,21 @@ def changed_findings(base: Side, head: Side) -> dict[str | None, dict[str, list[
     return by_machine
 
 
-def reactions_diff(base: Model, old: State | None, head: Model, new: State | None) -> dict[str, list[dict]]:
-    """The reactions of one state (by name) added, removed and changed."""
+def reactions_diff(
+    base: Model, old: State | None, head: Model, new: State | None, renamed: dict[str, str]
+) -> dict[str, list[dict]]:
+    """The reactions of one state (by name, or renamed) added, removed and changed;
+    ``renamed`` maps the base's names of renamed states to the head's."""
 
-    def keyed(model: Model, state: State | None) -> dict[tuple[ReactionKey, int], Reaction]:
+    def keyed(model: Model, state: State | None, names: dict[str, str]) -> dict[tuple[ReactionKey, int], Reaction]:
         found: dict[tuple[ReactionKey, int], Reaction] = {}
         for reaction in state.reactions if state else []:
-            key = reaction_key(model, reaction)
+            key = reaction_key(model, reaction, names)
             nth = sum(1 for k, _ in found if k == key)  # the same reaction twice: each its own
             found[key, nth] = reaction
         return found
 
-    before, after = keyed(base, old), keyed(head, new)
+    before, after = keyed(base, old, renamed), keyed(head, new, {})
     common_before = [k for k in before if k in after]
     common_after = [k for k in after if k in before]
     changed = []
@@ -118,19 +125,59 @@ def reactions_diff(base: Model, old: State | None, head: Model, new: State | Non
     }
 
 
+def renamed_states(base: Model, old: Machine, head: Model, new: Machine) -> dict[str, str]:
+    """The base's name -> the head's of each state that is on one side only and matches
+    exactly one state on the other side only: the same place (parent, region), history
+    and initial states, and the same reactions (kind, event, targets, action), its own
+    name aside.  Anything less certain stays a removed and an added state."""
+    gone = {s.name for s in old.states.values()} - {s.name for s in new.states.values()}
+    came = {s.name for s in new.states.values()} - {s.name for s in old.states.values()}
+
+    def shape(model: Model, machine: Machine, name: str) -> tuple:
+        state = next(s for s in machine.states.values() if s.name == name)
+        own = {name: ""}
+        reactions = sorted(
+            (
+                r.kind,
+                model.name(r.event),
+                tuple(sorted(own.get(model.name(t), model.name(t)) for t in r.targets)),
+                r.action,
+            )
+            for r in state.reactions
+        )
+        aspects = state_aspects(model, state)
+        return (aspects["parent"], aspects["region"], tuple(aspects["initial"]), aspects["history"], tuple(reactions))
+
+    before: dict[tuple, list[str]] = {}
+    for name in sorted(gone):
+        before.setdefault(shape(base, old, name), []).append(name)
+    after: dict[tuple, list[str]] = {}
+    for name in sorted(came):
+        after.setdefault(shape(head, new, name), []).append(name)
+    return {
+        names[0]: after[key][0] for key, names in before.items() if len(names) == 1 and len(after.get(key, ())) == 1
+    }
+
+
 def machine_diff(base: Side, old: Machine | None, head: Side, new: Machine | None) -> dict:
     old_states = {s.name: s for s in old.states.values()} if old else {}
     new_states = {s.name: s for s in new.states.values()} if new else {}
-    states: dict[str, list] = {"added": [], "removed": [], "changed": []}
+    renamed = renamed_states(base.model, old, head.model, new) if old and new else {}
+    states: dict[str, list] = {"added": [], "removed": [], "renamed": [], "changed": []}
     reactions: dict[str, list] = {"added": [], "removed": [], "changed": []}
     for name in sorted(old_states.keys() | new_states.keys(), key=natural_key):
+        if name in renamed.values():
+            continue  # with its base name
         was, now = old_states.get(name), new_states.get(name)
-        if was is None:
+        if name in renamed:
+            now = new_states[renamed[name]]
+            states["renamed"].append({"base": name, "head": now.name})
+        elif was is None:
             states["added"].append(name)
         elif now is None:
             states["removed"].append(name)
         else:
-            before, after = state_aspects(base.model, was), state_aspects(head.model, now)
+            before, after = state_aspects(base.model, was, renamed), state_aspects(head.model, now)
             differs = {
                 aspect: {"base": before[aspect], "head": after[aspect]}
                 for aspect in STATE_ASPECTS
@@ -138,11 +185,11 @@ def machine_diff(base: Side, old: Machine | None, head: Side, new: Machine | Non
             }
             if differs:
                 states["changed"].append({"name": name, **differs})
-        for change, found in reactions_diff(base.model, was, head.model, now).items():
+        for change, found in reactions_diff(base.model, was, head.model, now, renamed).items():
             reactions[change] += found
     initial = {}
     if old and new:
-        before = [base.model.name(usr) for usr in old.initial]
+        before = [renamed.get(base.model.name(usr), base.model.name(usr)) for usr in old.initial]
         after = [head.model.name(usr) for usr in new.initial]
         if before != after:
             initial = {"initial": {"base": before, "head": after}}

@@ -85,16 +85,24 @@ ROOT_MARK = os.path.join(os.sep, ".sclint-checkout-root")
 def relocate(value, old: str, new: str):
     """``value`` (facts, paths) with each path below the folder ``old`` moved below ``new``:
     an entry made in one checkout serves the same tree checked out anywhere else."""
+    return map_strings(
+        value, lambda text: new + text[len(old) :] if text.startswith(old + os.sep) or text == old else text
+    )
+
+
+def map_strings(value, change: Callable[[str], str]):
+    """``value`` (facts, a model, findings: dataclasses, tuples, lists, sets and dicts of
+    them) with ``change`` applied to every string in it."""
     if isinstance(value, str):
-        return new + value[len(old) :] if value.startswith(old + os.sep) or value == old else value
+        return change(value)
     if is_dataclass(value):
-        return replace(value, **{f.name: relocate(getattr(value, f.name), old, new) for f in fields(value) if f.init})
+        return replace(value, **{f.name: map_strings(getattr(value, f.name), change) for f in fields(value) if f.init})
     if isinstance(value, tuple) and hasattr(value, "_fields"):
-        return type(value)(*(relocate(item, old, new) for item in value))
+        return type(value)(*(map_strings(item, change) for item in value))
     if isinstance(value, (list, tuple, set, frozenset)):
-        return type(value)(relocate(item, old, new) for item in value)
+        return type(value)(map_strings(item, change) for item in value)
     if isinstance(value, dict):
-        return {relocate(k, old, new): relocate(item, old, new) for k, item in value.items()}
+        return {map_strings(k, change): map_strings(item, change) for k, item in value.items()}
     return value
 
 

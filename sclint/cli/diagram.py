@@ -15,6 +15,7 @@ from sclint.cli.inputs import (
     add_input_arguments,
     add_machine_argument,
     analyze_for_linting,
+    positive_int,
     chosen_machines,
     print_failures,
     session_of,

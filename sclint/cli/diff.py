@@ -6,9 +6,12 @@ import argparse
 import contextlib
 import os
 import sys
+from collections.abc import Callable
+from dataclasses import replace
 
 from sclint import UserError
-from sclint.analyzer.cache import relocate
+from sclint.analyzer import display_path
+from sclint.analyzer.cache import map_strings
 from sclint.analyzer.compdb import find_database
 from sclint.checkout import checked_out, moved, resolve, toplevel
 from sclint.cli import EXIT_CLEAN, EXIT_FAILURE
@@ -16,12 +19,13 @@ from sclint.cli.inputs import add_input_arguments, analyze_for_linting, session_
 from sclint.cli.output import links_from, write_output
 from sclint.diff import Side, compare
 from sclint.fingerprint import fingerprints
-from sclint.model import Model
+from sclint.model import Location, Model
 from sclint.render import GraphvizMissing, RenderError, render
 from sclint.reporters import diff as diff_reporter
 from sclint.reporters.diagram import diff_diagrams
 from sclint.reporters.dot import dot_of
 from sclint.reporters.mermaid import mermaid_of
+from sclint.reporters.text import plural
 from sclint.session import Session
 
 FORMATS = ("text", "json", "markdown", "svg", "png", "dot")
@@ -83,19 +87,58 @@ def analyse_side(working_tree: Session, top: str, root: str, label: str) -> Side
         return Side(Model(), [], [])  # no TU of the run exists at that revision
     model, lint = analyze_for_linting(session)
     # a TU clang could not parse whole has machines missing: its diff would be wrong
-    broken = [(f.file, f.message) for f in model.failures] + [
-        (d.file, f"clang {d.severity}: {d.message}") for d in model.diagnostics if d.severity in ("error", "fatal")
-    ]
-    first: dict[str, str] = {}
-    for file, message in broken:
-        first.setdefault(file, message)
-    if first:
-        for file, message in first.items():
-            print(f"sclint: error: {label}: {os.path.relpath(moved(file, root, top))}: {message}", file=sys.stderr)
-        files = len(first)
-        raise SideFailed(f"{label}: {files} file{'s' if files > 1 else ''} could not be analysed whole; no diff made")
+    broken = side_errors(model, lambda file: display_path(moved(file, root, top), os.getcwd()))
+    if broken:
+        for where in sorted(broken):
+            print(f"sclint: error: {label}: {broken[where][1]}", file=sys.stderr)
+        files = {project for project, _ in broken.values() if project}
+        what = f"{plural(len(files), 'file')} could not be analysed whole" if files else "clang reported errors"
+        raise SideFailed(f"{label}: {what}; no diff made")
     findings = lint(model, session.config, scope=session.scope)
     prints = fingerprints(findings, root=root)
     if root != top:  # the checkout is removed after the run: point at the working tree's files
-        model, findings = relocate(model, root, top), relocate(findings, root, top)
+        model, findings = as_working_tree(model, root, top), as_working_tree(findings, root, top)
     return Side(model, findings, prints)
+
+
+def as_working_tree(value, root: str, top: str):
+    """``value`` (a model, findings) of the checkout at ``root`` with its files named as a
+    run on the working tree ``top`` names them: relative to the current folder when below
+    it, else absolute (never the checkout's temporary folder, nor an absolute path in a
+    pull-request comment where the working tree's run gives a relative one)."""
+    here = os.getcwd()
+
+    def shown(text: str) -> str:
+        if text == root or text.startswith(root + os.sep):
+            return display_path(top + text[len(root) :], here)
+        return text
+
+    return map_strings(value, shown)
+
+
+def side_errors(model: Model, shown: Callable[[str], str]) -> dict[tuple[str, int, int], tuple[str, str]]:
+    """What keeps a side from being diffed, as ``sclint check`` shows it: the translation
+    units that gave no facts, clang's errors in project files at their line, and an
+    error inside a Boost or system header at the project line whose code made clang
+    instantiate it (the header named in the line), else at the header's own.  Keyed by
+    where, each (the project file, or "" for a header's own line; the line).
+    ``shown(path)``: the path as the user knows it (the working tree's, not the checkout's)."""
+    lines: dict[tuple[str, int, int], tuple[str, str]] = {}
+    for failure in model.failures:
+        file = shown(failure.file)
+        lines[file, 0, 0] = (file, f"{file}: {failure.message}")
+    for error in model.diagnostics:
+        if error.severity not in ("error", "fatal"):
+            continue
+        where = ""
+        if error.in_project:
+            at = Location(shown(error.file), error.line, error.column)
+        elif error.instantiated_at is not None:
+            at = replace(error.instantiated_at, file=shown(error.instantiated_at.file))
+            where = f" (in {shown(error.file)}:{error.line}, instantiated from here)"
+        else:
+            at = Location(shown(error.file), error.line, error.column)
+        project = "" if not error.in_project and error.instantiated_at is None else at.file
+        line = f"{at.file}:{at.line}:{at.column}: clang {error.severity}: {error.message}{where}"
+        lines.setdefault((at.file, at.line, at.column), (project, line))
+    return lines

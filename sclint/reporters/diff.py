@@ -42,6 +42,10 @@ def state_change_text(state: dict) -> str:
     return f"{state['name']}: {'; '.join(aspects)}"
 
 
+def renaming_text(state: dict) -> str:
+    return f"{state['base']} renamed {state['head']}"
+
+
 def finding_text(finding: dict) -> str:
     return f"{finding['file']}:{finding['line']}: {finding['rule']} {finding['message']}"
 
@@ -53,6 +57,7 @@ def machine_lines(machine: dict) -> list[str]:
         lines.append(f"  ~ initial {aspect_text(initial['base'])} -> {aspect_text(initial['head'])}")
     for change in ("added", "removed"):
         lines += [f"  {SIGNS[change]} state {name}" for name in machine["states"][change]]
+    lines += [f"  ~ state {renaming_text(state)}" for state in machine["states"]["renamed"]]
     lines += [f"  ~ state {state_change_text(state)}" for state in machine["states"]["changed"]]
     for change in ("added", "removed"):
         lines += [f"  {SIGNS[change]} reaction {reaction_text(r)}" for r in machine["reactions"][change]]
@@ -67,7 +72,7 @@ def counts(data: dict) -> str:
     if not changes:
         return "no machine changed"
     parts = [f"{changes.count(c)} {c}" for c in ("added", "removed", "changed") if changes.count(c)]
-    return f"{len(changes)} machine{'s' if len(changes) != 1 else ''} differ ({', '.join(parts)})"
+    return f"{len(changes)} machine{'s differ' if len(changes) != 1 else ' differs'} ({', '.join(parts)})"
 
 
 def render_text(data: dict) -> str:
@@ -96,6 +101,10 @@ def tally(part: dict, keys: tuple[str, ...]) -> str:
     return " ".join(f"{SIGNS[key]}{len(part[key])}" for key in keys)
 
 
+def renamed_tally(states: dict) -> str:
+    return f", {len(states['renamed'])} renamed" if states["renamed"] else ""
+
+
 def markdown_list(title: str, items: list[str]) -> list[str]:
     return [f"- {title}:", *[f"  - {item}" for item in items]] if items else []
 
@@ -115,7 +124,7 @@ def render_markdown(data: dict, mermaid_blocks: dict[str, str]) -> str:
             findings = machine["findings"]
             lines.append(
                 f"| `{cell(machine['name'])}` | {machine['change']} "
-                f"| {tally(machine['states'], ('added', 'removed', 'changed'))} "
+                f"| {tally(machine['states'], ('added', 'removed', 'changed'))}{renamed_tally(machine['states'])} "
                 f"| {tally(machine['reactions'], ('added', 'removed', 'changed'))} "
                 f"| {len(findings['new'])} new, {len(findings['fixed'])} fixed |"
             )
@@ -126,6 +135,7 @@ def render_markdown(data: dict, mermaid_blocks: dict[str, str]) -> str:
         states, reactions = machine["states"], machine["reactions"]
         lines += markdown_list("States added", [f"`{name}`" for name in states["added"]])
         lines += markdown_list("States removed", [f"`{name}`" for name in states["removed"]])
+        lines += markdown_list("States renamed", [f"`{renaming_text(state)}`" for state in states["renamed"]])
         lines += markdown_list("States changed", [f"`{state_change_text(state)}`" for state in states["changed"]])
         lines += markdown_list("Reactions added", [f"`{reaction_text(r)}`" for r in reactions["added"]])
         lines += markdown_list("Reactions removed", [f"`{reaction_text(r)}`" for r in reactions["removed"]])

@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import json
 import os
+import re
 import subprocess
 from pathlib import Path
 from xml.etree import ElementTree
@@ -91,7 +92,7 @@ def diff_json(capsys, tmp_path, *args: str) -> dict:
     code, out, err = diff(capsys, tmp_path, "--format", "json", *args)
     assert code == 0, err
     data = json.loads(out)
-    assert data["schema"] == "sclint-diff/1"
+    assert data["schema"] == "sclint-diff/2"
     return data
 
 
@@ -118,7 +119,7 @@ def test_a_state_and_its_transitions_added(repo, capsys, tmp_path):
     assert (data["base"], data["head"]) == ("HEAD", "working tree")
     machine = only_machine(data)
     assert (machine["name"], machine["change"]) == ("Door", "changed")
-    assert machine["states"] == {"added": ["Locked"], "removed": [], "changed": []}
+    assert machine["states"] == {"added": ["Locked"], "removed": [], "renamed": [], "changed": []}
     assert machine["reactions"] == {
         "added": [reaction("Closed", "EvLock", ["Locked"]), reaction("Locked", "EvLock", ["Closed"])],
         "removed": [],
@@ -142,19 +143,54 @@ def test_a_transition_removed_and_the_state_it_made_reachable(repo, capsys, tmp_
     assert machine["findings"]["fixed"] == []
 
 
-def test_a_renamed_state_is_removed_and_added(repo, capsys, tmp_path):
+def test_a_renamed_state_is_renamed_and_the_reactions_that_name_it_are_unchanged(repo, capsys, tmp_path):
     commit(repo, {"door.cpp": DOOR})
     write(repo, {"door.cpp": DOOR.replace("Opened", "Ajar")})
     machine = only_machine(diff_json(capsys, tmp_path, "--base", "HEAD"))
-    assert machine["states"] == {"added": ["Ajar"], "removed": ["Opened"], "changed": []}
+    renamed = [{"base": "Opened", "head": "Ajar"}]
+    assert machine["states"] == {"added": [], "removed": [], "renamed": renamed, "changed": []}
+    assert machine["reactions"] == {"added": [], "removed": [], "changed": []}
+    code, out, err = diff(capsys, tmp_path, "--base", "HEAD")
+    assert out.splitlines() == [
+        "sclint diff HEAD -> working tree: 1 machine differs (1 changed)",
+        "Door (changed)",
+        "  ~ state Opened renamed Ajar",
+    ]
+
+
+def test_a_renamed_state_whose_reactions_changed_too_is_removed_and_added(repo, capsys, tmp_path):
+    commit(repo, {"door.cpp": DOOR})
+    renamed = DOOR.replace("Opened", "Ajar").replace(
+        "sc::transition< EvClose, Closed >", "sc::transition< EvOpen, Closed >"
+    )
+    write(repo, {"door.cpp": renamed})
+    machine = only_machine(diff_json(capsys, tmp_path, "--base", "HEAD"))
+    assert machine["states"] == {"added": ["Ajar"], "removed": ["Opened"], "renamed": [], "changed": []}
     assert machine["reactions"]["added"] == [
-        reaction("Ajar", "EvClose", ["Closed"]),
+        reaction("Ajar", "EvOpen", ["Closed"]),
         reaction("Closed", "EvOpen", ["Ajar"]),
     ]
     assert machine["reactions"]["removed"] == [
         reaction("Closed", "EvOpen", ["Opened"]),
         reaction("Opened", "EvClose", ["Closed"]),
     ]
+
+
+def test_two_states_that_could_each_be_the_renamed_one_stay_removed_and_added(repo, capsys, tmp_path):
+    twins = DOOR.replace(
+        "struct Door : sc::state_machine< Door, Closed > {};",
+        "struct Door : sc::state_machine< Door, Closed > {};\n"
+        "struct Spare : sc::simple_state< Spare, Door > {};\nstruct Other : sc::simple_state< Other, Door > {};",
+    )
+    commit(repo, {"door.cpp": twins})
+    write(repo, {"door.cpp": twins.replace("Spare", "Extra").replace("Other", "Another")})
+    machine = only_machine(diff_json(capsys, tmp_path, "--base", "HEAD"))
+    assert machine["states"] == {
+        "added": ["Another", "Extra"],
+        "removed": ["Other", "Spare"],
+        "renamed": [],
+        "changed": [],
+    }
 
 
 def test_a_reaction_whose_target_changed(repo, capsys, tmp_path):
@@ -206,7 +242,7 @@ def test_a_machine_deleted(repo, capsys, tmp_path):
     write(repo, {"lamp.cpp": None})
     code, out, err = diff(capsys, tmp_path, "--base", "HEAD")
     assert code == 0, err
-    assert out.splitlines()[:2] == ["sclint diff HEAD -> working tree: 1 machine differ (1 removed)", "Lamp (removed)"]
+    assert out.splitlines()[:2] == ["sclint diff HEAD -> working tree: 1 machine differs (1 removed)", "Lamp (removed)"]
     machine = only_machine(diff_json(capsys, tmp_path, "--base", "HEAD"))
     assert (machine["name"], machine["change"]) == ("Lamp", "removed")
     assert machine["states"]["removed"] == ["Closed", "Opened"]
@@ -277,12 +313,42 @@ def test_a_revision_where_a_translation_unit_fails_to_parse(repo, capsys, tmp_pa
     code, out, err = diff(capsys, tmp_path, "--base", broken[:10])
     assert (code, out) == (2, "")
     lines = err.splitlines()
-    assert lines[0].startswith(f"sclint: error: base ({broken[:10]}): door.cpp: clang error: ")
+    assert re.match(rf"sclint: error: base \({broken[:10]}\): door\.cpp:\d+:\d+: clang error: ", lines[0])
     assert lines[-1] == f"sclint: error: base ({broken[:10]}): 1 file could not be analysed whole; no diff made"
     # the same revision as the head: said of the head
     fixed = commit(repo, {}, "fixed")
     code, out, err = diff(capsys, tmp_path, "--base", fixed, "--head", broken)
     assert code == 2 and err.splitlines()[-1].startswith(f"sclint: error: head ({broken}): 1 file")
+
+
+def test_a_side_s_errors_are_said_at_their_lines_and_a_boost_header_s_at_the_line_of_yours(repo, capsys, tmp_path):
+    commit(repo, {"door.cpp": DOOR})
+    # a type nobody declared, and a custom reaction without its react(): an error in Boost's header
+    broken = DOOR.replace(
+        "struct Closed : sc::simple_state< Closed, Door > {",
+        "struct Closed : sc::simple_state< Closed, Door > {\n  Ajar ajar;",
+    )
+    broken = broken.replace("sc::transition< EvClose, Closed >", "sc::custom_reaction< EvClose >")
+    write(repo, {"door.cpp": broken + "void run() { Door door; door.initiate(); }\n"})
+    code, out, err = diff(capsys, tmp_path, "--base", "HEAD")
+    assert (code, out) == (2, "")
+    lines = err.splitlines()
+    at = broken.splitlines().index("  Ajar ajar;") + 1
+    assert f"sclint: error: working tree: door.cpp:{at}:3: clang error: unknown type name 'Ajar'" in lines
+    boost = [line for line in lines if "instantiated from here" in line]
+    assert boost and all(re.match(r"sclint: error: working tree: door\.cpp:\d+:\d+: clang error: ", b) for b in boost)
+    assert all("/usr/include/boost/" in b for b in boost)
+    assert not any("../" in line for line in lines)
+    assert lines[-1] == "sclint: error: working tree: 1 file could not be analysed whole; no diff made"
+
+
+def test_a_diff_of_two_revisions_names_files_as_the_working_tree_s_does(repo, capsys, tmp_path):
+    first = commit(repo, {"door.cpp": DOOR})
+    second = commit(repo, {"door.cpp": DOOR.replace("Opened", "Ajar")})
+    code, out, err = diff(capsys, tmp_path, "--base", first, "--head", second, "--format", "markdown")
+    assert code == 0, err
+    comments = [line.strip() for line in out.splitlines() if line.strip().startswith("%% machine")]
+    assert comments and all(re.fullmatch(r"%% machine Door \(door\.cpp:\d+\)", c) for c in comments), comments
 
 
 def test_two_revisions_with_head(repo, capsys, tmp_path):
@@ -291,7 +357,7 @@ def test_two_revisions_with_head(repo, capsys, tmp_path):
     write(repo, {"door.cpp": None})  # the working tree is not looked at
     data = diff_json(capsys, tmp_path, "--base", first, "--head", second)
     assert (data["base"], data["head"]) == (first, second)
-    assert only_machine(data)["states"] == {"added": ["Ajar"], "removed": ["Opened"], "changed": []}
+    assert only_machine(data)["states"]["renamed"] == [{"base": "Opened", "head": "Ajar"}]
 
 
 def test_a_state_moved_into_a_composite_is_a_changed_state(repo, capsys, tmp_path):
@@ -368,9 +434,13 @@ def test_the_cache_serves_a_tree_checked_out_elsewhere(tmp_path, monkeypatch):
 
 
 def renamed_door(repo: Path) -> None:
-    """Opened renamed Ajar since the commit: a state and two transitions each way."""
+    """Opened replaced by Ajar since the commit, which keeps shallow history (so it is no
+    mere rename): a state and two transitions each way."""
     commit(repo, {"door.cpp": DOOR})
-    write(repo, {"door.cpp": DOOR.replace("Opened", "Ajar")})
+    ajar = "struct Ajar : sc::simple_state< Ajar, Door, boost::mpl::list<>, sc::has_shallow_history >"
+    write(
+        repo, {"door.cpp": DOOR.replace("Opened", "Ajar").replace("struct Ajar : sc::simple_state< Ajar, Door >", ajar)}
+    )
 
 
 def test_markdown_summarises_and_draws_each_changed_machine(repo, capsys, tmp_path):
@@ -523,7 +593,7 @@ def test_files_marked_export_ignore_are_in_the_base(repo, capsys, tmp_path):
     commit(repo, {".gitattributes": "door.cpp export-ignore\n", "door.cpp": DOOR})
     write(repo, {"door.cpp": DOOR.replace("Opened", "Ajar")})
     machine = only_machine(diff_json(capsys, tmp_path, "--base", "HEAD"))
-    assert (machine["change"], machine["states"]["removed"]) == ("changed", ["Opened"])
+    assert (machine["change"], machine["states"]["renamed"]) == ("changed", [{"base": "Opened", "head": "Ajar"}])
 
 
 def test_markdown_mermaid_blocks_render_with_the_real_mermaid(repo, capsys, tmp_path):

@@ -15,8 +15,8 @@ from sclint.cli.inputs import (
     add_input_arguments,
     add_machine_argument,
     analyze_for_linting,
-    positive_int,
     chosen_machines,
+    positive_int,
     print_failures,
     session_of,
 )

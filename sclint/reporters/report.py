@@ -18,6 +18,7 @@ from __future__ import annotations
 
 import html
 import json
+import urllib.parse
 import xml.etree.ElementTree as ET
 from importlib import resources
 
@@ -27,8 +28,11 @@ from sclint.model import Location, Model, natural_key
 from sclint.reporters import table
 from sclint.reporters.diagram import MachineDiagram, diagram
 from sclint.reporters.dot import MachineDrawing, dot_id, source_href
-from sclint.reporters.names import Namer
+from sclint.reporters.names import Namer, distinct_ids
+from sclint.reporters.plantuml import plantuml_name, to_plantuml
+from sclint.reporters.scxml import to_scxml
 from sclint.reporters.text import plural
+from sclint.reporters.xstate import to_xstate
 
 SVG_NS = "http://www.w3.org/2000/svg"
 XLINK_NS = "http://www.w3.org/1999/xlink"
@@ -316,6 +320,31 @@ TOOLBAR = (
 )
 
 
+#: The exports a machine's section offers as downloads: (label, extension, media type).
+EXPORTS = (
+    ("PlantUML", ".puml", "text/plain"),
+    ("SCXML", ".scxml", "application/scxml+xml"),
+    ("XState", ".json", "application/json"),
+)
+
+
+def downloads(page: Page, machine) -> str:
+    """Links that save the machine as ``sclint export`` writes it (with the findings the
+    report shows), held in the page as data: URLs, so that they work offline too."""
+    name = distinct_ids([(m.usr, m.name) for m in page.machines], plantuml_name)[machine.usr]
+    texts = (
+        to_plantuml(page.model, machine.usr, page.findings, link_from=page.link_from),
+        to_scxml(page.model, machine.usr, page.findings),
+        to_xstate(page.model, machine.usr, page.findings),
+    )
+    links = [
+        f'<a download="{esc(name + extension)}" href="data:{kind};charset=utf-8,{urllib.parse.quote(text)}">'
+        f"{esc(label)}</a>"
+        for (label, extension, kind), text in zip(EXPORTS, texts, strict=True)
+    ]
+    return f'<p class="downloads">Download as {", ".join(links)} (sclint export)</p>'
+
+
 def machine_section(page: Page, machine, svg: str, statistics: list[tuple[str, str]]) -> str:
     key = page.machine_key[machine.usr]
     drawing = page.diagrams[machine.usr]
@@ -351,6 +380,7 @@ def machine_section(page: Page, machine, svg: str, statistics: list[tuple[str, s
     return (
         f'<section class="machine" id="{key}" data-machine="{key}">'
         f"<h2>{esc(machine.name)} <small>{esc(title)}</small></h2>"
+        f"{downloads(page, machine)}"
         f'<div class="explorer">{viewer}{details}</div>'
         f"<details open><summary>Transition table ({plural(len(row_html), 'reaction')})</summary>"
         f'<div class="table-scroll"><table class="transitions"><thead><tr>{head}</tr></thead>'

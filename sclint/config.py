@@ -157,7 +157,7 @@ def from_table(table: dict, root: str = ".", path: str | None = None, prefix: st
 
 
 def _read(path: Path) -> dict:
-    # here, not above: most runs find no configuration file, and the parser costs 5 ms a start
+    # here, not above: most runs find no configuration file, and the parser's import costs a start
     if sys.version_info >= (3, 11):
         import tomllib
     else:

@@ -39,7 +39,7 @@ import json
 import os
 import time
 
-# hashlib.blake2b itself, from the interpreter's own module: hashlib loads OpenSSL first (3 ms a start)
+# hashlib.blake2b itself, from the interpreter's own module: hashlib loads OpenSSL first
 from _blake2 import blake2b
 from collections.abc import Callable
 from dataclasses import dataclass, replace

@@ -167,7 +167,7 @@ class Machine:
         enter the target ("transition" or "custom"); reaction edges carry the Reaction.
         Targets outside the machine are left out (they are a finding, not an edge).
         """
-        import networkx as nx  # here, when a rule asks: its import costs 150 ms a start
+        import networkx as nx  # here, when a rule asks: its import is most of a start's (bench/RESULTS.md)
 
         graph = nx.MultiDiGraph()
         graph.add_node(self.usr)

@@ -149,8 +149,8 @@ class CacheFolder:
     """The cache folder's entries, each ``<key>.json`` in the sub-folder named by the
     key's first two digits, read and written never through a symlink, bounded in size.
     The facts cache keeps its entries here, and so does the findings memo (sclint.memo),
-    whose warm runs import neither hashlib nor the OpenSSL it loads (3 ms a start): the
-    facts cache imports it where it hashes."""
+    whose warm runs import neither hashlib nor the OpenSSL it loads: the facts cache
+    imports it where it hashes."""
 
     def __init__(self, folder: Path, limit: int = DEFAULT_LIMIT):
         self.folder = Path(folder)

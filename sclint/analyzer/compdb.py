@@ -67,8 +67,8 @@ def find_database(build_dir: str | None, inputs: list[str]) -> Path | None:
 
 def cmake_build_folders(base: Path) -> list[str]:
     """The names of base's ``cmake-build-*`` folders (CLion's), sorted; none when base
-    cannot be listed.  (A scandir: Path.glob costs a start 0.2 ms a folder, and the
-    search looks in every folder above the inputs.)"""
+    cannot be listed.  (A scandir: Path.glob costs more a folder, and the search looks
+    in every folder above the inputs.)"""
     try:
         with os.scandir(base) as entries:
             return sorted(e.name for e in entries if e.name.startswith("cmake-build-") and e.is_dir())

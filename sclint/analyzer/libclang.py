@@ -20,7 +20,7 @@ cindex.Config.libcxx_dir = None
 _WHEEL_LIBRARY = os.path.join(cindex.Config.library_path or "", "libclang.so")
 if cindex.Config.library_file is None and sys.platform.startswith("linux") and os.path.isfile(_WHEEL_LIBRARY):
     # the file the bindings would load, named for them: finding it, they import
-    # platform (5 ms of a start) to learn the system's name
+    # platform, a cost to every start, to learn the system's name
     cindex.Config.library_file = _WHEEL_LIBRARY
 
 #: CXTranslationUnit_KeepGoing (not exposed by cindex): a missing project header does
@@ -49,8 +49,8 @@ def index() -> cindex.Index:
 def version() -> str:
     """The library's version ("clang version 22.1.4") and a hash of its bindings' code
     (cindex.py), part of the cache key: another clang or other bindings may give other
-    facts.  Asked of them, not of the wheel's metadata: importlib.metadata takes 40 ms
-    to import, which a run would pay before its first worker starts."""
+    facts.  Asked of them, not of the wheel's metadata: importing importlib.metadata is
+    slow, and a run would pay it before its first worker starts."""
     with open(cindex.__file__, "rb") as bindings:
         digest = hashlib.sha1(bindings.read()).hexdigest()[:16]
     return f"{cindex._CXString.from_result(_clang_version())}, bindings {digest}"

@@ -49,7 +49,7 @@ class Request:
     unsaved: dict[str, str] = field(default_factory=dict)
     #: The caller's work to do while the first translation units parse: this process
     #: only waits for its workers then (the CLI imports the rules and networkx that its
-    #: findings need, 0.15 s of a start).  Called once, and only when something is parsed.
+    #: findings need, a good share of a start).  Called once, and only when something is parsed.
     while_parsing: Callable[[], object] | None = field(default=None, repr=False, compare=False)
 
 

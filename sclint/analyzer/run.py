@@ -88,7 +88,7 @@ class Analysis:
     def parse(self, numbers: list[int]) -> None:
         if numbers:
             # Load the bindings and libclang.so here, once: every worker is forked from this
-            # process and inherits them, instead of each paying the import (30-40 ms a TU).
+            # process and inherits them, instead of each paying the import.
             import sclint.analyzer.extract  # noqa: F401
         from sclint.analyzer.runner import default_jobs, run_parallel
         from sclint.analyzer.unit import analyze_one

@@ -6,7 +6,7 @@ a pipe and exits: a crash or a time-out loses that TU only, reported as a Failur
 and no translation unit outlives the taking of its facts.  Up to ``jobs`` children
 run at once; each builds its own libclang Index.  A child that sent its facts is
 waited for only once the last TU's result is taken: the kernel's freeing of its memory
-(5-8 ms a TU) overlaps the next TU's parse.
+overlaps the next TU's parse.
 """
 
 from __future__ import annotations

@@ -1,7 +1,7 @@
 """A start imports only what its command needs (issue 14, fast start).
 
 pre-commit and editors start sclint again and again: ``--version``, ``--help``,
-``rules`` and ``rule`` must not load networkx (150 ms of imports), libclang or the
+``rules`` and ``rule`` must not load networkx (a slow import), libclang or the
 reporters (``--version`` and ``--help`` no module of sclint's but the command line),
 and a check whose findings are reused (tests/cli/test_findings_memo.py) must not load
 networkx, libclang, the facts' classes nor the merge either.  Each case runs in a fresh interpreter, where
@@ -108,8 +108,8 @@ def test_the_version_and_the_help_import_no_module_of_sclint_but_the_command_lin
 
 
 def test_the_parser_of_no_command_lists_every_command_and_adds_no_command_options(capsys):
-    """``sclint --help`` and ``--version`` build no command's options (all ten cost a
-    start 25 ms of argparse and gettext), but list each command with its help line."""
+    """``sclint --help`` and ``--version`` build no command's options (all of them
+    cost a start more than the rest of it), but list each command with its help line."""
     parser = cli.build_parser()
     (commands,) = [action for action in parser._actions if action.dest == "command"]
     assert list(commands.choices) == list(cli.COMMANDS)

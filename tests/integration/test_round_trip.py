@@ -1,7 +1,7 @@
 """Round trip: random valid charts -> C++ -> sclint's analyzer -> the same charts.
 
 Each Hypothesis example is a batch of charts in one set of 1 to 3 files (analysis
-costs ~0.5 s a translation unit, so one run checks many machines).  The extracted
+costs most per translation unit, so one run checks many machines).  The extracted
 model must equal the generated one exactly: machines, states, parents, regions,
 initial states, history modes, and every reaction's kind, event, targets, history,
 action and results.  A sample of batches is also compiled by g++ (with a driver that
@@ -28,7 +28,7 @@ SOAK = os.environ.get("SCLINT_SOAK") == "1"
 CHARTS_PER_BATCH = 25
 MIN_CHARTS = 2000 if SOAK else 200
 BATCHES = -(-MIN_CHARTS // CHARTS_PER_BATCH)
-COMPILED_BATCHES = 3  # 75 charts through g++ (~5 s a batch; the first batch Hypothesis draws is its simplest)
+COMPILED_BATCHES = 3  # 75 charts through g++ (a compile each; the first batch Hypothesis draws is its simplest)
 SETTINGS = {
     "deadline": None,
     "database": None,

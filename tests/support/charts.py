@@ -5,8 +5,8 @@ regions, every history mode, every reaction kind (transitions with and without a
 and to history, custom reactions whose react() returns several conditional results,
 deferrals, in-state reactions, terminations), wrapper templates between some states
 and ``simple_state``, and the states spread over the files of a ``Batch``.  A batch
-puts many charts into one set of 1 to 3 files, so that one analysis run (which costs
-~0.5 s a translation unit) checks them all:
+puts many charts into one set of 1 to 3 files, so that one analysis run (which costs a
+parse per translation unit) checks them all:
 
 - 1 file:  ``chart.cpp`` holds everything;
 - 2 or 3:  ``chart.hpp`` holds the events, the machines and the states of file 0, and

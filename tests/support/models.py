@@ -14,5 +14,5 @@ def _model(paths: tuple[str, ...], extra: tuple[str, ...] = ()):
 
 
 def model_of(*paths, extra=()):
-    """The model of the given files or folders (cached: analysis costs ~0.5 s a TU)."""
+    """The model of the given files or folders (cached: an analysis costs a parse a TU)."""
     return _model(tuple(str(p) for p in paths), tuple(extra))

@@ -10,9 +10,12 @@ INSTALLED := $(VENV)/.installed
 # CMake project of fixtures/projects with cmake, build a clang plugin with gcc (to show
 # that sclint loads none), and draw the Mermaid diagrams and pages in Debian's chromium,
 # through node (tools/package.json); Java runs PlantUML's jar, which Maven fetches, and
-# doxygen builds the project of docs/documentation-tools.md.
+# doxygen builds the project of docs/documentation-tools.md.  The recorder (sclint/include)
+# is built with g++ and clang++ under the sanitizers (clang's runtimes are
+# libclang-rt-14-dev), its asynchronous machines with Boost.Thread's library.
 DEMO_PACKAGES := libboost-dev graphviz
-TEST_PACKAGES := $(DEMO_PACKAGES) libboost1.74-doc cmake gcc chromium nodejs default-jre-headless maven doxygen
+TEST_PACKAGES := $(DEMO_PACKAGES) libboost1.74-doc cmake gcc g++ chromium nodejs default-jre-headless maven doxygen \
+  clang libclang-rt-14-dev libboost-thread-dev
 JOBS ?= 2
 # The real Mermaid (mermaid-cli and puppeteer), SCXML interpreter (SCION) and XState,
 # pinned by tools/package-lock.json.

@@ -101,3 +101,10 @@ def test_installs_as_the_readme_says_and_runs_the_demo_check(tmp_path, version, 
     done = subprocess.run(command, cwd=repo, env=env, capture_output=True, text=True)
     assert done.returncode == 0, done.stderr
     assert asset("report.css") in report.read_text() and asset("report.js") in report.read_text()
+    # so is the recorder's header (docs/trace-format.md), where the installed package says it is
+    where = [str(venv / "bin" / "python"), "-c", "import sclint.recording as r; print(r.INCLUDE_FOLDER)"]
+    folder = Path(subprocess.run(where, cwd=work, env=env, capture_output=True, text=True, check=True).stdout.strip())
+    assert folder.is_relative_to(venv)
+    assert (folder / "sclint" / "trace.hpp").read_bytes() == (
+        ROOT / "sclint" / "include" / "sclint" / "trace.hpp"
+    ).read_bytes()

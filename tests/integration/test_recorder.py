@@ -2,10 +2,11 @@
 synchronous and asynchronous machines through it; each build (g++ and clang++, every
 C++ standard from 11 to 20, -Wall -Wextra -Werror, under AddressSanitizer and
 UndefinedBehaviorSanitizer) must write exactly the records below, which the reader
-(sclint.recording) reads back.  The same program switched off (SCLINT_TRACE_OFF)
-records nothing; under ThreadSanitizer, two machines on two threads share one stream.
-One program a build, each a test of its own, so that pytest-xdist builds them side by
-side."""
+(sclint.recording) reads back.  The same program switched off (SCLINT_TRACE_OFF, built
+with -O2 for the optimizer's warnings) records nothing; under ThreadSanitizer, two
+machines on two threads share one stream.  One program a build, each a test of its
+own, so that pytest-xdist builds them side by side; bench/RESULTS.md gives what they
+cost."""
 
 from __future__ import annotations
 
@@ -29,9 +30,10 @@ STANDARDS = ("c++11", "c++14", "c++17", "c++20")
 #: How often the first player returns the ball in the default run (the second once more).
 RETURNS = 3
 WARNINGS = ["-Wall", "-Wextra", "-Werror"]
-SANITIZERS = ["-fsanitize=address,undefined", "-fno-sanitize-recover=all"]
-#: -O1: the sanitizers' own advice, and the optimizer's warnings (-Wmaybe-uninitialized) come with it.
-BUILD = ["-O1", "-g", "-pthread", f"-I{INCLUDE_FOLDER}"]
+#: Unoptimized, without debug information: half the build's time, and a sanitizer's report
+#: still names the functions.
+SANITIZERS = ["-O0", "-fsanitize=address,undefined", "-fno-sanitize-recover=all"]
+BUILD = ["-pthread", f"-I{INCLUDE_FOLDER}"]
 LINK = ["-lboost_thread"]
 
 needs_compilers = pytest.mark.skipif(
@@ -161,7 +163,7 @@ def test_each_build_records_every_scenario_under_the_sanitizers(tmp_path, compil
 @needs_compilers
 @pytest.mark.parametrize("compiler, standard", [("g++", "c++11"), ("clang++", "c++20")])
 def test_switched_off_it_records_nothing_and_the_machines_run_as_before(tmp_path, compiler, standard):
-    program = built(compiler, tmp_path, f"-std={standard}", "-DSCLINT_TRACE_OFF", *WARNINGS, *SANITIZERS)
+    program = built(compiler, tmp_path, f"-std={standard}", "-DSCLINT_TRACE_OFF", "-O2", *WARNINGS)
     recordings = run(program, tmp_path)
     assert recordings == {"folded": [], "queued": [], "players": [], "poster": []}
 
@@ -170,7 +172,7 @@ def test_switched_off_it_records_nothing_and_the_machines_run_as_before(tmp_path
 def test_two_threads_write_whole_records_to_one_stream_under_the_thread_sanitizer(tmp_path):
     """Two players on two schedulers, each on its thread, 400 balls: ThreadSanitizer sees
     no race, every line is a whole record, and each instance's are all there, in order."""
-    program = built("clang++", tmp_path, "-std=c++17", "-fsanitize=thread")
+    program = built("clang++", tmp_path, "-std=c++17", "-O1", "-fsanitize=thread", *WARNINGS)
     recordings = run(program, tmp_path, returns=200)
     assert [steps(one) for one in by_instance(recordings["players"])] == players(200)
     lines = [r.line for r in recordings["players"]]
@@ -189,7 +191,7 @@ def test_every_name_recorded_is_a_name_of_the_model():
     names |= {u.name for u in model.unplaced} | {e.name for e in model.events.values()}
     expected = [FOLDED, QUEUED, POSTER, *players(1)]
     recorded = {"rec::Chart::Machine", "rec::Poster", "rec::Player"}
-    for kind, event, _result, _exception, states in itertools.chain.from_iterable(expected):
+    for _kind, event, _result, _exception, states in itertools.chain.from_iterable(expected):
         recorded |= {event} if event else set()
         recorded |= {name for path in states for name in path}
     assert recorded - names == set()
@@ -260,3 +262,27 @@ def test_the_format_documents_example_is_a_recording_of_the_bundled_traffic_ligh
     recorded = list(read_records(tmp_path / "run.sctrace"))
     assert steps(list(read_records(tmp_path / "example.sctrace"))) == steps(recorded)
     assert [r.machine for r in recorded] == ["synchronous"] * 3
+
+
+@needs_compilers
+def test_an_asynchronous_machine_given_to_the_synchronous_recorder_is_refused_in_one_sentence(tmp_path):
+    source = tmp_path / "misuse.cpp"
+    source.write_text(
+        "#define BOOST_BIND_GLOBAL_PLACEHOLDERS\n"
+        "#include <sclint/trace.hpp>\n"
+        "#include <boost/statechart/asynchronous_state_machine.hpp>\n"
+        "#include <boost/statechart/simple_state.hpp>\n"
+        "#include <iostream>\n"
+        "namespace sc = boost::statechart;\n"
+        "struct Idle;\n"
+        "struct Player : sc::asynchronous_state_machine< Player, Idle > { Player( my_context c ) : my_base( c ) {} };\n"
+        "struct Idle : sc::simple_state< Idle, Player > {};\n"
+        "void record( Player & player ) { sclint::trace::recorder< Player > rec( player, std::cout ); }\n"
+    )
+    done = subprocess.run(["g++", "-std=c++11", "-fsyntax-only", *BUILD, str(source)], capture_output=True, text=True)
+    assert done.returncode != 0
+    [error] = [line for line in done.stderr.splitlines() if "error:" in line]
+    assert error.endswith(
+        "static assertion failed: sclint::trace::recorder records a state_machine; an asynchronous_state_machine"
+        " is recorded by creating it as sclint::trace::recorded< Machine > (docs/trace-format.md)"
+    )

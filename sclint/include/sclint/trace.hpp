@@ -14,7 +14,8 @@
 // template argument of state_machine) gives each of them a record of its own.
 // Defining SCLINT_TRACE_OFF before the include makes all of it an inline pass-through.
 //
-// Header-only, C++11 or later, Boost.Statechart and the standard library only.
+// Header-only: C++11 or later, Boost.Statechart and the standard library, g++ or clang++
+// (names are demangled through the Itanium C++ ABI's abi::__cxa_demangle).
 #ifndef SCLINT_TRACE_HPP_INCLUDED
 #define SCLINT_TRACE_HPP_INCLUDED
 
@@ -34,9 +35,10 @@
 #  include <algorithm>
 #  include <atomic>
 #  include <chrono>
+#  include <cstdint>
 #  include <cstdlib>
+#  include <cstring>
 #  include <cxxabi.h>
-#  include <functional>
 #  include <mutex>
 #  include <string>
 #  include <typeinfo>
@@ -51,15 +53,27 @@ namespace trace
 namespace detail
 {
 
-//! The state_machine<> base of a machine, whatever the machine's own class hides or
-//! makes ambiguous (an asynchronous machine has two initiate()s and process_event()s).
-template< class MostDerived, class InitialState, class Allocator, class Translator >
-boost::statechart::state_machine< MostDerived, InitialState, Allocator, Translator > &
-machine_base(
-  boost::statechart::state_machine< MostDerived, InitialState, Allocator, Translator > & machine )
+//! Whether Machine is an event processor (an asynchronous_state_machine), which a
+//! scheduler creates and drives: recorded<>, not recorder<>, records one.
+template< class Machine, class = void >
+struct is_processor : std::false_type
 {
-  return machine;
-}
+};
+
+template< class Machine >
+struct is_processor< Machine, decltype( void( sizeof( typename Machine::processor_handle ) ) ) >
+  : std::true_type
+{
+};
+
+//! recorder<>'s base: refuses an asynchronous machine with a sentence saying what to do.
+template< class Machine >
+struct synchronous_only
+{
+  static_assert( !is_processor< Machine >::value,
+    "sclint::trace::recorder records a state_machine; an asynchronous_state_machine is recorded by "
+    "creating it as sclint::trace::recorded< Machine > (docs/trace-format.md)" );
+};
 
 } // namespace detail
 
@@ -72,7 +86,7 @@ class translator : public Inner
 };
 
 template< class Machine >
-class recorder
+class recorder : detail::synchronous_only< Machine >
 {
   public:
     recorder( Machine & machine, std::ostream & ) : machine_( machine ) {}
@@ -103,6 +117,15 @@ namespace detail
 {
 
 namespace sc = boost::statechart;
+
+//! The state_machine<> base of a machine, whatever the machine's own class hides or
+//! makes ambiguous (an asynchronous machine has two initiate()s and process_event()s).
+template< class MostDerived, class InitialState, class Allocator, class Translator >
+sc::state_machine< MostDerived, InitialState, Allocator, Translator > & machine_base(
+  sc::state_machine< MostDerived, InitialState, Allocator, Translator > & machine )
+{
+  return machine;
+}
 
 //! What the translator tells the recorder whose call runs on its thread.
 class hook
@@ -224,25 +247,75 @@ inline unsigned long next_instance()
   return ++last;
 }
 
-inline void append_number( std::string & out, unsigned long long value )
+//! One record's bytes, appended without the checks std::string makes a character;
+//! put() inlined, so that a literal's copy is a few moves.
+class line_buffer
 {
-  char digits[ 20 ];
-  int count = 0;
-  do
-  {
-    digits[ count++ ] = static_cast< char >( '0' + value % 10 );
-    value /= 10;
-  } while ( value != 0 );
-  while ( count > 0 )
-  {
-    out += digits[ --count ];
-  }
-}
+  public:
+    void clear() { size_ = 0; }
 
-inline void append_json_string( std::string & out, const std::string & text )
+    __attribute__( ( always_inline ) ) void put( const char * text, std::size_t length )
+    {
+      if ( size_ + length > bytes_.size() )
+      {
+        grow( size_ + length );
+      }
+      std::memcpy( bytes_.data() + size_, text, length );
+      size_ += length;
+    }
+
+    template< std::size_t Size >
+    void put_literal( const char ( &text )[ Size ] )
+    {
+      put( text, Size - 1 );
+    }
+
+    void put( const std::string & text ) { put( text.data(), text.size() ); }
+
+    void put_text( const char * text ) { put( text, std::strlen( text ) ); }
+
+    void put_number( unsigned long long value )
+    {
+      static const char pairs[] =
+        "00010203040506070809101112131415161718192021222324252627282930313233343536373839"
+        "40414243444546474849505152535455565758596061626364656667686970717273747576777879"
+        "8081828384858687888990919293949596979899";
+      char digits[ 20 ];
+      char * const end = digits + sizeof digits;
+      char * first = end;
+      while ( value >= 100 )
+      {
+        const unsigned pair = static_cast< unsigned >( value % 100 ) * 2;
+        value /= 100;
+        *--first = pairs[ pair + 1 ];
+        *--first = pairs[ pair ];
+      }
+      if ( value >= 10 )
+      {
+        *--first = pairs[ value * 2 + 1 ];
+        *--first = pairs[ value * 2 ];
+      }
+      else
+      {
+        *--first = static_cast< char >( '0' + value );
+      }
+      put( first, static_cast< std::size_t >( end - first ) );
+    }
+
+    const char * data() const { return bytes_.data(); }
+    std::size_t size() const { return size_; }
+
+  private:
+    void grow( std::size_t needed ) { bytes_.resize( std::max( 2 * bytes_.size(), needed ) ); }
+
+    std::vector< char > bytes_ = std::vector< char >( 512 );
+    std::size_t size_ = 0;
+};
+
+inline std::string json_string( const std::string & text )
 {
   static const char hex[] = "0123456789abcdef";
-  out += '"';
+  std::string out = "\"";
   for ( std::string::size_type i = 0; i < text.size(); ++i )
   {
     const unsigned char c = static_cast< unsigned char >( text[ i ] );
@@ -262,7 +335,7 @@ inline void append_json_string( std::string & out, const std::string & text )
       out += static_cast< char >( c );
     }
   }
-  out += '"';
+  return out + '"';
 }
 
 //! The name sclint's model gives a class, from the compiler's demangled name: the
@@ -326,28 +399,80 @@ inline std::string demangled( const std::type_info & type )
   return name;
 }
 
-//! Each class's name once, as a JSON string ready to append, by its type_info.
-class name_cache
+//! Text kept for each class met, by its type_info: a table open-addressed by the
+//! type_info's address, as a record looks up each active innermost state's.
+class type_table
 {
   public:
-    const std::string & json( const std::type_info & type )
+    //! The text kept for type, or null.
+    const std::string * find( const std::type_info & type ) const
     {
-      const std::type_info * const key = &type;
-      std::vector< entry >::iterator found = std::lower_bound(
-        entries_.begin(), entries_.end(), key,
-        []( const entry & e, const std::type_info * k ) { return std::less< const std::type_info * >()( e.first, k ); } );
-      if ( found == entries_.end() || found->first != key )
+      for ( std::size_t slot = first_slot( &type );; slot = next( slot ) )
       {
-        std::string quoted;
-        append_json_string( quoted, model_name( demangled( type ) ) );
-        found = entries_.insert( found, entry( key, quoted ) );
+        if ( slots_[ slot ].type == &type )
+        {
+          return &slots_[ slot ].text;
+        }
+        if ( slots_[ slot ].type == nullptr )
+        {
+          return nullptr;
+        }
       }
-      return found->second;
+    }
+
+    //! Keeps text for type, which find() did not find.
+    const std::string & add( const std::type_info & type, std::string text )
+    {
+      if ( 2 * ( used_ + 1 ) > slots_.size() )
+      {
+        grow();
+      }
+      ++used_;
+      return place( &type, text );
     }
 
   private:
-    typedef std::pair< const std::type_info *, std::string > entry;
-    std::vector< entry > entries_;
+    struct entry
+    {
+      const std::type_info * type = nullptr;
+      std::string text;
+    };
+
+    std::size_t first_slot( const std::type_info * type ) const
+    {
+      // a type_info is at least 8-byte aligned: the low bits say nothing
+      return ( reinterpret_cast< std::uintptr_t >( type ) >> 3 ) * 0x9E3779B97F4A7C15ull >> 32 & ( slots_.size() - 1 );
+    }
+
+    std::size_t next( std::size_t slot ) const { return ( slot + 1 ) & ( slots_.size() - 1 ); }
+
+    const std::string & place( const std::type_info * type, std::string & text )
+    {
+      std::size_t slot = first_slot( type );
+      while ( slots_[ slot ].type != nullptr )
+      {
+        slot = next( slot );
+      }
+      slots_[ slot ].type = type;
+      slots_[ slot ].text.swap( text );
+      return slots_[ slot ].text;
+    }
+
+    void grow()
+    {
+      std::vector< entry > old( 2 * slots_.size() );
+      old.swap( slots_ );
+      for ( std::size_t i = 0; i < old.size(); ++i )
+      {
+        if ( old[ i ].type != nullptr )
+        {
+          place( old[ i ].type, old[ i ].text );
+        }
+      }
+    }
+
+    std::vector< entry > slots_ = std::vector< entry >( 64 );
+    std::size_t used_ = 0;
 };
 
 //! What a recorder's call is doing, for the translator's reports.
@@ -370,9 +495,11 @@ class recording final : public hook
     static const bool sees_queue = decltype( translator_of(
       static_cast< const Machine * >( nullptr ) ) )::value;
 
-    recording( Machine & machine, std::ostream & out )
-      : machine_( machine ), out_( out ), instance_( next_instance() )
+    recording( Machine & machine, std::ostream & out ) : machine_( machine ), out_( out )
     {
+      // every record begins the same up to its number
+      machine_json_ = "{\"schema\":\"sclint-trace/1\",\"machine\":" + name( typeid( Machine ) );
+      machine_json_ += ",\"instance\":" + std::to_string( next_instance() ) + ",\"seq\":";
       write( "start", nullptr, nullptr, false );
     }
 
@@ -499,72 +626,93 @@ class recording final : public hook
       return count;
     }
 
+    //! A class's name as a JSON string.
+    const std::string & name( const std::type_info & type )
+    {
+      const std::string * const known = names_.find( type );
+      return known != nullptr ? *known : names_.add( type, json_string( model_name( demangled( type ) ) ) );
+    }
+
+    //! An innermost state's path from the outermost state, as a JSON array, read once
+    //! for each class: a state's outer state is its Context, so its class fixes the path.
+    const std::string & path_of( const state_base_type & leaf )
+    {
+      std::vector< const std::string * > outward;
+      for ( const state_base_type * state = &leaf; state != nullptr; state = state->outer_state_ptr() )
+      {
+        outward.push_back( &name( typeid( *state ) ) );
+      }
+      std::string path = "[";
+      for ( std::size_t i = outward.size(); i-- > 0; )
+      {
+        path += *outward[ i ];
+        path += i == 0 ? "]" : ",";
+      }
+      return paths_.add( typeid( leaf ), path );
+    }
+
     void write( const char * kind, const std::type_info * event, const char * result, bool exception )
     {
       const long long now = std::chrono::duration_cast< std::chrono::nanoseconds >(
         std::chrono::system_clock::now().time_since_epoch() ).count();
-      std::string & line = line_;
+      line_buffer & line = line_;
       line.clear();
-      line += "{\"schema\":\"sclint-trace/1\",\"machine\":";
-      line += names_.json( typeid( Machine ) );
-      line += ",\"instance\":";
-      append_number( line, instance_ );
-      line += ",\"seq\":";
-      append_number( line, seq_++ );
-      line += ",\"time_ns\":";
-      append_number( line, static_cast< unsigned long long >( now ) );
-      line += ",\"kind\":\"";
-      line += kind;
-      line += '"';
+      line.put( machine_json_ );
+      line.put_number( seq_++ );
+      line.put_literal( ",\"time_ns\":" );
+      line.put_number( static_cast< unsigned long long >( now ) );
+      line.put_literal( ",\"kind\":\"" );
+      line.put_text( kind );
       if ( event != nullptr )
       {
-        line += ",\"event\":";
-        line += names_.json( *event );
+        line.put_literal( "\",\"event\":" );
+        line.put( name( *event ) );
+      }
+      else
+      {
+        line.put_literal( "\"" );
       }
       if ( result != nullptr )
       {
-        line += ",\"result\":\"";
-        line += result;
-        line += '"';
+        line.put_literal( ",\"result\":\"" );
+        line.put_text( result );
+        line.put_literal( "\"" );
       }
       if ( exception )
       {
-        line += ",\"exception\":true";
+        line.put_literal( ",\"exception\":true" );
       }
-      line += sees_queue ? ",\"queue\":\"recorded\",\"states\":[" : ",\"queue\":\"folded\",\"states\":[";
+      if ( sees_queue )
+      {
+        line.put_literal( ",\"queue\":\"recorded\",\"states\":[" );
+      }
+      else
+      {
+        line.put_literal( ",\"queue\":\"folded\",\"states\":[" );
+      }
       bool first_leaf = true;
       for ( typename Machine::state_iterator leaf = machine_.state_begin(); leaf != machine_.state_end(); ++leaf )
       {
-        path_.clear();
-        for ( const state_base_type * state = &*leaf; state != nullptr; state = state->outer_state_ptr() )
+        if ( !first_leaf )
         {
-          path_.push_back( state );
+          line.put_literal( "," );
         }
-        line += first_leaf ? "[" : ",[";
         first_leaf = false;
-        for ( typename std::vector< const state_base_type * >::reverse_iterator state = path_.rbegin();
-              state != path_.rend(); ++state )
-        {
-          if ( state != path_.rbegin() )
-          {
-            line += ',';
-          }
-          line += names_.json( typeid( **state ) );
-        }
-        line += ']';
+        const std::string * const path = paths_.find( typeid( *leaf ) );
+        line.put( path != nullptr ? *path : path_of( *leaf ) );
       }
-      line += "]}\n";
+      line.put_literal( "]}\n" );
       std::lock_guard< std::mutex > lock( output_mutex() );
       out_.write( line.data(), static_cast< std::streamsize >( line.size() ) );
     }
 
     Machine & machine_;
     std::ostream & out_;
-    const unsigned long instance_;
+    type_table names_;         // each class's name as a JSON string
+    type_table paths_;         // each innermost state's path (path_of)
+    std::string machine_json_; // the record's schema, machine and instance fields
     unsigned long long seq_ = 0;
-    name_cache names_;
-    std::string line_;
-    std::vector< const state_base_type * > path_;
+    line_buffer line_;
     // the call running now, for the translator's reports
     calling calling_ = calling::nothing;
     bool pending_ = false;              // the call's own record is not written yet
@@ -579,7 +727,7 @@ const bool recording< Machine >::sees_queue;
 
 //! Records a synchronous machine's configuration now, and after each call made through it.
 template< class Machine >
-class recorder
+class recorder : detail::synchronous_only< Machine >
 {
   public:
     recorder( Machine & machine, std::ostream & out ) : recording_( machine, out )

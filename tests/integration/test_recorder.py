@@ -30,7 +30,7 @@ STANDARDS = ("c++11", "c++14", "c++17", "c++20")
 #: How often the first player returns the ball in the default run (the second once more).
 RETURNS = 3
 WARNINGS = ["-Wall", "-Wextra", "-Werror"]
-#: Unoptimized, without debug information: half the build's time, and a sanitizer's report
+#: Unoptimized, without debug information: the cheapest build (bench/RESULTS.md), and a sanitizer's report
 #: still names the functions.
 SANITIZERS = ["-O0", "-fsanitize=address,undefined", "-fno-sanitize-recover=all"]
 BUILD = ["-pthread", f"-I{INCLUDE_FOLDER}"]

@@ -1,5 +1,5 @@
 // sclint/trace.hpp: records what a running Boost.Statechart machine did, one JSON
-// line per step (schema sclint-trace/1, docs/trace-format.md), for `sclint trace`.
+// line per step (schema sclint-trace/1, docs/trace-format.md), to be read by sclint.
 //
 //   std::ofstream out( "run.sctrace" );
 //   sclint::trace::recorder< Machine > rec( machine, out );  // records the configuration now

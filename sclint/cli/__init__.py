@@ -55,6 +55,7 @@ COMMANDS = {
     "rules": CommandInfo("sclint.cli.rules", "list the rules"),
     "rule": CommandInfo("sclint.cli.rule", "print a rule's documentation"),
     "diagram": CommandInfo("sclint.cli.diagram", "draw the machines: dot, SVG, PNG, PDF or Mermaid"),
+    "export": CommandInfo("sclint.cli.export", "write each machine as PlantUML, SCXML or an XState config"),
     "diff": CommandInfo("sclint.cli.diff", "what changed in the machines since a git revision"),
     "facts": CommandInfo("sclint.cli.facts", "analyse a share of the TUs for a CI matrix; write what it found"),
     "report": CommandInfo("sclint.cli.report", "write an interactive HTML report: diagrams, tables, findings"),

@@ -60,12 +60,16 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 PLACEHOLDER = "{machine}"
 
 
-def diagram_format(output: str) -> str:
-    if output == "-":
-        return "dot"
+def check_placeholders(output: str) -> None:
     unknown = sorted(set(re.findall(r"\{[^{}]*\}", output)) - {PLACEHOLDER})
     if unknown:
         raise UsageError(f"-o {output}: unknown placeholder {', '.join(unknown)} (the only one is {PLACEHOLDER})")
+
+
+def diagram_format(output: str) -> str:
+    if output == "-":
+        return "dot"
+    check_placeholders(output)
     extension = os.path.splitext(output)[1].lower()
     if extension not in DIAGRAM_FORMATS:
         raise UsageError(f"{output}: unknown diagram format '{extension}' (use one of {', '.join(DIAGRAM_FORMATS)})")

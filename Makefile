@@ -87,10 +87,12 @@ debian-packages:
 	fi
 
 # requirements.lock: the versions of everything pip installs, pyproject.toml's pins and what they pull in.
+# The editable install is a path in a .pth file (compat): setuptools' default finder prints
+# a banner on every install and is imported by every start of the venv's Python.
 $(INSTALLED): pyproject.toml requirements.lock
 	$(PYTHON) -m venv $(VENV)
 	$(BIN)/pip install -q -c requirements.lock --upgrade pip
-	$(BIN)/pip install -q -c requirements.lock -e '.[test]'
+	$(BIN)/pip install -q -c requirements.lock -e '.[test]' --config-settings editable_mode=compat
 	@touch $@
 
 # Puppeteer would download a browser of its own: there is none to download here, and

@@ -108,3 +108,17 @@ def test_installs_as_the_readme_says_and_runs_the_demo_check(tmp_path, version, 
     assert (folder / "sclint" / "trace.hpp").read_bytes() == (
         ROOT / "sclint" / "include" / "sclint" / "trace.hpp"
     ).read_bytes()
+
+
+def test_the_makefile_s_editable_install_prints_no_banner(tmp_path):
+    """``make demo`` and ``make test`` install sclint editable: the build backend then
+    prints nothing (setuptools' license and editable-finder banners said it three times)."""
+    [line] = [line for line in (ROOT / "Makefile").read_text().splitlines() if "pip install" in line and " -e " in line]
+    words = shlex.split(line.strip().replace("$(BIN)/", ""))
+    venv = tmp_path / "venv"
+    subprocess.run([sys.executable, "-m", "venv", str(venv)], check=True, capture_output=True)
+    env = {**os.environ, "PIP_DISABLE_PIP_VERSION_CHECK": "1"}
+    command = [str(venv / "bin" / words[0]), *words[1:], "--no-deps"]  # sclint itself: its build is the point
+    done = subprocess.run(command, cwd=ROOT, env=env, capture_output=True, text=True)
+    assert done.returncode == 0, done.stderr
+    assert done.stderr == "", done.stderr

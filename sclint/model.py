@@ -143,6 +143,8 @@ class Machine:
     initial: list[str] = field(default_factory=list)
     states: dict[str, State] = field(default_factory=dict)  # by USR, sorted by name
     recovered: bool = False  # its base clause read from tokens (see Reaction.recovered)
+    #: The translation units whose parse saw its class: naming one chooses the machine.
+    units: list[str] = field(default_factory=list)
 
     def children(self, parent_usr: str) -> list[State]:
         return [s for s in self.states.values() if s.parent == parent_usr]

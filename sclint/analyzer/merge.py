@@ -38,6 +38,7 @@ class Merger:
         self.posts: dict[str, set[Location]] = {}
         self.diagnostics: set[Diagnostic] = set()
         self.files: list[str] = []
+        self.units: dict[str, set[str]] = {}  # machine USR -> the TUs that saw its class
         self.definitions: dict[str, Location] = {}  # USR -> where its class is defined
         self.written: dict[str, list[str]] = {}  # TUFacts.written_names of every TU
         self._bodies_by_state: dict[str, list] | None = None
@@ -51,6 +52,7 @@ class Merger:
         self.written.update(facts.written_names)
         for machine in facts.machines:
             self.machines.setdefault(machine.usr, machine)
+            self.units.setdefault(machine.usr, set()).add(facts.file)
         for state in facts.states:
             self.states.setdefault(state.usr, state)
         for event in facts.events:
@@ -174,6 +176,7 @@ class Merger:
                 self.loc(fact.location),
                 [fact.initial] if fact.initial else [],
                 recovered=fact.recovered,
+                units=sorted(self.display(f) for f in self.units.get(usr, ())),
             )
         for fact in sorted(self.states.values(), key=lambda s: natural_key(s.name)):
             machine = self.machine_of(fact)

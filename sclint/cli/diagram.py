@@ -119,7 +119,7 @@ def drawn_machines(model: Model, session: Session, pattern: str | None) -> list[
     if not machines and model.machines:
         paths = ", ".join(session.request.paths)
         known = ", ".join(m.name for m in model.machines.values())
-        raise UsageError(f"no machine has its class or a state in {paths} (machines: {known})")
+        raise UsageError(f"no machine is in {paths} or included by a source there (machines: {known})")
     if not machines:
         raise UsageError("no state machine found in the input")
     return machines

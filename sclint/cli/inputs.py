@@ -203,7 +203,8 @@ def chosen_machines(model: Model, session: Session, pattern: str | None) -> list
     """The machines a command shows: those ``--machine`` names (a glob matched against
     the qualified and the unqualified name), and of those, when paths narrow the report
     (a compile database's model, paths given), the ones with the machine class or a
-    state in a named file or folder.  A pattern that matches no machine is a usage
+    state in a named file or folder, or seen by a named source (``sclint diagram src/``
+    with the machine in headers of ``include/``).  A pattern that matches no machine is a usage
     error naming the machines there are."""
     machines = list(model.machines.values())
     if pattern:
@@ -212,7 +213,11 @@ def chosen_machines(model: Model, session: Session, pattern: str | None) -> list
             known = ", ".join(m.name for m in model.machines.values()) or "none"
             raise UsageError(f"no machine named '{pattern}' (machines: {known})")
     if session.scope is not None:
-        machines = [m for m in machines if any(session.in_scope(at.file) for at in parts_of(m))]
+        machines = [
+            m
+            for m in machines
+            if any(session.in_scope(at.file) for at in parts_of(m)) or any(map(session.in_scope, m.units))
+        ]
     return machines
 
 

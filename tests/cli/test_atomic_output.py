@@ -173,7 +173,8 @@ def test_a_write_that_fails_is_one_line_and_keeps_the_old_file(project):
 def test_an_output_whose_folder_cannot_be_made_is_one_line(project):
     done = run_sclint("check", "-o", "wide.cpp/out.txt", "--cache-dir", ".cache", "wide.cpp", cwd=project)
     assert done.returncode == 2
-    assert error_lines(done.stderr) == ["sclint: error: cannot write wide.cpp/out.txt: File exists"]
+    why = "wide.cpp is a file, not a folder"
+    assert error_lines(done.stderr) == [f"sclint: error: cannot write wide.cpp/out.txt: {why}"]
 
 
 def test_an_interrupted_cache_write_leaves_the_old_entry(tmp_path, monkeypatch):

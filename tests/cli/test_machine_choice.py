@@ -1,6 +1,6 @@
 """Which machines ``model``, ``table``, ``diagram`` and ``report`` show: with a compile
 database every unit is analysed, and the paths named choose the machines (those with
-their class or a state in them), as they choose ``check``'s findings; ``--machine``
+their class or a state in them, or that a named source includes), as they choose ``check``'s findings; ``--machine``
 takes a glob of the qualified or the unqualified name."""
 
 from __future__ import annotations
@@ -104,4 +104,26 @@ def test_a_diagram_of_paths_without_a_machine_says_which_machines_there_are(proj
     (project / "util" / "strings.cpp").write_text("int length() { return 0; }\n")
     assert main(["diagram", "util/", "-o", "x.mmd"]) == EXIT_FAILURE
     err = capsys.readouterr().err
-    assert "no machine has its class or a state in util/ (machines: cam::Camera, cam::LensDrive, home::Door)" in err
+    known = "cam::Camera, cam::LensDrive, home::Door"
+    assert f"no machine is in util/ or included by a source there (machines: {known})" in err
+
+
+def test_a_source_folder_chooses_the_machines_its_sources_include(tmp_path, monkeypatch, capsys):
+    """The layout of a library: the machine in headers under include/, the sources in src/
+    include them; ``sclint diagram src/`` is the README's pre-commit hook's command."""
+    (tmp_path / "include").mkdir()
+    (tmp_path / "include" / "gate.hpp").write_text(MACHINE.format(ns="yard", name="Gate"))
+    (tmp_path / "src").mkdir()
+    (tmp_path / "src" / "gate.cpp").write_text('#include "gate.hpp"\nint main() { yard::run(); }\n')
+    (tmp_path / "src" / "other.cpp").write_text("int other() { return 1; }\n")
+    entries = [
+        {"directory": str(tmp_path), "file": f"src/{name}", "arguments": ["c++", "-Iinclude", "-c"]}
+        for name in ("gate.cpp", "other.cpp")
+    ]
+    (tmp_path / "compile_commands.json").write_text(json.dumps(entries))
+    monkeypatch.chdir(tmp_path)
+    monkeypatch.setenv("SCLINT_CACHE_DIR", str(tmp_path / "cache"))
+    assert shown(capsys, "model", "src/") == ["yard::Gate"]
+    assert main(["diagram", "src/", "-o", "gate.mmd"]) == EXIT_CLEAN
+    assert "%% machine yard::Gate" in (tmp_path / "gate.mmd").read_text()
+    assert shown(capsys, "model", "src/other.cpp") == []

@@ -141,7 +141,7 @@ def renamed_states(base: Model, old: Machine, head: Model, new: Machine) -> dict
                 r.kind,
                 model.name(r.event),
                 tuple(sorted(own.get(model.name(t), model.name(t)) for t in r.targets)),
-                r.action,
+                r.action or "",  # None (no action) sorts with the names
             )
             for r in state.reactions
         )

@@ -176,6 +176,23 @@ def test_a_renamed_state_whose_reactions_changed_too_is_removed_and_added(repo, 
     ]
 
 
+def test_a_renamed_state_with_an_action_and_a_plain_twin_of_one_reaction(repo, capsys, tmp_path):
+    """One event, one target, with and without an action: told apart by the action alone
+    (the property test of test_diff_model.py found no action beside one crashing)."""
+    chimes = DOOR.replace(
+        "struct Door : sc::state_machine< Door, Closed > {};",
+        "struct Door : sc::state_machine< Door, Closed > { void ring( const EvClose & ) {} };",
+    ).replace(
+        "typedef sc::transition< EvClose, Closed > reactions;",
+        "typedef boost::mpl::list< sc::transition< EvClose, Closed >,\n"
+        "    sc::transition< EvClose, Closed, Door, &Door::ring > > reactions;",
+    )
+    commit(repo, {"door.cpp": chimes})
+    write(repo, {"door.cpp": chimes.replace("Opened", "Ajar")})
+    machine = only_machine(diff_json(capsys, tmp_path, "--base", "HEAD"))
+    assert machine["states"]["renamed"] == [{"base": "Opened", "head": "Ajar"}]
+
+
 def test_two_states_that_could_each_be_the_renamed_one_stay_removed_and_added(repo, capsys, tmp_path):
     twins = DOOR.replace(
         "struct Door : sc::state_machine< Door, Closed > {};",

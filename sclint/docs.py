@@ -33,7 +33,7 @@ def rule_markdown(rule: Rule, depth: int = 1) -> str:
 
 def reference_markdown(rules: list[Rule]) -> str:
     table = ["| id | name | severity | what it reports |", "| --- | --- | --- | --- |"]
-    table += [f"| {r.id} | [{r.name}](#{anchor(r)}) | {r.severity} | {r.summary} |" for r in rules]
+    table += [f"| {r.id} | [{r.name}](#{anchor(r.id, r.name)}) | {r.severity} | {r.summary} |" for r in rules]
     pages = [rule_markdown(r, depth=2) for r in rules]
     return (
         "# Rules\n\n"
@@ -44,12 +44,12 @@ def reference_markdown(rules: list[Rule]) -> str:
     )
 
 
-def anchor(rule: Rule) -> str:
+def anchor(rule_id: str, name: str) -> str:
     """GitHub's anchor for the rule's heading ("SC101 unreachable-state")."""
-    return f"{rule.id.lower()}-{rule.name}"
+    return f"{rule_id.lower()}-{name}"
 
 
-def help_uri(rule: Rule) -> str:
+def help_uri(rule_id: str, name: str) -> str:
     """The rule's section of the published rules reference (SARIF's ``helpUri``, the
-    editor's link from a diagnostic)."""
-    return f"{REFERENCE_URI}#{anchor(rule)}"
+    editor's link from a finding's diagnostic)."""
+    return f"{REFERENCE_URI}#{anchor(rule_id, name)}"

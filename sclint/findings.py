@@ -1,9 +1,9 @@
 """Findings as data: what a rule reports, apart from the rules that report it.
 
-A finding names its rule (id and name, so that reporters need no registry), where it
-is, and what it is about: a ``Subject`` carries the model's identity of that thing
-(kind and USR) besides the display name that messages use, so that two same-named
-states of different machines never share a diagram's marks.
+A finding names its rule (id and name) and its severity, so that reporters need no
+registry; where it is; and what it is about: a ``Subject`` carries the model's identity
+of that thing (kind and USR) besides the display name that messages use, so that two
+same-named states of different machines never share a diagram's marks.
 """
 
 from __future__ import annotations
@@ -28,16 +28,9 @@ class Subject:
     name: str  # the display name, as messages say it
 
     @classmethod
-    def of_state(cls, state: State) -> Subject:
-        return cls("state", state.usr, state.name)
-
-    @classmethod
-    def of_machine(cls, machine: Machine) -> Subject:
-        return cls("machine", machine.usr, machine.name)
-
-    @classmethod
-    def of_event(cls, event: Event) -> Subject:
-        return cls("event", event.usr, event.name)
+    def of(cls, thing: Machine | State | Event) -> Subject:
+        kind = "state" if isinstance(thing, State) else "event" if isinstance(thing, Event) else "machine"
+        return cls(kind, thing.usr, thing.name)
 
     @classmethod
     def of_event_usr(cls, model: Model, usr: str) -> Subject:
@@ -66,12 +59,12 @@ class Finding:
     """One thing a rule reports: where, about what, and the notes that explain it."""
 
     rule: str  # the rule's id, e.g. "SC101"
+    rule_name: str  # e.g. "unreachable-state"
+    severity: str  # one of SEVERITIES: the rule's, or the configured one
     message: str
     location: Location
     subject: Subject
     related: tuple[Related, ...] = ()
-    severity: str = ""  # the rule's, or the configured one; filled by the pipeline when empty
-    rule_name: str = ""  # e.g. "unreachable-state"; "" for a rule sclint does not know
 
     def sort_key(self):
         return (self.location.file, self.location.line, self.location.column, self.rule, self.message)
@@ -79,4 +72,4 @@ class Finding:
     @property
     def label(self) -> str:
         """``SC101 unreachable-state``, as the text formats show the rule."""
-        return f"{self.rule} {self.rule_name}" if self.rule_name else self.rule
+        return f"{self.rule} {self.rule_name}"

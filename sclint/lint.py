@@ -23,7 +23,7 @@ from sclint.config import Config
 from sclint.findings import Finding
 from sclint.fingerprint import Fingerprint
 from sclint.model import Model
-from sclint.rules import run_all, with_rule_defaults
+from sclint.rules import run_all
 
 
 def lint(
@@ -44,7 +44,7 @@ def lint(
     kept = suppress.apply(findings, comments, {r.id for r in enabled})
     for current in enabled:
         if current.phase == "suppressions":
-            kept += config.apply(with_rule_defaults(current, current.check(comments)))
+            kept += config.apply(list(current.check(comments)))
     kept.sort(key=Finding.sort_key)
     if scope is not None:
         kept = [f for f in kept if in_scope(f.location.file, scope)]

@@ -42,14 +42,14 @@ from sclint.reporters import table
 from sclint.reporters.dot import to_dot
 from sclint.reporters.mermaid import to_mermaid
 from sclint.reporters.names import Namer
-from sclint.rules import find_rule
+from sclint.rules import custom_reaction_without_react
 from sclint.session import prepare
 
 #: After an edit, the analysis waits this long for the next keystroke (initializationOptions' debounceMs).
 DEBOUNCE_MS = 300
 DIAGRAM_COMMAND = "sclint.diagram"
 #: The rule whose fix is the react() declaration it misses.
-MISSING_REACT = find_rule("custom-reaction-without-react").id
+MISSING_REACT = custom_reaction_without_react.check.RULE
 CPP_SUFFIXES = SOURCE_SUFFIXES + HEADER_SUFFIXES + OTHER_CODE_SUFFIXES
 SEVERITY = {
     "error": types.DiagnosticSeverity.Error,
@@ -183,7 +183,6 @@ def range_of(location: Location, text: str) -> types.Range:
 
 
 def diagnostic_of(finding: Finding, analysis: Analysis) -> types.Diagnostic:
-    rule = find_rule(finding.rule)
     related = [
         types.DiagnosticRelatedInformation(
             location=types.Location(uri_of(r.location.file), range_of(r.location, analysis.text_of(r.location.file))),
@@ -196,7 +195,7 @@ def diagnostic_of(finding: Finding, analysis: Analysis) -> types.Diagnostic:
         message=finding.message,
         severity=SEVERITY.get(finding.severity, types.DiagnosticSeverity.Warning),
         code=finding.rule,
-        code_description=types.CodeDescription(href=help_uri(rule)) if rule else None,
+        code_description=types.CodeDescription(href=help_uri(finding.rule, finding.rule_name)),
         source="sclint",
         related_information=related or None,
     )
@@ -409,7 +408,7 @@ def code_actions(analysis: Analysis, uri: str, path: str, diagnostics: list[type
                     edit=types.WorkspaceEdit(changes={uri: [edit]}),
                 )
             )
-        if diagnostic.code != MISSING_REACT:
+        if diagnostic.code != MISSING_REACT.id:
             continue
         for finding in analysis.findings:
             at = finding.location

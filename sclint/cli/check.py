@@ -70,7 +70,12 @@ def run(args: argparse.Namespace, extra: list[str]) -> int:
 
 def render_findings(output_format: str, model: Model, findings: list[Finding]) -> str:
     # imported when asked for, so that one format's module cannot break the others
-    return importlib.import_module(f"sclint.reporters.{output_format}").render(model, findings)
+    reporter = importlib.import_module(f"sclint.reporters.{output_format}")
+    if output_format == "sarif":  # the one format that describes the rules: every rule sclint has
+        from sclint.rules import REGISTRY  # here: a check whose findings are reused loads no rule
+
+        return reporter.render(model, findings, REGISTRY)
+    return reporter.render(model, findings)
 
 
 def check_findings(session: Session, baseline) -> tuple[Model, list[Finding], list[str]]:

@@ -20,18 +20,29 @@ from dataclasses import dataclass, field, replace
 from sclint.findings import Finding
 from sclint.model import EVENT_BASE_USR, Location, Machine, Model, Reaction, State, natural_key
 from sclint.reporters.names import Namer
+from sclint.rules import (
+    Rule,
+    custom_reaction_without_react,
+    dead_end_state,
+    duplicate_reaction,
+    misnamed_reactions_typedef,
+    missing_reactions_typedef,
+    unreachable_state,
+)
 
-#: Rule ids whose findings the writers draw on states (each in its own way).  (Ids, not
-#: the rules' objects: importing a writer loads no rule module.)
-UNREACHABLE, DEAD_END = "SC101", "SC102"
+#: The rules whose findings the writers draw on states (each in its own way).
+UNREACHABLE = unreachable_state.check.RULE
+DEAD_END = dead_end_state.check.RULE
 #: The rules that say Boost runs none of a state's reactions, or not one of them, as the
 #: source lists it: no ``reactions`` typedef, a misnamed one, a custom reaction without
 #: ``react()``.  Drawn alike (a red outline); the last two also name what they found
 #: under the state's name.
-NO_REACTIONS, MISNAMED, NO_REACT = "SC202", "SC203", "SC204"
-NOT_AS_LISTED = frozenset({NO_REACTIONS, MISNAMED, NO_REACT})
+NO_REACTIONS = missing_reactions_typedef.check.RULE
+MISNAMED = misnamed_reactions_typedef.check.RULE
+NO_REACT = custom_reaction_without_react.check.RULE
+NOT_AS_LISTED = (NO_REACTIONS, MISNAMED, NO_REACT)
 #: The rule of reactions Boost never uses, which the writers draw as shadowed edges.
-DUPLICATE = "SC201"
+DUPLICATE = duplicate_reaction.check.RULE
 
 NODE_KINDS = ("state", "composite", "history", "final")
 TARGET_KINDS = ("state", "history", "final")
@@ -44,8 +55,12 @@ HISTORY_MODES_OF = {"shallow": ("shallow",), "deep": ("deep",), "full": ("shallo
 class Mark:
     """The findings drawn on one state."""
 
-    rules: frozenset[str]
+    rule_ids: frozenset[str]  # ask has(rule), not for an id
     messages: tuple[str, ...]  # "SC101: message", in location order
+
+    def has(self, rule: Rule) -> bool:
+        """Whether a finding of ``rule`` is drawn here."""
+        return rule.id in self.rule_ids
 
 
 NO_MARK = Mark(frozenset(), ())
@@ -400,13 +415,13 @@ class _Builder:
                 lines.append(f"{event} / defer")
             elif reaction.kind == "in_state":
                 lines.append(f"{event} / in state" + (f": {self.display(reaction.action)}" if reaction.action else ""))
-            elif reaction.kind == "custom" and (NO_REACT, reaction.location) in self.flagged:
-                lines.append(f"{event} / no react() ({NO_REACT})")
+            elif reaction.kind == "custom" and (NO_REACT.id, reaction.location) in self.flagged:
+                lines.append(f"{event} / no react() ({NO_REACT.id})")
             elif reaction.kind == "custom" and id(reaction) not in drawn:
                 lines.append(f"{event} / {', '.join(sorted(reaction.results)) or 'react()'}")
         for member in state.misnamed_reactions:
-            if (MISNAMED, member.location) in self.flagged:
-                lines.append(f"{member.member}: not read ({MISNAMED})")
+            if (MISNAMED.id, member.location) in self.flagged:
+                lines.append(f"{member.member}: not read ({MISNAMED.id})")
         return tuple(lines)
 
 

@@ -45,7 +45,7 @@ ADDED, REMOVED = "green4", "red"  # a diff's changes (sclint diff)
 DEAD_END_FILL = "#fde8cf"
 FONT = "Helvetica"
 #: Why a grey dashed edge is drawn: the reaction is listed but Boost never uses it.
-SHADOWED = f"shadowed ({DUPLICATE}): Boost never uses it"
+SHADOWED = f"shadowed ({DUPLICATE.id}): Boost never uses it"
 SMALL = 9  # point size of the reaction lines under a state's name
 
 _ID_CHARS = frozenset(string.ascii_letters + string.digits)
@@ -215,22 +215,21 @@ class MachineDrawing:
         name = html.escape(node.name)
         rows = [f"<B><S>{name}</S></B>" if node.change == "removed" else f"<B>{name}</B>"]
         rows += [f'<FONT POINT-SIZE="{SMALL}">{html.escape(line)}</FONT>' for line in node.listed]
-        if DEAD_END in node.mark.rules:
+        if node.mark.has(DEAD_END):
             rows.append(f'<FONT POINT-SIZE="{SMALL}"><I>dead end</I></FONT>')
         return "<" + "<BR/>".join(rows) + ">"
 
     def style(self, node: Node) -> dict[str, str]:
         """Outline and fill from the findings about the state."""
-        rules = node.mark.rules
         styles = ["rounded"]
         attrs: dict[str, str] = {}
-        if UNREACHABLE in rules:
+        if node.mark.has(UNREACHABLE):
             styles.append("dashed")
             attrs.update(color=GREY, fontcolor=GREY)
-        if DEAD_END in rules:
+        if node.mark.has(DEAD_END):
             styles.append("filled")
             attrs["fillcolor"] = DEAD_END_FILL
-        if rules & NOT_AS_LISTED:
+        if any(node.mark.has(rule) for rule in NOT_AS_LISTED):
             attrs.update(color="red", penwidth="1.5")
         if node.change == "added":
             attrs.update(color=ADDED, fontcolor=ADDED, penwidth="2")
@@ -435,12 +434,12 @@ LEGEND_ROWS = (
     ("<TD>E / defer</TD>", "deferral, in-state reaction"),
     (
         f'<TD BORDER="1" STYLE="rounded,dashed" COLOR="{GREY}"><FONT COLOR="{GREY}">state</FONT></TD>',
-        f"unreachable ({UNREACHABLE})",
+        f"unreachable ({UNREACHABLE.id})",
     ),
-    (f'<TD BORDER="1" STYLE="rounded" BGCOLOR="{DEAD_END_FILL}">state</TD>', f"dead end ({DEAD_END})"),
+    (f'<TD BORDER="1" STYLE="rounded" BGCOLOR="{DEAD_END_FILL}">state</TD>', f"dead end ({DEAD_END.id})"),
     (
         '<TD BORDER="1" STYLE="rounded" COLOR="red">state</TD>',
-        f"no reactions ({NO_REACTIONS}), misnamed ({MISNAMED}), no react() ({NO_REACT})",
+        f"no reactions ({NO_REACTIONS.id}), misnamed ({MISNAMED.id}), no react() ({NO_REACT.id})",
     ),
 )
 

@@ -14,7 +14,7 @@ from sclint.model import Model, project_errors
 def finding_to_json(finding: Finding) -> dict:
     return {
         "rule": finding.rule,
-        "name": finding.rule_name or None,
+        "name": finding.rule_name,
         "severity": finding.severity,
         "message": finding.message,
         "subject": finding.subject.name,

@@ -35,7 +35,7 @@ from sclint.reporters.diagram import (
 _ID_CHARS = frozenset(string.ascii_letters + string.digits)
 #: After the label of a reaction Boost never uses (SC201), with a ``%%`` comment: Mermaid
 #: cannot draw one transition dashed or grey.
-SHADOWED = f" (shadowed, {DUPLICATE})"
+SHADOWED = f" (shadowed, {DUPLICATE.id})"
 INDENT = "    "
 
 #: Mermaid classes for the findings drawn on states (as in the dot drawing: the rules of
@@ -278,7 +278,7 @@ class MachineWriter:
             if node.kind == "composite" and node.listed:
                 found.setdefault(LISTED[0], []).append(self.ids[listed(node.usr)])
             if node.kind == "state":
-                for name in sorted({CLASSES[rule][0] for rule in node.mark.rules & CLASSES.keys()}):
+                for name in sorted({name for rule, (name, _) in CLASSES.items() if node.mark.has(rule)}):
                     found.setdefault(name, []).append(self.ids[node.usr])
                 if node.change:
                     found.setdefault(CHANGE_CLASSES[node.change][0], []).append(self.ids[node.usr])

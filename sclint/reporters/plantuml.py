@@ -24,7 +24,7 @@ import re
 
 from sclint.findings import Finding
 from sclint.model import Model
-from sclint.reporters.diagram import DEAD_END, NO_REACTIONS, UNREACHABLE, Edge, MachineDiagram, Node, diagram
+from sclint.reporters.diagram import DEAD_END, NO_MARK, NO_REACTIONS, UNREACHABLE, Edge, MachineDiagram, Node, diagram
 from sclint.reporters.dot import source_href
 from sclint.reporters.names import distinct_ids
 
@@ -158,12 +158,12 @@ class MachineWriter:
     def style(self, node: Node) -> str:
         """The findings' colours, as the dot drawing has them: ``#fill##[line]colour``,
         which PlantUML takes on composites too."""
-        rules = node.mark.rules if self.findings else frozenset()
-        fill = f"#{DEAD_END_FILL}" if DEAD_END in rules else ""
+        mark = node.mark if self.findings else NO_MARK
+        fill = f"#{DEAD_END_FILL}" if mark.has(DEAD_END) else ""
         border = ""
-        if UNREACHABLE in rules or NO_REACTIONS in rules:
-            line = "dashed" if UNREACHABLE in rules else "bold"
-            border = f"##[{line}]{'red' if NO_REACTIONS in rules else 'gray'}"
+        if mark.has(UNREACHABLE) or mark.has(NO_REACTIONS):
+            line = "dashed" if mark.has(UNREACHABLE) else "bold"
+            border = f"##[{line}]{'red' if mark.has(NO_REACTIONS) else 'gray'}"
         return f" {fill}{border}" if fill or border else ""
 
     def draw_state(self, node: Node, depth: int) -> None:

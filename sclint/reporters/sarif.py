@@ -54,7 +54,7 @@ def rule_descriptor(rule: Rule) -> dict:
         "shortDescription": {"text": truncate(rule.summary)},
         "fullDescription": {"text": truncate(doc_section(rule.doc, "What it does") or rule.summary)},
         "help": {"text": rule.doc, "markdown": rule.doc},
-        "helpUri": help_uri(rule),
+        "helpUri": help_uri(rule.id, rule.name),
         "defaultConfiguration": {"level": rule.severity},
         "properties": {"tags": list(rule.tags), "precision": PRECISION[rule.severity]},
     }
@@ -95,16 +95,11 @@ class Locator:
         return physical
 
 
-def severity_of(finding: Finding, rules_by_id: dict[str, Rule]) -> str:
-    rule = rules_by_id.get(finding.rule)
-    return finding.severity or (rule.severity if rule else "warning")
-
-
-def most_severe(findings: list[Finding], rules_by_id: dict[str, Rule], limit: int) -> list[Finding]:
+def most_severe(findings: list[Finding], limit: int) -> list[Finding]:
     """At most ``limit`` findings, the most severe kept, in location order."""
     if len(findings) <= limit:
         return findings
-    ranked = sorted(findings, key=lambda f: (-SEVERITIES.index(severity_of(f, rules_by_id)), f.sort_key()))
+    ranked = sorted(findings, key=lambda f: (-SEVERITIES.index(f.severity), f.sort_key()))
     return sorted(ranked[:limit], key=Finding.sort_key)
 
 
@@ -142,7 +137,7 @@ def notifications(model: Model, locator: Locator, left_out: int) -> list[dict]:
 def render(
     model: Model,
     findings: list[Finding],
-    rules: list[Rule] | None = None,
+    rules: list[Rule],
     *,
     source_root: str | None = None,
     read_source: Callable[[str], str] | None = None,
@@ -151,18 +146,15 @@ def render(
 
     ``source_root`` is the folder ``%SRCROOT%`` stands for (default: the current folder,
     which the model's relative paths are relative to); ``read_source(path)`` gives a
-    file's text, for regions and fingerprints.  ``rules`` are the rules described
-    (default: every rule sclint has).
+    file's text, for regions and fingerprints.  ``rules`` are the rules the log
+    describes (the command line gives every rule sclint has).
     """
-    if rules is None:  # only here: importing a reporter loads no rule module
-        from sclint.rules import REGISTRY as rules
     root = os.path.abspath(source_root or os.getcwd())
     sources = Sources(read_source)
     locator = Locator(root, sources)
     rule_index = {rule.id: index for index, rule in enumerate(rules)}
-    rules_by_id = {rule.id: rule for rule in rules}
     ordered = sorted(findings, key=Finding.sort_key)
-    kept = most_severe(ordered, rules_by_id, MAX_RESULTS)
+    kept = most_severe(ordered, MAX_RESULTS)
 
     results = []
     for finding, line_hash in zip(kept, line_hashes(kept, sources), strict=True):
@@ -170,7 +162,7 @@ def render(
         if finding.rule in rule_index:
             result["ruleIndex"] = rule_index[finding.rule]
         result |= {
-            "level": severity_of(finding, rules_by_id),
+            "level": finding.severity,
             "message": {"text": finding.message},
             "locations": [{"physicalLocation": locator.physical(finding.location)}],
             "partialFingerprints": {"primaryLocationLineHash": line_hash},

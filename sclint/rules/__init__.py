@@ -2,9 +2,11 @@
 
 Each module in this package declares one rule in one place: ``@rule(id, name,
 severity)`` on a ``check(model)`` whose docstring is the rule's doc.  ``check`` yields
-findings through its rule (``check.RULE.finding(...)``, which fills in the id, name and
-severity) and never prints.  The registry imports every module here and sorts the rules
-by id.
+findings through its rule (``check.RULE.about(state, message)``; ``check.RULE.finding``
+for a file or a suppression's code: each gives the rule's id, name and severity) and
+never prints.  Another module that needs one rule imports its module and uses its
+``check.RULE``, never its id.  The registry imports every module here and sorts the
+rules by id.
 
 Rules run in one of two phases.  ``model`` rules read the model.  ``suppressions``
 rules (only SC901) read the suppression comments after every finding was matched
@@ -17,11 +19,11 @@ from __future__ import annotations
 import importlib
 import inspect
 import pkgutil
-from collections.abc import Callable, Iterable, Iterator
-from dataclasses import dataclass, field, replace
+from collections.abc import Callable, Iterator
+from dataclasses import dataclass, field
 
 from sclint.findings import SEVERITIES, Finding, Related, Subject
-from sclint.model import Location, Model
+from sclint.model import Event, Location, Machine, Model, State
 
 DOC_SECTIONS = ("What it does", "Why is this bad?", "Example", "Use instead")
 PHASES = ("model", "suppressions")
@@ -47,7 +49,19 @@ class Rule:
 
     def finding(self, message: str, location: Location, subject: Subject, related: tuple[Related, ...] = ()) -> Finding:
         """A finding of this rule, with its id, name and default severity."""
-        return Finding(self.id, message, location, subject, related, self.severity, self.name)
+        return Finding(self.id, self.name, self.severity, message, location, subject, related)
+
+    def about(
+        self,
+        thing: Machine | State | Event,
+        message: str,
+        *,
+        at: Location | None = None,
+        related: tuple[Related, ...] = (),
+    ) -> Finding:
+        """A finding about a machine, state or event, located ``at`` (default: where it
+        is declared)."""
+        return self.finding(message, thing.location if at is None else at, Subject.of(thing), related)
 
 
 def rule(id: str, name: str, severity: str, tags: tuple[str, ...] = (), phase: str = "model"):
@@ -94,13 +108,5 @@ def run_all(model: Model, rules: list[Rule] | None = None) -> list[Finding]:
     findings = []
     for current in REGISTRY if rules is None else rules:
         if current.phase == "model":
-            findings += with_rule_defaults(current, current.check(model))
+            findings += current.check(model)
     return sorted(findings, key=Finding.sort_key)
-
-
-def with_rule_defaults(current: Rule, findings: Iterable[Finding]) -> list[Finding]:
-    """The findings, each with its rule's severity and name where it set none."""
-    return [
-        f if f.severity and f.rule_name else replace(f, severity=f.severity or current.severity, rule_name=current.name)
-        for f in findings
-    ]

@@ -1,6 +1,5 @@
 from __future__ import annotations
 
-from sclint.findings import Subject
 from sclint.rules import rule
 
 
@@ -34,9 +33,8 @@ def check(model):
     """
     for state in model.states():
         if state.crtp_argument is not None:
-            yield check.RULE.finding(
+            yield check.RULE.about(
+                state,
                 f"state '{state.name}' passes '{state.crtp_argument}' to {state.base}<>: "
                 f"the first argument must be '{state.name}' itself",
-                state.location,
-                subject=Subject.of_state(state),
             )

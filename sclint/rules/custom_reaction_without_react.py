@@ -1,6 +1,5 @@
 from __future__ import annotations
 
-from sclint.findings import Subject
 from sclint.rules import rule
 
 
@@ -43,8 +42,8 @@ def check(model):
         for reaction in state.reactions:
             if reaction.kind == "custom" and reaction.event and reaction.event not in handled:
                 event = model.name(reaction.event)
-                yield check.RULE.finding(
+                yield check.RULE.about(
+                    state,
                     f"state '{state.name}' lists custom_reaction< {event} > but has no react( const {event} & )",
-                    reaction.location,
-                    subject=Subject.of_state(state),
+                    at=reaction.location,
                 )

@@ -1,6 +1,6 @@
 from __future__ import annotations
 
-from sclint.findings import Related, Subject
+from sclint.findings import Related
 from sclint.rules import rule
 from sclint.rules._semantics import (
     known_machines,
@@ -78,10 +78,9 @@ def check(model):
                 for usr in [state.usr, *machine.ancestors(state.usr)]
                 for reaction in machine.states[usr].effective_reactions()
             ]
-            yield check.RULE.finding(
+            yield check.RULE.about(
+                state,
                 f"state '{state.name}' can never be left: no transition, termination or custom reaction leaves it",
-                state.location,
-                subject=Subject.of_state(state),
                 related=tuple(
                     Related(
                         reaction.location,

@@ -1,6 +1,6 @@
 from __future__ import annotations
 
-from sclint.findings import Related, Subject
+from sclint.findings import Related
 from sclint.model import EVENT_BASE_USR
 from sclint.rules import rule
 
@@ -53,18 +53,18 @@ def check(model):
             event = model.name(reaction.event)
             if reaction.event in first_by_event:
                 first = first_by_event[reaction.event]
-                yield check.RULE.finding(
+                yield check.RULE.about(
+                    state,
                     f"state '{state.name}' already reacts to '{event}': this reaction is never used",
-                    reaction.location,
-                    subject=Subject.of_state(state),
+                    at=reaction.location,
                     related=(Related(first.location, f"the reaction Boost uses for '{event}'"),),
                 )
             elif catch_all is not None:
-                yield check.RULE.finding(
+                yield check.RULE.about(
+                    state,
                     f"reaction to '{event}' follows a catch-all for 'sc::event_base' in state "
                     f"'{state.name}': it is never used",
-                    reaction.location,
-                    subject=Subject.of_state(state),
+                    at=reaction.location,
                     related=(Related(catch_all.location, "the catch-all that takes every event"),),
                 )
             else:

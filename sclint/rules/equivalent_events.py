@@ -1,6 +1,6 @@
 from __future__ import annotations
 
-from sclint.findings import Related, Subject
+from sclint.findings import Related
 from sclint.model import EVENT_BASE_USR
 from sclint.rules import rule
 from sclint.rules._semantics import reachability_is_known, reachable_states
@@ -69,9 +69,8 @@ def check(model):
             continue
         first, *others = sorted(events, key=lambda e: e.location)
         names = [f"'{e.name}'" for e in (first, *others)]
-        yield check.RULE.finding(
+        yield check.RULE.about(
+            first,
             f"events {', '.join(names[:-1])} and {names[-1]} are handled identically in every state",
-            first.location,
-            subject=Subject.of_event(first),
             related=tuple(Related(e.location, f"'{e.name}' is handled like '{first.name}'") for e in others),
         )

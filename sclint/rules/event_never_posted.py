@@ -1,6 +1,6 @@
 from __future__ import annotations
 
-from sclint.findings import Related, Subject
+from sclint.findings import Related
 from sclint.rules import rule
 
 
@@ -50,10 +50,9 @@ def check(model):
         reactions = reactions_by_event.get(event.usr)
         if not reactions or event.posted_at:
             continue
-        yield check.RULE.finding(
+        yield check.RULE.about(
+            event,
             f"event '{event.name}' is reacted to but never posted, processed or queued",
-            event.location,
-            subject=Subject.of_event(event),
             related=tuple(
                 Related(reaction.location, f"'{model.name(reaction.state)}' reacts to it here")
                 for reaction in sorted(reactions, key=lambda r: r.location)

@@ -1,6 +1,5 @@
 from __future__ import annotations
 
-from sclint.findings import Subject
 from sclint.rules import rule
 
 #: The history modes of a state (``has_..._history``) that let each kind of history target in.
@@ -51,9 +50,9 @@ def check(model):
                     if outer is not None and outer.history in ENABLING[reaction.history]:
                         continue
                     owner = f"'{outer.name}'" if outer is not None else f"the machine '{machine.name}'"
-                    yield check.RULE.finding(
+                    yield check.RULE.about(
+                        state,
                         f"transition to {reaction.history}_history< {inner.name} >, but {owner} "
                         f"does not enable {reaction.history} history",
-                        reaction.location,
-                        subject=Subject.of_state(state),
+                        at=reaction.location,
                     )

@@ -1,6 +1,6 @@
 from __future__ import annotations
 
-from sclint.findings import Related, Subject
+from sclint.findings import Related
 from sclint.rules import rule
 
 
@@ -41,10 +41,9 @@ def check(model):
             inner = [s for s in machine.children(outer.usr) if not s.unresolved]
             regions = len(outer.initial)
             if not regions and any(s.declared_region is None for s in inner):
-                yield check.RULE.finding(
+                yield check.RULE.about(
+                    outer,
                     f"state '{outer.name}' has inner states but no inner initial state",
-                    outer.location,
-                    subject=Subject.of_state(outer),
                     related=tuple(
                         Related(s.location, f"'{s.name}' is an inner state of '{outer.name}'")
                         for s in inner
@@ -53,11 +52,10 @@ def check(model):
                 )
             for state in inner:
                 if state.declared_region is not None and state.declared_region >= regions:
-                    yield check.RULE.finding(
+                    yield check.RULE.about(
+                        state,
                         f"state '{state.name}' is in region {state.declared_region} of '{outer.name}', "
                         f"which has {_regions(regions)}",
-                        state.location,
-                        subject=Subject.of_state(state),
                         related=(Related(outer.location, f"'{outer.name}' declares its inner initial states here"),),
                     )
 

@@ -1,6 +1,5 @@
 from __future__ import annotations
 
-from sclint.findings import Subject
 from sclint.rules import rule
 
 
@@ -36,9 +35,9 @@ def check(model):
         if state.has_reactions_typedef:
             continue
         for member in state.misnamed_reactions:
-            yield check.RULE.finding(
+            yield check.RULE.about(
+                state,
                 f"'{member.member}' in state '{state.name}' is a reaction list, but Boost only "
                 "reads one named 'reactions'",
-                member.location,
-                subject=Subject.of_state(state),
+                at=member.location,
             )

@@ -1,6 +1,5 @@
 from __future__ import annotations
 
-from sclint.findings import Subject
 from sclint.rules import rule
 
 
@@ -39,8 +38,6 @@ def check(model):
         # an unresolved state may get its reactions from where sclint cannot see;
         # a misnamed list is reported, more precisely, by SC203
         if not state.has_reactions_typedef and not state.unresolved and not state.misnamed_reactions:
-            yield check.RULE.finding(
-                f"state '{state.name}' has no reactions typedef: it reacts to no event itself",
-                state.location,
-                subject=Subject.of_state(state),
+            yield check.RULE.about(
+                state, f"state '{state.name}' has no reactions typedef: it reacts to no event itself"
             )

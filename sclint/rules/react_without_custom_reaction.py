@@ -1,6 +1,5 @@
 from __future__ import annotations
 
-from sclint.findings import Subject
 from sclint.rules import rule
 
 
@@ -44,9 +43,9 @@ def check(model):
         for method in state.react_methods:
             if method.event and method.event not in listed:
                 event = model.name(method.event)
-                yield check.RULE.finding(
+                yield check.RULE.about(
+                    state,
                     f"react( const {event} & ) of state '{state.name}' is never called: "
                     f"its reactions list no custom_reaction< {event} >",
-                    method.location,
-                    subject=Subject.of_state(state),
+                    at=method.location,
                 )

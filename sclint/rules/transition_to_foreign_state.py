@@ -1,6 +1,6 @@
 from __future__ import annotations
 
-from sclint.findings import Related, Subject
+from sclint.findings import Related
 from sclint.rules import rule
 
 
@@ -43,16 +43,16 @@ def check(model):
                         continue
                     foreign = model.state(target)
                     if foreign is None:
-                        yield check.RULE.finding(
+                        yield check.RULE.about(
+                            state,
                             f"transition from '{state.name}' to '{model.name(target)}', which is not a state",
-                            reaction.location,
-                            subject=Subject.of_state(state),
+                            at=reaction.location,
                         )
                         continue
-                    yield check.RULE.finding(
+                    yield check.RULE.about(
+                        state,
                         f"transition from '{state.name}' to '{foreign.name}', a state of machine "
                         f"'{model.name(foreign.machine)}', not of '{machine.name}'",
-                        reaction.location,
-                        subject=Subject.of_state(state),
+                        at=reaction.location,
                         related=(Related(foreign.location, f"'{foreign.name}' is declared here"),),
                     )

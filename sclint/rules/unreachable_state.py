@@ -1,6 +1,6 @@
 from __future__ import annotations
 
-from sclint.findings import Related, Subject
+from sclint.findings import Related
 from sclint.rules import rule
 from sclint.rules._semantics import known_machines
 
@@ -63,16 +63,11 @@ def check(model):
                 continue  # reported with its outer state
             entries = _entering_reactions(graph, state.usr)
             if not entries:
-                yield check.RULE.finding(
-                    f"state '{state.name}' cannot be entered: no transition enters it",
-                    state.location,
-                    subject=Subject.of_state(state),
-                )
+                yield check.RULE.about(state, f"state '{state.name}' cannot be entered: no transition enters it")
                 continue
-            yield check.RULE.finding(
+            yield check.RULE.about(
+                state,
                 f"state '{state.name}' cannot be entered: entered only from unreachable states",
-                state.location,
-                subject=Subject.of_state(state),
                 related=tuple(
                     Related(reaction.location, f"entered from '{model.name(reaction.state)}', which cannot be entered")
                     for reaction in entries

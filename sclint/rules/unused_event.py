@@ -1,6 +1,5 @@
 from __future__ import annotations
 
-from sclint.findings import Subject
 from sclint.rules import rule
 
 
@@ -42,8 +41,4 @@ def check(model):
     named = {reaction.event for reaction in model.reactions()}
     for event in model.events.values():
         if event.usr not in named:
-            yield check.RULE.finding(
-                f"event '{event.name}' is defined but no state reacts to it",
-                event.location,
-                subject=Subject.of_event(event),
-            )
+            yield check.RULE.about(event, f"event '{event.name}' is defined but no state reacts to it")

@@ -14,6 +14,7 @@ from sclint.config import Config
 from sclint.fingerprint import fingerprints
 from sclint.lint import lint
 from sclint.reporters import sarif
+from sclint.rules import REGISTRY
 
 UNREACHABLE = FIXTURES / "rules" / "unreachable-state" / "unreachable.cpp"  # three SC101
 NEW_STATE = """
@@ -46,7 +47,7 @@ def project(tmp_path, monkeypatch):
 def test_fingerprints_are_those_the_sarif_reporter_writes(in_root):
     model = model_of(UNREACHABLE)
     findings = lint(model, Config())
-    results = json.loads(sarif.render(model, findings))["runs"][0]["results"]
+    results = json.loads(sarif.render(model, findings, REGISTRY))["runs"][0]["results"]
     written = [
         (
             r["locations"][0]["physicalLocation"]["artifactLocation"]["uri"],

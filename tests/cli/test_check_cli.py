@@ -93,11 +93,13 @@ def test_json_document(in_root, capsys):
 
 @pytest.mark.parametrize("output_format", ["sarif", "github"])
 def test_other_formats_are_their_reporters_output(in_root, capsys, output_format):
+    """The SARIF log describes every rule sclint has, whichever ran."""
     reporter = importlib.import_module(f"sclint.reporters.{output_format}")
     code, out, _ = run(capsys, "check", DUPLICATE, "--format", output_format)
     model = model_of(FIXTURES / "rules" / "duplicate-reaction" / "duplicate.cpp")
     assert code == cli.EXIT_FINDINGS
-    assert out == reporter.render(model, lint(model, Config()))
+    rules = [REGISTRY] if output_format == "sarif" else []
+    assert out == reporter.render(model, lint(model, Config()), *rules)
 
 
 def test_output_file(in_root, capsys, tmp_path):
@@ -188,7 +190,9 @@ def test_unknown_rule_is_a_usage_error(capsys):
 
 def test_summary_counts_most_severe_first_and_in_the_singular_for_one():
     def finding(severity):
-        return Finding("SC201", "m", Location("a.cpp", 1, 1), Subject("state", "c:@S@S", "S"), severity=severity)
+        return Finding(
+            "SC201", "duplicate-reaction", severity, "m", Location("a.cpp", 1, 1), Subject("state", "c:@S@S", "S")
+        )
 
     model = Model(files=["a.cpp"])
     findings = [finding("note"), finding("error"), finding("note"), finding("warning")]
@@ -196,7 +200,9 @@ def test_summary_counts_most_severe_first_and_in_the_singular_for_one():
     assert text.summary(dataclasses.replace(model, files=[]), []) == "no findings in 0 files"
 
 
-def test_text_reporter_falls_back_to_the_id_for_a_rule_it_does_not_know():
+def test_text_reporter_names_the_rule_by_id_and_name_and_gives_each_note_a_line():
     related = (Related(Location("b.hpp", 1, 2), "here"),)
-    finding = Finding("SC998", "m", Location("a.cpp", 3, 4), Subject("state", "c:@S@S", "S"), related, "note")
-    assert text.render(Model(), [finding]) == "a.cpp:3:4: note: m [SC998]\nb.hpp:1:2: note: here\n"
+    finding = Finding(
+        "SC998", "made-up", "note", "m", Location("a.cpp", 3, 4), Subject("state", "c:@S@S", "S"), related
+    )
+    assert text.render(Model(), [finding]) == "a.cpp:3:4: note: m [SC998 made-up]\nb.hpp:1:2: note: here\n"

@@ -144,7 +144,7 @@ def test_a_changed_baseline_makes_a_full_run(project, capsys):
 
 
 def garble(entry: Path) -> None:
-    entry.write_bytes(b'{"format": "sclint-findings/1", "report": ')
+    entry.write_bytes(b'{"format": "sclint-findings/2", "report": ')
 
 
 def truncate(entry: Path) -> None:
@@ -154,7 +154,7 @@ def truncate(entry: Path) -> None:
 def drop_a_finding_file(entry: Path) -> None:
     """The entry names a file it no longer stamps: a planted finding's file is not trusted."""
     data = json.loads(entry.read_bytes())
-    finding_file = data["report"]["findings"][0][2][0]
+    finding_file = data["report"]["findings"][0][4][0]  # the first finding's location's file
     at = data["inputs"]["path"].index(finding_file)
     for column in data["inputs"].values():
         del column[at]
@@ -167,7 +167,7 @@ def make_a_finding_pickle(entry: Path) -> None:
 
 def wrong_kind(entry: Path) -> None:
     data = json.loads(entry.read_bytes())
-    data["report"]["findings"][0][5] = "fatal"  # no finding severity
+    data["report"]["findings"][0][2] = "fatal"  # no finding severity
     entry.write_text(json.dumps(data))
 
 

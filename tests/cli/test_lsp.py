@@ -28,7 +28,7 @@ from sclint.docs import help_uri
 from sclint.lint import lint
 from sclint.model import Model
 from sclint.reporters import sarif
-from sclint.rules import find_rule
+from sclint.rules import REGISTRY, find_rule
 
 pytestmark = pytest.mark.asyncio
 
@@ -146,9 +146,9 @@ async def test_opening_a_fixture_publishes_the_findings_its_markers_expect(clien
     for diagnostic, expectation in zip(diagnostics, expected, strict=True):
         assert expectation.message in diagnostic.message
         assert diagnostic.source == "sclint"
-        assert diagnostic.code_description.href == help_uri(find_rule(diagnostic.code))
+        assert diagnostic.code_description.href == help_uri(diagnostic.code, find_rule(diagnostic.code).name)
         assert diagnostic.severity == types.DiagnosticSeverity.Error  # SC204's severity
-    described = json.loads(sarif.render(Model(), []))["runs"][0]["tool"]["driver"]["rules"]
+    described = json.loads(sarif.render(Model(), [], REGISTRY))["runs"][0]["tool"]["driver"]["rules"]
     sarif_rule = next(rule for rule in described if rule["id"] == "SC204")
     assert diagnostics[0].code_description.href == sarif_rule["helpUri"]  # one link, no twin
 

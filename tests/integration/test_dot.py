@@ -13,10 +13,10 @@ import pytest
 from models import model_of
 from paths import BOOST_EXAMPLES, FIXTURES
 from renderers import Box, DotPicture, Point, drawn_inputs, drawn_path, render_dot
-from sclint.findings import Finding, Subject
+from sclint.findings import Subject
 from sclint.model import Location, Machine, Model, Reaction, State
 from sclint.render import render
-from sclint.reporters.diagram import diagram
+from sclint.reporters.diagram import DEAD_END, NO_REACTIONS, UNREACHABLE, diagram
 from sclint.reporters.dot import dot_id, to_dot
 from sclint.rules import run_all
 from snapshot import assert_snapshot
@@ -138,9 +138,9 @@ def test_findings_are_drawn_on_their_states(in_root):
     model = model_of(DOCUMENT / "traffic_light.cpp")
     at = Location("fixtures/document/traffic_light.cpp", 1, 1)
     findings = [
-        Finding("SC101", "never entered", at, Subject("state", "c:@S@green", "green"), severity="warning"),
-        Finding("SC102", "never left", at, Subject("state", "c:@S@orange", "orange"), severity="warning"),
-        Finding("SC202", "no reactions", at, Subject("state", "c:@S@stopped", "stopped"), severity="note"),
+        UNREACHABLE.finding("never entered", at, Subject("state", "c:@S@green", "green")),
+        DEAD_END.finding("never left", at, Subject("state", "c:@S@orange", "orange")),
+        NO_REACTIONS.finding("no reactions", at, Subject("state", "c:@S@stopped", "stopped")),
     ]
     text = to_dot(model, findings)
     green = statement(text, dot_id("c:@S@green"))

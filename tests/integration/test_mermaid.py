@@ -6,8 +6,9 @@ import pytest
 
 from models import model_of
 from paths import BOOST_EXAMPLES, FIXTURES
-from sclint.findings import Finding, Subject
+from sclint.findings import Subject
 from sclint.model import Location
+from sclint.reporters.diagram import UNREACHABLE
 from sclint.reporters.mermaid import text as label
 from sclint.reporters.mermaid import to_mermaid
 from snapshot import assert_snapshot
@@ -102,8 +103,8 @@ def test_several_machines_are_each_a_block(in_root):
 def test_findings_become_classes_on_leaf_states(in_root):
     model = model_of(DOCUMENT / "motion_old.cpp")
     at = Location("fixtures/document/motion_old.cpp", 1, 1)
-    close = Subject.of_state(next(s for s in model.states() if s.name == "close_to_target"))
-    text = to_mermaid(model, [Finding("SC101", "never entered", at, close, severity="warning")])
+    close = Subject.of(next(s for s in model.states() if s.name == "close_to_target"))
+    text = to_mermaid(model, [UNREACHABLE.finding("never entered", at, close)])
     assert "%% SC101: never entered" in text
     assert "class close_to_target unreachable" in text and "classDef unreachable" in text
 

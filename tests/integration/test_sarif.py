@@ -6,6 +6,7 @@ from __future__ import annotations
 import json
 import subprocess
 import sys
+from dataclasses import replace
 from pathlib import Path
 
 import pytest
@@ -14,7 +15,7 @@ from sarif.loader import load_sarif_file
 from models import model_of
 from paths import BOOST_EXAMPLES, FIXTURES, ROOT
 from sarif_schema import SCHEMA, VALIDATOR
-from sclint.findings import Finding, Related, Subject
+from sclint.findings import Related, Subject
 from sclint.model import Diagnostic, Failure, Location, Model
 from sclint.reporters import sarif
 from sclint.rules import REGISTRY, Rule, run_all
@@ -33,6 +34,8 @@ RULES = [
     Rule("SC202", "missing-reactions-typedef", "note", DOC, check=None),
     Rule("SC401", "crtp-mismatch", "error", DOC, check=None, tags=("structure", "typo")),
 ]
+#: A rule the logs below do not describe.
+UNLISTED = Rule("SC999", "unlisted", "warning", DOC, check=None)
 
 
 def written(model, findings, rules=RULES, **options) -> dict:
@@ -47,9 +50,14 @@ def sources(texts: dict[str, str]):
     return lambda path: texts[path]
 
 
+def rule_of(rule_id: str) -> Rule:
+    return next(rule for rule in [*RULES, UNLISTED] if rule.id == rule_id)
+
+
 def finding(rule="SC101", line=3, column=8, subject="Idle", file="src/machine.cpp", **fields):
+    """A finding of the rule (by id, in RULES or UNLISTED); ``fields`` replace its own."""
     about = Subject("state", f"c:@S@{subject}", subject)
-    return Finding(rule, f"{subject} is bad", Location(file, line, column), subject=about, **fields)
+    return replace(rule_of(rule).finding(f"{subject} is bad", Location(file, line, column), about), **fields)
 
 
 SOURCE = "#include <x>\n\nstruct Idle : sc::simple_state< Idle, M > {};\n"
@@ -113,7 +121,7 @@ def test_related_locations_carry_the_notes():
     ]
 
 
-def test_severity_comes_from_the_finding_else_from_the_rule():
+def test_the_level_is_the_findings_severity_the_rules_or_as_configured():
     results = results_of([finding(rule="SC202"), finding(rule="SC202", severity="error", line=1)])
     assert sorted(r["level"] for r in results) == ["error", "note"]
 
@@ -215,8 +223,8 @@ def test_failures_and_clang_errors_become_notifications():
 
 def test_the_log_is_deterministic_and_has_no_timestamps(in_root):
     model = model_of(FIXTURES / "document" / "motion_old.cpp")
-    first = sarif.render(model, run_all(model))
-    assert first == sarif.render(model, run_all(model))
+    first = sarif.render(model, run_all(model), REGISTRY)
+    assert first == sarif.render(model, run_all(model), REGISTRY)
     assert not [key for key in keys(json.loads(first)) if key.lower().endswith("timeutc")]
 
 
@@ -274,12 +282,11 @@ def test_snapshot_of_the_old_motion_machine(in_root):
     close = next(s for s in machine.states.values() if s.name == "close_to_target")
     movement = next(s for s in machine.states.values() if s.name == "movement")
     findings = [
-        Finding("SC101", "state 'close_to_target' cannot be entered", close.location, subject=Subject.of_state(close)),
-        Finding(
-            "SC202",
+        rule_of("SC101").about(close, "state 'close_to_target' cannot be entered"),
+        rule_of("SC202").about(
+            movement,
             "events handled identically",
-            movement.reactions[0].location,
-            subject=Subject.of_state(movement),
+            at=movement.reactions[0].location,
             related=tuple(Related(r.location, "handled here") for r in movement.reactions[1:3]),
         ),
     ]

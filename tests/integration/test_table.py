@@ -12,11 +12,11 @@ import pytest
 from models import model_of
 from paths import BOOST_EXAMPLES, FIXTURES
 from sclint.cli import main
-from sclint.findings import Finding, Subject
+from sclint.findings import Subject
 from sclint.model import Location
 from sclint.reporters import names, table
 from sclint.reporters.diagram import diagram
-from sclint.rules import Rule, with_rule_defaults
+from sclint.rules import missing_reactions_typedef, unreachable_state, unused_event
 from snapshot import assert_snapshot
 
 DOCUMENT = FIXTURES / "document"
@@ -129,25 +129,23 @@ def test_split_scope_keeps_template_arguments_whole():
     assert names.split_scope("Machine") == ["Machine"]
 
 
-def finding(rule, subject, severity, line=1):
-    return Finding(rule, "message", Location("x.cpp", line, 1), subject=subject, severity=severity)
+def finding(rule_module, subject, line=1):
+    return rule_module.check.RULE.finding("message", Location("x.cpp", line, 1), subject)
 
 
 def state(model, name):
-    return Subject.of_state(next(s for s in model.states() if s.name == name))
+    return Subject.of(next(s for s in model.states() if s.name == name))
 
 
 def test_findings_are_counted_by_severity_per_machine_and_in_total(in_root):
     model = model_of(DOCUMENT / "motion_old.cpp")
     findings = [
-        finding("SC101", state(model, "close_to_target"), "warning"),
-        finding("SC202", state(model, "lost"), "note"),
-        finding("SC301", Subject("event", "c:@S@evUnused", "evUnused"), "warning"),  # about an event: in the total only
-        finding("SC202", state(model, "movement"), ""),  # severity left to the rule's default
+        finding(unreachable_state, state(model, "close_to_target")),  # a warning
+        finding(missing_reactions_typedef, state(model, "lost")),  # a note
+        finding(unused_event, Subject("event", "c:@S@evUnused", "evUnused")),  # about an event: in the total only
+        finding(missing_reactions_typedef, state(model, "movement")),
     ]
-    # the pipeline fills the rule's default severity in (sclint.rules.run_all)
-    rule = Rule("SC202", "missing-reactions-typedef", "note", "doc", check=None)
-    report = table.statistics(model, with_rule_defaults(rule, findings))
+    report = table.statistics(model, findings)
     assert only_machine(report)["findings"] == {"error": 0, "warning": 1, "note": 2}
     assert report["total"]["findings"] == {"error": 0, "warning": 2, "note": 2}
 

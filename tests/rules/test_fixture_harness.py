@@ -115,7 +115,9 @@ def test_markers_read_offsets_lists_columns_and_messages(tmp_path):
 def test_a_finding_matches_only_at_its_column_and_with_its_message(tmp_path):
     source = (tmp_path / "m.cpp").resolve()
     about = Subject("state", "c:@S@A", "A")
-    finding = Finding("SC101", "state 'A' cannot be entered", Location(str(source), 4, 8), about)
+    finding = Finding(
+        "SC101", "unreachable-state", "warning", "state 'A' cannot be entered", Location(str(source), 4, 8), about
+    )
     assert Expected(source, 4, "SC101", 8, "cannot be entered").matches(finding)
     assert not Expected(source, 4, "SC101", 9, "cannot be entered").matches(finding)
     assert not Expected(source, 4, "SC101", 8, "cannot be left").matches(finding)

@@ -24,9 +24,7 @@ def hostile_model() -> tuple[Model, list[Finding]]:
     first.reactions = [Reaction(first.usr, "transition", "c:@S@E", at, targets=(second.usr,), action="a<&>")]
     machine.states = {first.usr: first, second.usr: second}
     names = {machine.usr: machine.name, first.usr: first.name, second.usr: second.name, "c:@S@E": f"E{HOSTILE}"}
-    finding = Finding(
-        "SC102", f"state '{second.name}' {HOSTILE}", at, Subject.of_state(second), severity="note", rule_name="x"
-    )
+    finding = Finding("SC102", "x", "note", f"state '{second.name}' {HOSTILE}", at, Subject.of(second))
     return Model(machines={machine.usr: machine}, names=names), [finding]
 
 

@@ -7,8 +7,9 @@ import re
 import pytest
 
 from sclint.config import Config, ConfigError, check_selectors, find_config, from_table, load_config
-from sclint.findings import Finding, Subject
+from sclint.findings import Subject
 from sclint.model import Location
+from sclint.rules import duplicate_reaction, missing_reactions_typedef, unreachable_state
 
 
 def ids(config: Config) -> set[str]:
@@ -97,19 +98,21 @@ def test_per_file_ignores_match_paths_and_bare_names_below_the_root(tmp_path):
         {"per-file-ignores": {"generated/*": ["SC2"], "legacy.cpp": ["unreachable-state"]}}, root=str(tmp_path)
     )
 
-    def kept(rule_id, path):
-        return config.apply([Finding(rule_id, "m", Location(str(path), 1, 1), Subject("state", "c:@S@S", "S"))]) != []
+    def kept(rule, path):
+        return config.apply([rule.finding("m", Location(str(path), 1, 1), Subject("state", "c:@S@S", "S"))]) != []
 
-    assert not kept("SC201", tmp_path / "generated" / "a.cpp")
-    assert kept("SC101", tmp_path / "generated" / "a.cpp")
-    assert not kept("SC101", tmp_path / "old" / "legacy.cpp")
-    assert kept("SC101", tmp_path / "old" / "legacy2.cpp")
+    duplicate, unreachable = duplicate_reaction.check.RULE, unreachable_state.check.RULE
+    assert not kept(duplicate, tmp_path / "generated" / "a.cpp")
+    assert kept(unreachable, tmp_path / "generated" / "a.cpp")
+    assert not kept(unreachable, tmp_path / "old" / "legacy.cpp")
+    assert kept(unreachable, tmp_path / "old" / "legacy2.cpp")
 
 
 def test_severity_overrides_replace_the_rules_defaults():
     config = Config(severity={"SC202": "error"})
-    findings = [Finding("SC202", "m", Location("a.cpp", 1, 1), Subject("state", "c:@S@S", "S"), severity="note")]
-    assert [f.severity for f in config.apply(findings)] == ["error"]
+    no_reactions = missing_reactions_typedef.check.RULE
+    findings = [no_reactions.finding("m", Location("a.cpp", 1, 1), Subject("state", "c:@S@S", "S"))]
+    assert no_reactions.severity == "note" and [f.severity for f in config.apply(findings)] == ["error"]
 
 
 def test_exclude_globs_match_files_and_the_folders_above_them(tmp_path):

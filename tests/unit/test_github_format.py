@@ -5,22 +5,24 @@ from __future__ import annotations
 
 from dataclasses import replace
 
-from sclint.findings import Finding, Related, Subject
+from sclint.findings import Related, Subject
 from sclint.model import Failure, Location, Model
 from sclint.reporters import github
-from sclint.rules import Rule, with_rule_defaults
+from sclint.rules import Rule
 
-RULES = [
-    Rule("SC101", "unreachable-state", "warning", "Doc.", check=None),
-    Rule("SC202", "missing-reactions-typedef", "note", "Doc.", check=None),
-]
+RULES = {
+    rule.id: rule
+    for rule in [
+        Rule("SC101", "unreachable-state", "warning", "Doc.", check=None),
+        Rule("SC202", "missing-reactions-typedef", "note", "Doc.", check=None),
+    ]
+}
 
 
 def finding(message="state 'Idle' cannot be entered", rule="SC101", file="src/m.cpp", line=12, column=8, **fields):
-    """A finding as the pipeline gives it: with its rule's name and severity (of RULES)."""
-    made = Finding(rule, message, Location(file, line, column), Subject("state", "c:@S@Idle", "Idle"), **fields)
-    known = [r for r in RULES if r.id == rule]
-    return with_rule_defaults(known[0], [made])[0] if known else replace(made, severity=made.severity or "warning")
+    """A finding of one of RULES, as the pipeline gives it (``severity``: as configured)."""
+    made = RULES[rule].finding(message, Location(file, line, column), Subject("state", "c:@S@Idle", "Idle"))
+    return replace(made, **fields)
 
 
 def test_a_finding_is_one_annotation_with_file_line_col_and_title():
@@ -50,9 +52,9 @@ def test_related_notes_follow_the_message_on_their_own_lines():
     assert line.endswith("::duplicate%0Anote: src/m.cpp:3: first listed here")
 
 
-def test_unknown_positions_and_rules_are_left_out():
-    (line,) = github.render(Model(), [finding(rule="SC999", line=0, column=0)]).splitlines()
-    assert line == "::warning file=src/m.cpp,title=SC999::state 'Idle' cannot be entered"
+def test_unknown_positions_are_left_out():
+    (line,) = github.render(Model(), [finding(line=0, column=0)]).splitlines()
+    assert line == "::warning file=src/m.cpp,title=SC101 unreachable-state::state 'Idle' cannot be entered"
 
 
 def test_files_without_facts_are_error_annotations():

@@ -8,8 +8,8 @@ import pytest
 
 from paths import ROOT
 from sclint.docs import REFERENCE_COMMAND, reference_markdown, rule_markdown
-from sclint.findings import SEVERITIES, Finding, Subject
-from sclint.model import Location, Model
+from sclint.findings import SEVERITIES, Related, Subject
+from sclint.model import Event, Location, Machine, Model, State
 from sclint.rules import DOC_SECTIONS, REGISTRY, Rule, find_rule, rule, run_all
 
 KEBAB = re.compile(r"^[a-z]+(-[a-z]+)*$")
@@ -67,20 +67,33 @@ def at(line: int) -> Location:
     return Location("a.cpp", line, 1)
 
 
-def test_run_all_fills_default_severities_sorts_and_skips_later_phases():
+def test_run_all_sorts_by_location_and_skips_later_phases():
     def unsorted(model):
-        yield Finding("SC998", "second", at(9), S)
-        yield Finding("SC998", "first, its own severity", at(2), S, severity="error")
+        yield made_up.finding("second", at(9), S)
+        yield made_up.finding("first", at(2), S)
 
     def later(suppressions):
         raise AssertionError("a suppressions-phase rule must not run over the model")
 
-    rules = [
-        Rule("SC998", "made-up", "note", "", unsorted),
-        Rule("SC999", "later", "note", "", later, phase="suppressions"),
+    made_up = Rule("SC998", "made-up", "note", "", unsorted)
+    findings = run_all(Model(), [made_up, Rule("SC999", "later", "note", "", later, phase="suppressions")])
+    assert [(f.location.line, f.label, f.severity) for f in findings] == [
+        (2, "SC998 made-up", "note"),
+        (9, "SC998 made-up", "note"),
     ]
-    findings = run_all(Model(), rules)
-    assert [(f.location.line, f.severity) for f in findings] == [(2, "error"), (9, "note")]
+
+
+def test_a_finding_about_a_thing_is_at_its_declaration_unless_placed_elsewhere():
+    made_up = Rule("SC998", "made-up", "error", "", check=None)
+    machine = Machine("c:@S@M", "M", "sync", at(1))
+    state = State("c:@S@S", "S", machine.usr, machine.usr, at(3))
+    note = (Related(at(7), "see here"),)
+    assert made_up.about(state, "m", related=note) == made_up.finding("m", at(3), S, note)
+    about_event = made_up.about(Event("c:@S@E", "E", at(5)), "m", at=at(6))
+    assert (about_event.location, about_event.subject) == (at(6), Subject("event", "c:@S@E", "E"))
+    about_machine = made_up.about(machine, "m")
+    assert (about_machine.label, about_machine.severity) == ("SC998 made-up", "error")
+    assert about_machine.subject == Subject("machine", "c:@S@M", "M")
 
 
 def test_rule_page_demotes_sections_but_not_preprocessor_lines_in_code():

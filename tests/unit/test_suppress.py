@@ -11,7 +11,7 @@ ALL = {"SC101", "SC201", "SC202"}
 
 
 def finding(rule_id: str, line: int, file: str = "a.cpp") -> Finding:
-    return Finding(rule_id, "message", Location(file, line, 3), Subject("state", "c:@S@S", "S"))
+    return Finding(rule_id, "made-up", "warning", "message", Location(file, line, 3), Subject("state", "c:@S@S", "S"))
 
 
 def parse(text: str, path: str = "a.cpp"):

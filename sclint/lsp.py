@@ -35,9 +35,9 @@ from sclint.analyzer import HEADER_SUFFIXES, OTHER_CODE_SUFFIXES, SOURCE_SUFFIXE
 from sclint.analyzer.runner import default_jobs
 from sclint.docs import help_uri
 from sclint.findings import Finding
+from sclint.graphviz import DotError, GraphvizMissing, run_dot
 from sclint.lint import lint
 from sclint.model import Event, Location, Machine, Model, State
-from sclint.render import GraphvizMissing, RenderError, render
 from sclint.reporters import table
 from sclint.reporters.dot import to_dot
 from sclint.reporters.mermaid import to_mermaid
@@ -437,8 +437,8 @@ def diagram_of(analysis: Analysis, machine: Machine) -> dict:
     model, findings = analysis.model, analysis.findings
     drawn = {"machine": machine.name, "mermaid": to_mermaid(model, findings, machines=[machine.usr]), "svg": ""}
     try:
-        drawn["svg"] = render(to_dot(model, findings, machines=[machine.usr]), "svg").decode("utf-8")
-    except (GraphvizMissing, RenderError) as err:
+        drawn["svg"] = run_dot(to_dot(model, findings, machines=[machine.usr]), "svg").decode("utf-8")
+    except (GraphvizMissing, DotError) as err:
         drawn["error"] = str(err)
     return drawn
 

@@ -21,8 +21,8 @@ from sclint.cli.inputs import (
     session_of,
 )
 from sclint.cli.output import links_from, read_bytes, write_output
+from sclint.graphviz import DotError, GraphvizMissing, run_dot
 from sclint.model import Machine, Model
-from sclint.render import GraphvizMissing, RenderError, render
 from sclint.reporters.dot import to_dot
 from sclint.reporters.mermaid import to_mermaid
 from sclint.session import Session
@@ -159,14 +159,14 @@ def run(args: argparse.Namespace, extra: list[str]) -> int:
             emit(path, dot_text)
             continue
         try:
-            emit(path, render(dot_text, fmt))
+            emit(path, run_dot(dot_text, fmt))
         except GraphvizMissing as err:
             if args.check:
                 print(f"sclint: error: {err}; cannot compare {path}", file=sys.stderr)
                 return EXIT_FAILURE
             missing = err
             write_output(os.path.splitext(path)[0] + ".dot", dot_text)
-        except RenderError as err:
+        except DotError as err:
             print(f"sclint: error: {path}: {err}", file=sys.stderr)
             return EXIT_FAILURE
     if missing:

@@ -19,8 +19,8 @@ from sclint.cli.inputs import add_input_arguments, analyze_for_linting, session_
 from sclint.cli.output import links_from, write_output
 from sclint.diff import Side, compare
 from sclint.fingerprint import fingerprints
+from sclint.graphviz import DotError, GraphvizMissing, run_dot
 from sclint.model import Location, Model
-from sclint.render import GraphvizMissing, RenderError, render
 from sclint.reporters import diff as diff_reporter
 from sclint.reporters.diagram import diff_diagrams
 from sclint.reporters.dot import dot_of
@@ -72,8 +72,8 @@ def run(args: argparse.Namespace, extra: list[str]) -> int:
         return EXIT_CLEAN
     dot_text = dot_of(drawings, link_from=links_from(args.output), clickable=args.format in ("dot", "svg"))
     try:
-        write_output(args.output, dot_text if args.format == "dot" else render(dot_text, args.format))
-    except (GraphvizMissing, RenderError) as err:
+        write_output(args.output, dot_text if args.format == "dot" else run_dot(dot_text, args.format))
+    except (GraphvizMissing, DotError) as err:
         print(f"sclint: error: {err}", file=sys.stderr)
         return EXIT_FAILURE
     return EXIT_CLEAN

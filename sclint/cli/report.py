@@ -17,7 +17,7 @@ from sclint.cli.inputs import (
     session_of,
 )
 from sclint.cli.output import links_from, write_output
-from sclint.render import GraphvizMissing, RenderError, render
+from sclint.graphviz import DotError, GraphvizMissing, run_dot
 from sclint.reporters.dot import dot_of, to_dot
 from sclint.reporters.report import render as html_report
 from sclint.reporters.text import summary as findings_summary
@@ -44,11 +44,11 @@ def run(args: argparse.Namespace, extra: list[str]) -> int:
     folder = links_from(args.output)
     try:
         svgs = {
-            usr: render(to_dot(model, findings, machines=[usr], link_from=folder, show_legend=False), "svg").decode()
+            usr: run_dot(to_dot(model, findings, machines=[usr], link_from=folder, show_legend=False), "svg").decode()
             for usr in model.machines
         }
-        legend = render(dot_of([], clickable=False), "svg").decode()  # a click in the report selects
-    except (GraphvizMissing, RenderError) as err:
+        legend = run_dot(dot_of([], clickable=False), "svg").decode()  # a click in the report selects
+    except (GraphvizMissing, DotError) as err:
         print(f"sclint: error: {err}; no report written", file=sys.stderr)
         return EXIT_FAILURE
     write_output(args.output, html_report(model, findings, svgs, legend=legend, link_from=folder))

@@ -14,8 +14,8 @@ from models import model_of
 from paths import BOOST_EXAMPLES, FIXTURES
 from renderers import Box, DotPicture, Point, drawn_inputs, drawn_path, render_dot
 from sclint.findings import Subject
+from sclint.graphviz import run_dot
 from sclint.model import Location, Machine, Model, Reaction, State
-from sclint.render import render
 from sclint.reporters.diagram import DEAD_END, NO_REACTIONS, UNREACHABLE, diagram
 from sclint.reporters.dot import dot_id, to_dot
 from sclint.rules import run_all
@@ -335,7 +335,7 @@ def test_a_source_path_holding_markup_still_gives_a_valid_svg(tmp_path):
     model = hand_made_model()
     state = model.machines["c:@S@graph"].states["c:@S@node"]
     state.location = Location('src/<a href="x">/odd.cpp', 3, 1)
-    svg = render(to_dot(model, []), "svg").decode()
+    svg = run_dot(to_dot(model, []), "svg").decode()
     assert 'href="src/%3Ca%20href%3D%22x%22%3E/odd.cpp#L3"' in svg
     ET.fromstring(svg)
 

@@ -5,8 +5,8 @@ from __future__ import annotations
 from pathlib import Path
 
 from sclint.findings import Finding, Subject
+from sclint.graphviz import run_dot
 from sclint.model import Location, Machine, Model, Reaction, State
-from sclint.render import render as run_dot
 from sclint.reporters import report
 from sclint.reporters.dot import dot_of, to_dot
 

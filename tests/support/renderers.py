@@ -247,17 +247,17 @@ def write_pictures(stem: Path, model, findings) -> None:
     STEM.graphviz.svg as ``sclint diagram -o x.svg`` draws it, STEM.mmd as ``-o x.mmd``
     writes it (Mermaid draws STEM.svg), STEM.report.K.svg each machine's SVG as the HTML
     report shows it."""
-    from sclint.render import render
+    from sclint.graphviz import run_dot
     from sclint.reporters.dot import to_dot
     from sclint.reporters.mermaid import to_mermaid
     from sclint.reporters.report import Page, interactive_svg
 
     stem.parent.mkdir(parents=True, exist_ok=True)
     Path(f"{stem}.mmd").write_text(to_mermaid(model, findings), encoding="utf-8")
-    Path(f"{stem}.graphviz.svg").write_bytes(render(to_dot(model, findings), "svg"))
+    Path(f"{stem}.graphviz.svg").write_bytes(run_dot(to_dot(model, findings), "svg"))
     page = Page(model, findings, ".")
     for index, usr in enumerate(model.machines):
-        svg = render(to_dot(model, findings, machines=[usr], show_legend=False), "svg").decode()
+        svg = run_dot(to_dot(model, findings, machines=[usr], show_legend=False), "svg").decode()
         Path(f"{stem}.report.{index}.svg").write_text(interactive_svg(svg, page, page.diagrams[usr]), encoding="utf-8")
 
 

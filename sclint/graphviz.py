@@ -1,12 +1,10 @@
-"""Graphviz rendering: dot text in, SVG/PNG/PDF bytes out, through the ``dot`` program."""
+"""Graphviz: dot text in, SVG/PNG/PDF bytes out, through the ``dot`` program."""
 
 from __future__ import annotations
 
 import shutil
 import subprocess
 
-#: Output formats ``dot -T`` is asked for, by file extension.
-FORMATS = ("svg", "png", "pdf")
 INSTALL_HINT = "apt-get install graphviz"
 
 
@@ -14,15 +12,16 @@ class GraphvizMissing(Exception):
     """The ``dot`` program is not on PATH."""
 
 
-class RenderError(Exception):
+class DotError(Exception):
     """``dot`` rejected the text (a bug in the dot reporter: the text should always be valid)."""
 
 
-def render(dot_text: str, fmt: str) -> bytes:
+def run_dot(dot_text: str, fmt: str) -> bytes:
+    """The drawing as ``dot -T{fmt}`` writes it (``fmt``: svg, png or pdf)."""
     program = shutil.which("dot")
     if program is None:
         raise GraphvizMissing(f"Graphviz 'dot' not found on PATH (install it: {INSTALL_HINT})")
     done = subprocess.run([program, f"-T{fmt}"], input=dot_text.encode("utf-8"), capture_output=True, check=False)
     if done.returncode != 0:
-        raise RenderError(f"dot -T{fmt} failed: {done.stderr.decode('utf-8', 'replace').strip()}")
+        raise DotError(f"dot -T{fmt} failed: {done.stderr.decode('utf-8', 'replace').strip()}")
     return done.stdout

@@ -3,7 +3,8 @@
 ``// NOSCLINT`` silences every finding on its line, ``// NOSCLINT(SC101, dead-end-state)``
 the findings of the rules named (by id or by name); ``NOSCLINTNEXTLINE`` does the same
 for the line below.  This is the one place that reads source text for comments (it
-needs no libclang: a comment is the same text in every translation unit).
+needs no libclang: a comment is the same text in every translation unit), and the one
+that writes them (``suppression_edit``, the editor's quick fix).
 
 Matching records, for each comment, which of its codes silenced something; the
 ``unused-suppression`` rule (SC901) reads that record afterwards.
@@ -59,6 +60,18 @@ def parse(path: str, text: str) -> list[Suppression]:
             target = number + 1 if match["next"] else number
             found.append(Suppression(Location(path, number, match.start() + 1), target, codes))
     return found
+
+
+def suppression_edit(line: str, code: str) -> tuple[int, str] | None:
+    """What to insert into ``line``, and where (a str index), so that it says
+    ``NOSCLINT(code)``: the code added to a NOSCLINT(...) already there, else a comment
+    at the end of the line; None when a bare NOSCLINT silences the line already."""
+    existing = next((m for m in COMMENT.finditer(line) if not m["next"]), None)
+    if existing is None:
+        return len(line), f"  // NOSCLINT({code})"
+    if existing["codes"] is None:
+        return None
+    return existing.end("codes"), f", {code}" if existing["codes"].strip() else code
 
 
 def project_files(model: Model) -> set[str]:

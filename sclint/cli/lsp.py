@@ -17,7 +17,7 @@ def run(args: argparse.Namespace, extra: list[str]) -> int:
     """Until the client says exit; its settings come in initializationOptions, not argv."""
     if extra:
         raise UsageError('sclint lsp takes no clang flags: give them in initializationOptions\' "flags"')
-    from sclint.lsp import serve  # pygls loads only for the editor
+    from sclint.lsp.server import serve  # pygls loads only for the editor
 
     serve()
     return EXIT_CLEAN

@@ -16,7 +16,7 @@ from pytest_lsp import client_capabilities, make_test_lsp_client
 
 from paths import ROOT
 from sclint.cli import parse_arguments
-from sclint.lsp import OPTIONS
+from sclint.lsp.analysis import OPTIONS
 
 EDITORS = ROOT / "docs" / "editors.md"
 README = ROOT / "README.md"

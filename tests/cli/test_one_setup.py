@@ -11,7 +11,7 @@ import subprocess
 import pytest
 
 from sclint.cli import EXIT_CLEAN, EXIT_FAILURE, EXIT_FINDINGS, main
-from sclint.lsp import Settings, run_analysis
+from sclint.lsp.analysis import Settings, run_analysis
 
 #: A machine that exists only with the configuration's flag and the database's: a command
 #: that forgot either sees no machine at all.  ``Parked`` is entered by nothing (SC101).

@@ -196,7 +196,7 @@ def test_an_unsaved_buffer_never_saved_yet_is_analysed(tmp_path):
 def test_the_language_server_analyses_buffers_not_saved_yet_with_the_others(tmp_path):
     """A file the editor created and has not saved (empty, or with text) must not turn
     the whole analysis into "no such file": its text is what clang reads."""
-    from sclint.lsp import Settings, run_analysis
+    from sclint.lsp.analysis import Settings, run_analysis
 
     chart = str(tmp_path / "chart.cpp")
     texts = {chart: MACHINE, str(tmp_path / "empty.cpp"): ""}

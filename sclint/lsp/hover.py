@@ -1,0 +1,83 @@
+"""Hover: the machine, state or event whose name is under the cursor, and what the
+editor shows of it."""
+
+from __future__ import annotations
+
+import os
+import re
+
+from lsprotocol import types
+
+from sclint.lsp.analysis import Snapshot
+from sclint.lsp.positions import word_at
+from sclint.model import Event, Machine, State
+from sclint.reporters import table
+from sclint.reporters.names import Namer
+
+
+def short_name(name: str) -> str:
+    """``ns::Outer<int>::Inner`` -> ``Inner``: the name a declaration spells."""
+    return re.sub(r"<.*>", "", name).rsplit("::", 1)[-1]
+
+
+def thing_at(snapshot: Snapshot, path: str, text: str, position: types.Position) -> Machine | State | Event | None:
+    """The machine, state or event whose name is under the cursor (in ``text``, the
+    document's): among those of that name in the model, the one defined right there, else
+    one defined in this file, else the first."""
+    found = word_at(text, position)
+    if found is None:
+        return None
+    word, column = found
+    model = snapshot.model
+    named = [
+        thing
+        for thing in [*model.machines.values(), *model.states(), *model.events.values()]
+        if short_name(thing.name) == word
+    ]
+
+    def rank(thing) -> int:
+        at = thing.location
+        here = os.path.abspath(at.file) == path
+        return 0 if here and at.line == position.line + 1 and at.column == column else 1 if here else 2
+
+    return min(named, key=rank, default=None)
+
+
+def reactions_markdown(rows: list[table.Row], columns: tuple[str, ...]) -> str:
+    """The table's ``columns`` (by ``table.COLUMNS``' names) of ``rows``, as a Markdown
+    table headed by the table's own headings; "" for no rows."""
+    at = [table.COLUMNS.index(name) for name in columns]
+    heading = tuple(table.HEADINGS[i].lower() for i in at)
+    cells = [tuple(row.cells()[i] for i in at) for row in rows]
+    return table.markdown_table(heading, cells).rstrip() if rows else ""
+
+
+def hover_markdown(snapshot: Snapshot, thing: Machine | State | Event) -> str:
+    """A state: its path in its machine and its reactions; an event: the reactions to
+    it; a machine: its kind and size.  Each with its findings.  The reactions are the
+    rows ``sclint table`` shows, named as every output names them (reporters/names.py)."""
+    model = snapshot.model
+    if isinstance(thing, State):
+        machine = model.machines[thing.machine]
+        parts = [f"**state** `{Namer(model, machine).path(thing.usr)}` of `{machine.name}`"]
+        rows = [row for row in table.machine_rows(model, machine) if row.reaction.state == thing.usr]
+        parts.append(reactions_markdown(rows, ("event", "kind", "targets", "action")) or "No reactions.")
+    elif isinstance(thing, Event):
+        parts = [f"**event** `{thing.name}`"]
+        rows = [row for row in table.rows(model) if row.reaction.event == thing.usr]
+        columns = ("machine", "state", "kind", "targets", "action")
+        parts.append(reactions_markdown(rows, columns) or "No state reacts to it.")
+    else:
+        parts = [f"**state machine** `{thing.name}` ({thing.kind}, {len(thing.states)} states)"]
+    about = [f for f in snapshot.findings if f.subject.usr == thing.usr]
+    if about:
+        parts.append("**Findings**\n\n" + "\n".join(f"- {f.label}: {f.message}" for f in about))
+    return "\n\n".join(parts)
+
+
+def hover(snapshot: Snapshot, path: str, text: str, position: types.Position) -> types.Hover | None:
+    """What the editor shows over the name at ``position`` of ``text`` (the document's)."""
+    thing = thing_at(snapshot, path, text, position)
+    if thing is None:
+        return None
+    return types.Hover(types.MarkupContent(types.MarkupKind.Markdown, hover_markdown(snapshot, thing)))

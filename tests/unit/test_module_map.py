@@ -29,9 +29,7 @@ def module_map() -> dict[str, set[str] | None]:
 MAP = module_map()
 #: Known to break the map, each until the change that mends it lands (strict: a mended
 #: one fails here until its mark goes).
-BREAKING = {
-    "sclint/reporters/sarif.py": "reads the rule registry: the reporters are to get the rules' metadata passed in",
-}
+BREAKING: dict[str, str] = {}
 MODULES = [
     pytest.param(path, marks=pytest.mark.xfail(strict=True, reason=BREAKING[relative]))
     if (relative := path.relative_to(ROOT).as_posix()) in BREAKING

@@ -6,17 +6,16 @@ from pathlib import Path
 
 import pytest
 
-from paths import ROOT
-
-# The helpers' asserts explain their failures as the tests' own do.
-pytest.register_assert_rewrite(
-    "charts", "cli_process", "documented", "expect_markers", "hostile_report", "renderers", "snapshot"
-)
+# The helpers' asserts explain their failures as the tests' own do: registered before any
+# helper is imported, so this module imports them where it uses them.
+pytest.register_assert_rewrite(*sorted(path.stem for path in (Path(__file__).parent / "support").glob("*.py")))
 
 
 @pytest.fixture
 def in_root(monkeypatch):
     """Run with the repository as the current directory (model paths are relative to it)."""
+    from paths import ROOT
+
     monkeypatch.chdir(ROOT)
     return ROOT
 

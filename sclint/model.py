@@ -17,7 +17,7 @@ from typing import TYPE_CHECKING
 if TYPE_CHECKING:
     import networkx as nx
 
-SCHEMA = "sclint-model/2"  # the README's "Model schema changes" says what changed
+SCHEMA = "sclint-model/3"  # the README's "Model schema changes" says what changed
 
 #: The event every Boost.Statechart event derives from; a reaction to it is a catch-all.
 EVENT_BASE_USR = "c:@N@boost@N@statechart@S@event_base"
@@ -27,6 +27,27 @@ HISTORY_MODES = ("none", "shallow", "deep", "full")
 REACTION_KINDS = ("transition", "custom", "deferral", "in_state", "termination")
 #: What a custom reaction's react() body can return (Boost's result-producing calls).
 RESULT_KINDS = ("transit", "discard", "forward", "defer", "terminate")
+#: How a timer is armed: the thesis' runTimer, or an asio timer's async_wait, by its type.
+TIMER_APIS = ("runTimer", "deadline_timer", "steady_timer", "system_timer", "waitable_timer")
+#: The calls that stop a timer: the thesis' stopTimer, an asio timer's cancel and cancel_one.
+TIMER_STOP_CALLS = ("stopTimer", "cancel", "cancel_one")
+#: The code a timer is armed or stopped in: a state's constructor (its entry), its
+#: destructor (its exit), its react(), or any other function (an action, a machine's).
+TIMER_CONTEXTS = ("entry", "exit", "react", "function")
+#: What becomes of a running timer when the state that armed it is exited: "stopped"
+#: (stopTimer or cancel in its destructor), "wrapper" (runTimer's own timers, which the
+#: thesis' TimedSimpleState/TimedState stop in their destructor), "destroyed" (a member
+#: of the state: destroying it cancels the wait, whose handler then runs with
+#: operation_aborted), "runs" (nothing stops it), None (armed in no state).
+TIMER_EXITS = ("stopped", "wrapper", "destroyed", "runs")
+#: How a duration is shown, largest unit first: the largest that divides it exactly.
+SHOWN_UNITS = (
+    ("h", 3_600_000_000_000),
+    ("min", 60_000_000_000),
+    ("s", 1_000_000_000),
+    ("ms", 1_000_000),
+    ("us", 1_000),
+)
 
 
 def natural_key(name: str) -> tuple:
@@ -145,6 +166,11 @@ class Machine:
     recovered: bool = False  # its base clause read from tokens (see Reaction.recovered)
     #: The translation units whose parse saw its class: naming one chooses the machine.
     units: list[str] = field(default_factory=list)
+    #: The timers its states (or its own code) arm, in source order.
+    timers: list[Timer] = field(default_factory=list)
+
+    def timers_of(self, state_usr: str) -> list[Timer]:
+        return [t for t in self.timers if t.state == state_usr]
 
     def children(self, parent_usr: str) -> list[State]:
         return [s for s in self.states.values() if s.parent == parent_usr]
@@ -185,6 +211,129 @@ class Machine:
                     if target in self.states:
                         graph.add_edge(state.usr, target, kind=reaction.kind, reaction=reaction)
         return graph
+
+
+def shown_duration(ns: int) -> str:
+    """A duration in the largest unit that divides it exactly (``ms``, ``s``, ``min``...);
+    none is zero milliseconds."""
+    for unit, size in SHOWN_UNITS:
+        if ns % size == 0 and (ns or unit == "ms"):
+            return f"{ns // size} {unit}"
+    return f"{ns} ns"
+
+
+@dataclass(frozen=True)
+class TimerDelivery:
+    """An event a timer's expiry sends, and the machine that receives it."""
+
+    event: str  # USR
+    machine: str | None  # USR of the receiving machine; None when sclint cannot tell
+    location: Location  # the sending call (runTimer's own)
+
+
+@dataclass(frozen=True)
+class TimerStop:
+    """A call that stops or cancels a timer (``stopTimer``, ``cancel``, ``cancel_one``)."""
+
+    location: Location
+    call: str
+    context: str  # one of TIMER_CONTEXTS
+    state: str | None = None  # the state whose code it is in, if any
+    function: str = ""  # the qualified name of the function it is in
+
+
+@dataclass
+class Timer:
+    """A timer armed in a machine's code: where, for what, after how long, and where it
+    is stopped."""
+
+    timer: str  # which timer: the member's, variable's or enumerator's USR, else as written
+    name: str  # as shown: its qualified name, else the text
+    api: str  # one of TIMER_APIS
+    location: Location  # the arming call (runTimer, async_wait, a project function's)
+    context: str  # one of TIMER_CONTEXTS
+    state: str | None = None  # USR of the state whose code arms it (None: no state's)
+    react_event: str | None = None  # armed in a react( const E & ): E's USR
+    function: str = ""  # the qualified name of the function that arms it
+    deliveries: tuple[TimerDelivery, ...] = ()
+    duration_ns: int | None = None  # when the code gives a constant
+    duration: str = ""  # as written ("" when nothing gives it)
+    #: Every call that stops this timer, anywhere in the machine's code.
+    stops: tuple[TimerStop, ...] = ()
+    on_exit: str | None = None  # one of TIMER_EXITS
+    checks_error: bool = False  # asio: its handler tests the error code before it sends
+    uses_this: bool = False  # its handler holds the `this` of the code that armed it
+    in_handler: bool = False  # armed inside a handler (a lambda): once another wait ended
+    unresolved: str | None = None  # why sclint cannot say all it delivers
+    recovered: bool = False  # read from tokens (see Reaction.recovered)
+
+    @property
+    def events(self) -> list[str]:
+        """The events it delivers, each once, in order."""
+        return list(dict.fromkeys(d.event for d in self.deliveries))
+
+    @property
+    def after(self) -> str:
+        """How diagrams label its event: ``after`` and its duration, or ``after timeout`` when the
+        code gives no constant duration."""
+        return f"after {shown_duration(self.duration_ns)}" if self.duration_ns is not None else "after timeout"
+
+    def to_json(self, name) -> dict:
+        return {
+            "timer": self.name,
+            "api": self.api,
+            "state": self.state and name(self.state),
+            "context": self.context,
+            "react_event": self.react_event and name(self.react_event),
+            "function": self.function,
+            "location": self.location.to_json(),
+            "deliveries": [
+                {
+                    "event": name(d.event),
+                    "machine": d.machine and name(d.machine),
+                    "location": d.location.to_json(),
+                }
+                for d in self.deliveries
+            ],
+            "duration_ns": self.duration_ns,
+            "duration": shown_duration(self.duration_ns) if self.duration_ns is not None else None,
+            "written": self.duration,
+            "stops": [
+                {
+                    "call": stop.call,
+                    "context": stop.context,
+                    "state": stop.state and name(stop.state),
+                    "function": stop.function,
+                    "location": stop.location.to_json(),
+                }
+                for stop in self.stops
+            ],
+            "on_exit": self.on_exit,
+            "checks_error": self.checks_error,
+            "uses_this": self.uses_this,
+            "in_handler": self.in_handler,
+            "unresolved": self.unresolved,
+            "recovered": self.recovered,
+        }
+
+
+@dataclass(frozen=True, order=True)
+class Handoff:
+    """An event, or a handler that sends one, handed to a function sclint cannot see
+    into or does not know as a timer: it may be one, and ``check -v`` says so."""
+
+    location: Location
+    callee: str
+    how: str  # "the event" or "a handler that sends"
+    events: tuple[str, ...]  # USRs
+
+    def to_json(self, name) -> dict:
+        return {
+            "callee": self.callee,
+            "how": self.how,
+            "events": [name(e) for e in self.events],
+            "location": self.location.to_json(),
+        }
 
 
 @dataclass
@@ -281,6 +430,8 @@ class Model:
     #: (TU, why): parsed though no Boost.Statechart was found, as something was not followed.
     in_doubt: list[tuple[str, str]] = field(default_factory=list)
     unplaced: list[Unplaced] = field(default_factory=list)  # states in no machine (shown by -v)
+    #: Events handed to functions that may be timers sclint does not know (shown by -v).
+    handoffs: list[Handoff] = field(default_factory=list)
     #: Every file the model was built from (absolute paths): each TU's source, the files it
     #: includes and those its facts name, and the files the pre-filter read to skip TUs.
     inputs: list[str] = field(default_factory=list)
@@ -351,6 +502,7 @@ class Model:
                         for s in m.states.values()
                         for r in s.reactions
                     ],
+                    "timers": [t.to_json(name) for t in m.timers],
                 }
                 for m in self.machines.values()
             ],
@@ -365,6 +517,7 @@ class Model:
             "diagnostics": [d.to_json() for d in self.diagnostics],
             "failures": [{"file": f.file, "message": f.message} for f in self.failures],
             "unplaced": [u.to_json() for u in self.unplaced],
+            "handoffs": [h.to_json(name) for h in self.handoffs],
         }
 
 

@@ -12,6 +12,7 @@ from sclint.analyzer.libclang import location
 from sclint.analyzer.recover import Recovery
 from sclint.analyzer.statechart import HISTORY_TEMPLATES, POSTING_CALLS, RESULT_CALLS, TIMER_CALLS
 from sclint.analyzer.templates import CLASS_KINDS, Names, TemplateResolver, primary, qualname, refs_in
+from sclint.analyzer.timers import TimerVisitor
 
 K = ci.CursorKind
 T = ci.TypeKind
@@ -78,15 +79,32 @@ class BodyVisitor:
         self.recovery = recovery  # see ClassVisitor.recovery
         #: USR of a project function's definition -> sending_parameters() of it.
         self.sending: dict[str, tuple[frozenset[int], int]] = {}
+        self.timers = TimerVisitor(callee_name, self.classes_sent, self.classes_sent_by, is_project, recovery)
 
     def visit_function(self, function: ci.Cursor) -> None:
-        if function.spelling == "react":
-            owner = function.semantic_parent
-            if owner is not None and owner.kind in CLASS_KINDS | {K.CLASS_TEMPLATE_PARTIAL_SPECIALIZATION}:
-                self.visit_react(function, owner)
+        owner = function.semantic_parent
+        if owner is not None and owner.kind not in CLASS_KINDS | {K.CLASS_TEMPLATE_PARTIAL_SPECIALIZATION}:
+            owner = None
+        if function.spelling == "react" and owner is not None:
+            self.visit_react(function, owner)
         for node in function.walk_preorder():
             if node.kind == K.CALL_EXPR:
                 self.visit_call(node)
+        scope = qualname(owner if owner is not None else function.semantic_parent)
+        timers, stops, handoffs = self.timers.visit_function(function, self.site(function, owner), scope)
+        self.facts.timers += timers
+        self.facts.timer_stops += stops
+        self.facts.handoffs += handoffs
+
+    def site(self, function: ci.Cursor, owner: ci.Cursor | None) -> dict:
+        """What a fact says of the function it is in (see TimerFact.function)."""
+        if owner is None:
+            return {"function": "function", "owner": None, "name": qualname(function), "react_event": None}
+        role = {K.CONSTRUCTOR: "constructor", K.DESTRUCTOR: "destructor"}.get(function.kind, "method")
+        react_event = self.resolver.react_event(function) if function.spelling == "react" else None
+        # qualname() leaves out constructors and destructors, which are no scope
+        name = qualname(function) if role == "method" else f"{qualname(owner)}::{function.spelling}"
+        return {"function": role, "owner": primary(owner).get_usr(), "name": name, "react_event": react_event}
 
     def visit_react(self, function: ci.Cursor, owner: ci.Cursor) -> None:
         state_usr, _ = self.names.name_of(primary(owner))
@@ -158,6 +176,19 @@ class BodyVisitor:
             self.sent_classes(argument, seen)
         where = location(call)
         self.facts.posts += [PostFact(usr, where) for usr in sorted(seen)]
+
+    def classes_sent(self, argument: ci.Cursor) -> list[str]:
+        """The classes one argument of a sending call carries (see sent_classes)."""
+        seen: set[str] = set()
+        self.sent_classes(argument, seen)
+        return sorted(seen)
+
+    def classes_sent_by(self, call: ci.Cursor) -> list[str]:
+        """The classes a call sends, itself or through a project function's parameters."""
+        seen: set[str] = set()
+        for argument in self.sent_arguments(call):
+            self.sent_classes(argument, seen)
+        return sorted(seen)
 
     def sent_arguments(self, call: ci.Cursor) -> list[ci.Cursor]:
         arguments = list(call.get_arguments())

@@ -140,6 +140,67 @@ class PostFact:
 
 
 @dataclass
+class Delivery:
+    """A class a timer's handler (or runTimer) sends, to whom, by which call."""
+
+    event: str  # USR of the class sent; merge keeps those that are events
+    receiver: str  # USR of the class whose machine receives it (a machine or state); "" unknown
+    location: Location  # the sending call (runTimer's own call)
+
+
+@dataclass
+class TimerFact:
+    """A timer armed: ``runTimer( timer, ms, event )``, an asio timer's ``async_wait``, or
+    a project function that does one of those with the arguments of this call."""
+
+    api: str  # one of sclint.model.TIMER_APIS
+    timer: str  # which timer: USR of the member, variable or enumerator, else as written
+    timer_name: str  # as shown: its qualified name, or the text
+    holder: str | None  # the class the timer is a member of (USR), if any
+    location: Location  # the arming call
+    deliveries: list[Delivery]
+    duration_ns: int | None  # when the code gives a constant
+    duration: str  # as written ("" when nothing gives it)
+    #: The function the call is in, as PostFact says it: "constructor", "destructor",
+    #: "method" or "function", the class it is a member of (USR), its qualified name,
+    #: and for a react( const E & ) E's USR.
+    function: str
+    owner: str | None
+    name: str
+    react_event: str | None
+    checks_error: bool = False  # asio: the handler tests its error code (operation_aborted)
+    uses_this: bool = False  # the handler holds the `this` of the function that arms it
+    in_handler: bool = False  # armed inside a lambda (another timer's handler, for one)
+    unresolved: str | None = None  # why sclint cannot say what the timer delivers
+    recovered: bool = False  # read from tokens: clang could not type-check the call
+
+
+@dataclass
+class TimerStopFact:
+    """A timer stopped: ``stopTimer( timer )``, an asio timer's ``cancel()``."""
+
+    call: str  # stopTimer, cancel, cancel_one
+    timer: str  # as TimerFact.timer
+    location: Location
+    function: str  # as TimerFact's
+    owner: str | None
+    name: str
+    react_event: str | None
+    recovered: bool = False
+
+
+@dataclass
+class HandoffFact:
+    """An event, or a lambda that sends one, handed to a function sclint cannot see into
+    or does not know as a timer: ``check -v`` names it (it may be a timer)."""
+
+    callee: str  # its qualified name, as written when unresolved
+    how: str  # "the event" or "a handler that sends"
+    events: list[str]  # USRs; merge keeps those that are events
+    location: Location
+
+
+@dataclass
 class TUFacts:
     """Everything one translation unit gave, as plain data: what merge.py joins by USR."""
 
@@ -149,6 +210,9 @@ class TUFacts:
     events: list[EventFact] = field(default_factory=list)
     react_bodies: list[ReactBody] = field(default_factory=list)
     posts: list[PostFact] = field(default_factory=list)
+    timers: list[TimerFact] = field(default_factory=list)
+    timer_stops: list[TimerStopFact] = field(default_factory=list)
+    handoffs: list[HandoffFact] = field(default_factory=list)
     diagnostics: list[Diagnostic] = field(default_factory=list)
     includes: list[str] = field(default_factory=list)  # real paths of every included file
     names: dict[str, str] = field(default_factory=dict)  # USR -> qualified name

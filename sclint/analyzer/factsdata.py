@@ -29,7 +29,16 @@ import typing
 from collections.abc import Callable
 
 from sclint.findings import SEVERITIES, SUBJECT_KINDS
-from sclint.model import DIAGNOSTIC_SEVERITIES, HISTORY_MODES, REACTION_KINDS, RESULT_KINDS, Diagnostic, Location
+from sclint.model import (
+    DIAGNOSTIC_SEVERITIES,
+    HISTORY_MODES,
+    REACTION_KINDS,
+    RESULT_KINDS,
+    TIMER_APIS,
+    TIMER_STOP_CALLS,
+    Diagnostic,
+    Location,
+)
 
 if typing.TYPE_CHECKING:
     from sclint.analyzer.facts import TUFacts
@@ -42,6 +51,8 @@ MAX_TEXT = 64 * 1024  # characters in one string
 MAX_ITEMS = 1_000_000  # items in one list or mapping
 INT_BOUND = 2**63  # integers are line and column numbers, sizes, times in ns
 
+#: What a function that arms or stops a timer is (TimerFact.function).
+FUNCTION_ROLES = ("constructor", "destructor", "method", "function")
 #: The values the extractor gives these fields; anything else is not its data.  By the
 #: class's name: the facts' classes are imported where facts are read or written, which a
 #: run whose findings are reused (``sclint.memo``) does not do.
@@ -54,6 +65,10 @@ CHOICES: dict[tuple[str, str], tuple[str, ...]] = {
     ("Transit", "history"): ("shallow", "deep"),
     ("ReactBody", "results"): RESULT_KINDS,
     ("Diagnostic", "severity"): DIAGNOSTIC_SEVERITIES,
+    ("TimerFact", "api"): TIMER_APIS,
+    ("TimerFact", "function"): FUNCTION_ROLES,
+    ("TimerStopFact", "call"): TIMER_STOP_CALLS,
+    ("TimerStopFact", "function"): FUNCTION_ROLES,
     ("Finding", "severity"): SEVERITIES,
     ("Subject", "kind"): SUBJECT_KINDS,
 }

@@ -10,11 +10,21 @@ import os
 from dataclasses import replace
 
 from sclint.analyzer import display_path
-from sclint.analyzer.facts import RECOVERED_USR, ReactBody, ReactionsTypedef, StateFact, TUFacts
+from sclint.analyzer.facts import (
+    RECOVERED_USR,
+    HandoffFact,
+    ReactBody,
+    ReactionsTypedef,
+    StateFact,
+    TimerFact,
+    TimerStopFact,
+    TUFacts,
+)
 from sclint.model import (
     Diagnostic,
     Event,
     Failure,
+    Handoff,
     Location,
     Machine,
     MisnamedReactions,
@@ -22,9 +32,15 @@ from sclint.model import (
     Reaction,
     ReactMethod,
     State,
+    Timer,
+    TimerDelivery,
+    TimerStop,
     Unplaced,
     natural_key,
 )
+
+#: The code a timer is armed or stopped in, by the function's role (TimerFact.function).
+CONTEXTS = {"constructor": "entry", "destructor": "exit"}
 
 
 class Merger:
@@ -36,6 +52,10 @@ class Merger:
         self.events = {}
         self.bodies: dict[tuple[str, str | None], list[ReactBody]] = {}
         self.posts: dict[str, set[Location]] = {}
+        #: Timer facts, each once (a header that several TUs include gives it in each).
+        self.timers: dict[tuple[Location, str], TimerFact] = {}
+        self.timer_stops: dict[tuple[Location, str], TimerStopFact] = {}
+        self.handoffs: dict[tuple[Location, str], HandoffFact] = {}
         self.diagnostics: set[Diagnostic] = set()
         self.files: list[str] = []
         self.units: dict[str, set[str]] = {}  # machine USR -> the TUs that saw its class
@@ -63,6 +83,12 @@ class Merger:
                 same.append(body)
         for post in facts.posts:
             self.posts.setdefault(post.event, set()).add(post.location)
+        for timer in facts.timers:
+            self.timers.setdefault((timer.location, timer.timer), timer)
+        for stop in facts.timer_stops:
+            self.timer_stops.setdefault((stop.location, stop.timer), stop)
+        for handoff in facts.handoffs:
+            self.handoffs.setdefault((handoff.location, handoff.callee), handoff)
         self.diagnostics.update(facts.diagnostics)
 
     def distinct_definitions(self, facts: TUFacts) -> dict[str, str]:
@@ -118,8 +144,17 @@ class Merger:
         if not renamed:
             return
         bodies = [b for same in self.bodies.values() for b in same]
-        facts = rename_usrs(TUFacts("", states=list(self.states.values()), react_bodies=bodies), renamed)
+        facts = TUFacts(
+            "",
+            states=list(self.states.values()),
+            react_bodies=bodies,
+            timers=list(self.timers.values()),
+            timer_stops=list(self.timer_stops.values()),
+        )
+        facts = rename_usrs(facts, renamed)
         self.states = {s.usr: s for s in facts.states}
+        self.timers = {(t.location, t.timer): t for t in facts.timers}
+        self.timer_stops = {(t.location, t.timer): t for t in facts.timer_stops}
         self.bodies = {}
         for body in facts.react_bodies:
             self.bodies.setdefault((body.state, body.event), []).append(body)
@@ -192,7 +227,98 @@ class Merger:
         model.failures = sorted(replace(f, file=self.display(f.file)) for f in failures)
         model.files = sorted(self.display(f) for f in self.files)
         model.unplaced = self.unplaced()
+        self.add_timers(model)
         return model
+
+    # -- timers -----------------------------------------------------------------------
+
+    def placed(self, owner: str | None) -> tuple[str | None, str | None]:
+        """(the state, the machine) whose code a member of ``owner`` is: a state's, a
+        machine's (no state), or neither."""
+        if owner in self.machines:
+            return None, owner
+        fact = self.states.get(owner or "")
+        machine = self.machine_of(fact) if fact is not None else None
+        return (owner, machine) if machine is not None else (None, None)
+
+    def receiving_machine(self, receiver: str) -> str | None:
+        """The machine a delivery reaches: the receiver's own, or that of its state."""
+        return self.placed(receiver)[1]
+
+    def add_timers(self, model: Model) -> None:
+        """Each timer in the machine of the state that arms it (armed in no state's code:
+        in the machine its events reach); a timer whose machine sclint cannot tell, and
+        every hand-off, in ``model.handoffs`` for ``check -v``."""
+        stops: dict[str, list[tuple[str | None, TimerStop]]] = {}
+        for fact in sorted(self.timer_stops.values(), key=lambda f: f.location):
+            state, machine = self.placed(fact.owner)
+            context = self.context(fact.function, fact.name, state)
+            stop = TimerStop(self.loc(fact.location), fact.call, context, state, fact.name)
+            stops.setdefault(fact.timer, []).append((machine, stop))
+        for fact in sorted(self.timers.values(), key=lambda f: f.location):
+            state, machine = self.placed(fact.owner)
+            deliveries = tuple(
+                TimerDelivery(d.event, self.receiving_machine(d.receiver), self.loc(d.location))
+                for d in fact.deliveries
+                if d.event in self.events or d.event.startswith(RECOVERED_USR)  # named as written
+            )
+            if not deliveries and fact.unresolved is None:
+                continue  # it sends no event of the project's
+            if machine is None:
+                machine = next((d.machine for d in deliveries if d.machine is not None), None)
+            if machine not in model.machines:
+                shown = f"{fact.api} '{fact.timer_name}'"
+                events = tuple(d.event for d in deliveries)
+                model.handoffs.append(Handoff(self.loc(fact.location), shown, "a timer of no machine", events))
+                continue
+            own = [stop for owner, stop in stops.get(fact.timer, []) if owner in (machine, None)]
+            timer = Timer(
+                timer=fact.timer,
+                name=fact.timer_name,
+                api=fact.api,
+                location=self.loc(fact.location),
+                context=self.context(fact.function, fact.name, state),
+                state=state,
+                react_event=fact.react_event if state is not None else None,
+                function=fact.name,
+                deliveries=deliveries,
+                duration_ns=fact.duration_ns,
+                duration=fact.duration,
+                stops=tuple(own),
+                checks_error=fact.checks_error,
+                uses_this=fact.uses_this,
+                in_handler=fact.in_handler,
+                unresolved=fact.unresolved,
+                recovered=fact.recovered,
+            )
+            timer.on_exit = self.on_exit(fact, timer)
+            model.machines[machine].timers.append(timer)
+        for fact in self.handoffs.values():
+            events = tuple(e for e in fact.events if e in self.events)
+            if events:
+                model.handoffs.append(Handoff(self.loc(fact.location), fact.callee, fact.how, events))
+        model.handoffs.sort()
+
+    @staticmethod
+    def context(role: str, function: str, state: str | None) -> str:
+        if state is None:
+            return "function"
+        if role == "method" and function.rpartition("::")[2] == "react":
+            return "react"
+        return CONTEXTS.get(role, "function")
+
+    @staticmethod
+    def on_exit(fact: TimerFact, timer: Timer) -> str | None:
+        """What becomes of the timer when its state is exited (see model.TIMER_EXITS)."""
+        if timer.state is None:
+            return None
+        if any(stop.state == timer.state and stop.context == "exit" for stop in timer.stops):
+            return "stopped"
+        if fact.api == "runTimer" and all(d.receiver == fact.owner for d in fact.deliveries):
+            return "wrapper"  # runTimer( timer, ms, event ): in the state's own list
+        if fact.holder == fact.owner:
+            return "destroyed"
+        return "runs"
 
     def bodies_of(self, state: str) -> list[tuple[str | None, list[ReactBody]]]:
         """(event, react() bodies) of one state, in a stable order."""
@@ -319,5 +445,17 @@ def rename_usrs(facts: TUFacts, renamed: dict[str, str]) -> TUFacts:
             for b in facts.react_bodies
         ],
         posts=[replace(p, event=new(p.event)) for p in facts.posts],
+        timers=[
+            replace(
+                t,
+                owner=t.owner and new(t.owner),
+                holder=t.holder and new(t.holder),
+                react_event=t.react_event and new(t.react_event),
+                deliveries=[replace(d, event=new(d.event), receiver=new(d.receiver)) for d in t.deliveries],
+            )
+            for t in facts.timers
+        ],
+        timer_stops=[replace(t, owner=t.owner and new(t.owner)) for t in facts.timer_stops],
+        handoffs=[replace(h, events=[new(e) for e in h.events]) for h in facts.handoffs],
         names={**facts.names, **{alias: facts.names.get(usr, usr) for usr, alias in renamed.items()}},
     )

@@ -10,7 +10,7 @@ from collections import Counter
 from collections.abc import Callable
 
 from sclint.findings import SEVERITIES, Finding
-from sclint.model import Diagnostic, Location, Model, project_errors
+from sclint.model import Diagnostic, Handoff, Location, Model, project_errors
 
 
 def render(model: Model, findings: list[Finding]) -> str:
@@ -49,6 +49,18 @@ def plural(count: int, word: str) -> str:
     return f"{count} {word}" if count == 1 else f"{count} {word}s"
 
 
+def handoff_line(model: Model, handoff: Handoff) -> str:
+    """What ``check -v`` says of an event that may reach a machine through a timer sclint
+    does not know (or of a timer whose machine it cannot tell)."""
+    at = f"{handoff.location.file}:{handoff.location.line}"
+    events = ", ".join(f"'{model.name(e)}'" for e in handoff.events) or "an event sclint cannot tell"
+    if handoff.how == "a timer of no machine":
+        return f"{at}: the timer {handoff.callee} sends {events} to a machine sclint cannot tell"
+    if handoff.how == "the event":
+        return f"{at}: {events} is handed to '{handoff.callee}', which sclint cannot see into: it may be a timer"
+    return f"{at}: a handler that sends {events} is handed to '{handoff.callee}', which sclint does not know as a timer"
+
+
 def summary(model: Model, findings: list[Finding]) -> str:
     """One line for stderr: "2 warnings, 1 note in 12 files" (most severe first)."""
     counts = Counter(f.severity for f in findings)
@@ -75,6 +87,8 @@ def verbose_lines(model: Model, in_scope: Callable[[str], bool]) -> list[str]:
         for reason in state.unresolved:
             at = state.location
             lines.append(f"sclint: unresolved: {at.file}:{at.line}: state '{state.name}': {reason}")
+    for handoff in model.handoffs:
+        lines.append(f"sclint: unresolved: {handoff_line(model, handoff)}")
     if model.skipped:
         lines.append(
             f"sclint: skipped {len(model.skipped)} of {len(model.files)} translation units: "

@@ -26,7 +26,7 @@ def test_model_json_has_the_public_shape():
     result = run("model", "fixtures/constructs/state_machine_sync.cpp")
     assert result.returncode == 0, result.stderr
     model = json.loads(result.stdout)
-    assert model["schema"] == "sclint-model/2"
+    assert model["schema"] == "sclint-model/3"
     (machine,) = model["machines"]
     assert machine["name"] == "door::Door"
     assert machine["location"]["file"] == "fixtures/constructs/state_machine_sync.cpp"

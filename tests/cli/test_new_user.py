@@ -34,7 +34,7 @@ def test_model_writes_to_a_file_with_o(in_root, capsys, tmp_path):
     out = tmp_path / "model.json"
     code, stdout, _ = run(capsys, "model", "--cache-dir", str(FACTS_CACHE), TRAFFIC_LIGHT, "-o", str(out))
     assert (code, stdout) == (cli.EXIT_CLEAN, "")
-    assert json.loads(out.read_text())["schema"] == "sclint-model/2"
+    assert json.loads(out.read_text())["schema"] == "sclint-model/3"
 
 
 def test_the_argument_of_rule_is_explained(capsys):

@@ -226,7 +226,7 @@ def test_bad_missing_and_doubled_shard_files_are_refused(mixed, tmp_path):
     assert "(not valid JSON (unterminated string starting at))" in said["truncated.json"]
     assert "(not valid JSON (expecting value))" in said["empty.json"]
     assert "(not sclint-shard/1 data ('other/1'))" in said["foreign.json"]
-    assert "(not sclint-shard/1 data ('sclint-model/2'))" in said["model.json"]
+    assert "(not sclint-shard/1 data ('sclint-model/3'))" in said["model.json"]
     assert "(not sclint-shard/1 data (no schema))" in said["list.json"]
     assert "units[0].file: a file name that is not an absolute, normalized path: 'robot.cpp'" in said["relative.json"]
     assert "units[0].index: index 99 is not one of the 10 planned" in said["index.json"]

@@ -1,0 +1,124 @@
+"""Timers in the model: what `sclint model` says of each timer the fixtures arm, read
+from their C++ (the thesis' runTimer, asio's three timers, a project function that arms
+one), in a full build and in a partial one, and what `check -v` names instead of a
+timer it cannot see."""
+
+from __future__ import annotations
+
+import json
+
+from in_process import run
+from models import model_of
+from paths import FIXTURES
+from sclint.analyzer import Request, analyze
+
+
+def timers(path, machine: str) -> list[dict]:
+    """The model JSON's timers of one machine, without locations."""
+    shown = model_of(path).to_json()
+    found = next(m for m in shown["machines"] if m["name"] == machine)
+    return [
+        {k: v for k, v in t.items() if k != "location"}
+        | {
+            "deliveries": [(d["event"], d["machine"]) for d in t["deliveries"]],
+            "stops": [(s["call"], s["state"], s["context"]) for s in t["stops"]],
+        }
+        for t in found["timers"]
+    ]
+
+
+def brief(timer: dict, *keys: str) -> tuple:
+    return tuple(timer[k] for k in keys)
+
+
+KEYS = ("timer", "api", "state", "context", "duration", "deliveries", "on_exit")
+
+
+def test_the_thesis_two_machines_timers_deliver_to_their_own_machine_or_the_other():
+    path = FIXTURES / "document/two_machines.cpp"
+    first = [brief(t, *KEYS) for t in timers(path, "first::MyStateMachine")]
+    assert first == [
+        ("TIMER_STEP", "runTimer", "first::state_1", "entry", "1 s", [("Ev1", "first::MyStateMachine")], "wrapper"),
+        ("TIMER_STEP", "runTimer", "first::state_2", "entry", "500 ms", [("Ev2", "first::MyStateMachine")], "wrapper"),
+        # runTimer( ..., target ): in the other machine's list, which this state does not stop
+        ("TIMER_PEER", "runTimer", "first::state_2", "entry", "0 ms", [("Ev1", "second::MyStateMachine2")], "runs"),
+    ]
+    second = [brief(t, *KEYS) for t in timers(path, "second::MyStateMachine2")]
+    assert second == [
+        (
+            "TIMER_STEP",
+            "runTimer",
+            "second::state_4",
+            "entry",
+            "200 ms",
+            [("Ev2", "second::MyStateMachine2")],
+            "wrapper",
+        ),
+        ("TIMER_PEER", "runTimer", "second::state_4", "entry", "100 ms", [("Ev2", "first::MyStateMachine")], "runs"),
+    ]
+    assert all(t["duration_ns"] == int(t["written"]) * 1_000_000 for t in timers(path, "first::MyStateMachine"))
+
+
+def test_a_project_function_template_arms_the_timer_it_is_handed():
+    path = FIXTURES / "constructs/timer_project_wrapper.cpp"
+    found = timers(path, "pumping::Pump")
+    assert [brief(t, "timer", "api", "state", "context", "react_event", "duration") for t in found] == [
+        ("pumping::Pump::timeout", "steady_timer", "pumping::Priming", "entry", None, "300 ms"),
+        ("pumping::Pump::watchdog", "steady_timer", "pumping::Running", "entry", None, "2 s"),
+        ("pumping::Pump::timeout", "steady_timer", "pumping::Running", "react", "pumping::EvFed", "500 ms"),
+    ]
+    assert [t["deliveries"] for t in found] == [
+        [("pumping::EvPrimed", "pumping::Pump")],
+        [("pumping::EvRestart", "pumping::Supervisor")],  # the watchdog reaches the other machine
+        [("pumping::EvStarved", "pumping::Pump")],
+    ]
+    # disarm( timer ) cancels the timer it is handed, in each state's destructor
+    assert found[0]["stops"] == [
+        ("cancel", "pumping::Priming", "exit"),
+        ("cancel", "pumping::Running", "exit"),
+    ]
+    assert found[1]["stops"] == [("cancel", "pumping::Running", "exit")]
+    assert {t["on_exit"] for t in found} == {"stopped"}
+    assert all(t["checks_error"] for t in found)  # the template's lambda tests operation_aborted
+    assert timers(path, "pumping::Supervisor") == []  # armed by a Pump state: the Pump's timer
+
+
+def test_a_partial_build_recovers_the_event_a_timer_delivers(tmp_path):
+    """Ev2 declared in a header the build does not have: clang gives runTimer's argument
+    no type, and the event is read as written, as the reactions read it."""
+    source = (FIXTURES / "document/two_machines.cpp").read_text()
+    source = source.replace("struct Ev2 : sc::event< Ev2 > {};", '#include "events_elsewhere.hpp"')
+    (tmp_path / "two_machines.cpp").write_text(source)
+    (tmp_path / "two_machines_timed.hpp").write_text((FIXTURES / "document/two_machines_timed.hpp").read_text())
+    model = analyze(Request(paths=[str(tmp_path / "two_machines.cpp")], extra_args=[], cache_dir=None))
+    assert any(d.missing_header == "events_elsewhere.hpp" for d in model.diagnostics)
+    machine = next(m for m in model.machines.values() if m.name == "first::MyStateMachine")
+    shown = [(t.name, model.name(t.state), [model.name(e) for e in t.events], t.recovered) for t in machine.timers]
+    assert shown == [
+        ("TIMER_STEP", "first::state_1", ["Ev1"], False),
+        ("TIMER_STEP", "first::state_2", ["first::Ev2"], True),  # as state_2's reaction names it
+        ("TIMER_PEER", "first::state_2", ["Ev1"], False),
+    ]
+    reacted = {model.name(r.event) for r in machine.reactions()}
+    assert "first::Ev2" in reacted  # the same event, so rules can join them
+
+
+def test_check_v_names_the_events_handed_to_functions_it_cannot_see_into(capsys, monkeypatch):
+    path = FIXTURES / "constructs/timer_unknown_wrapper.cpp"
+    shown = model_of(path).to_json()
+    assert [m["timers"] for m in shown["machines"]] == [[]]  # never guessed to be timers
+    assert [(h["callee"], h["how"], h["events"]) for h in shown["handoffs"]] == [
+        ("service::schedule", "the event", ["heater::EvWarm"]),
+        ("service::every", "a handler that sends", ["heater::EvTick"]),
+    ]
+    monkeypatch.chdir(FIXTURES.parent)
+    _, _, err = run(capsys, "check", "-v", "--no-cache", str(path.relative_to(FIXTURES.parent)))
+    where = path.relative_to(FIXTURES.parent)
+    assert [line for line in err.splitlines() if "service::" in line] == [
+        f"sclint: unresolved: {where}:37: 'heater::EvWarm' is handed to "
+        "'service::schedule', which sclint cannot see into: it may be a timer",
+        f"sclint: unresolved: {where}:47: a handler that sends 'heater::EvTick' "
+        "is handed to 'service::every', which sclint does not know as a timer",
+    ]
+    _, out, _ = run(capsys, "model", "--no-cache", str(where))
+    assert json.loads(out)["schema"] == "sclint-model/3"

@@ -11,6 +11,7 @@ from in_process import run
 from models import model_of
 from paths import FIXTURES
 from sclint.analyzer import Request, analyze
+from sclint.model import shown_duration
 
 
 def timers(path, machine: str) -> list[dict]:
@@ -31,17 +32,18 @@ def brief(timer: dict, *keys: str) -> tuple:
     return tuple(timer[k] for k in keys)
 
 
-KEYS = ("timer", "api", "state", "context", "duration", "deliveries", "on_exit")
+KEYS = ("timer", "api", "state", "context", "duration_ns", "deliveries", "on_exit")
+MS = 1_000_000  # nanoseconds
 
 
 def test_the_thesis_two_machines_timers_deliver_to_their_own_machine_or_the_other():
     path = FIXTURES / "document/two_machines.cpp"
     first = [brief(t, *KEYS) for t in timers(path, "first::MyStateMachine")]
     assert first == [
-        ("TIMER_STEP", "runTimer", "first::state_1", "entry", "1 s", [("Ev1", "first::MyStateMachine")], "wrapper"),
-        ("TIMER_STEP", "runTimer", "first::state_2", "entry", "500 ms", [("Ev2", "first::MyStateMachine")], "wrapper"),
+        ("TIMER_STEP", "runTimer", "first::state_1", "entry", 1000 * MS, [("Ev1", "first::MyStateMachine")], "wrapper"),
+        ("TIMER_STEP", "runTimer", "first::state_2", "entry", 500 * MS, [("Ev2", "first::MyStateMachine")], "wrapper"),
         # runTimer( ..., target ): in the other machine's list, which this state does not stop
-        ("TIMER_PEER", "runTimer", "first::state_2", "entry", "0 ms", [("Ev1", "second::MyStateMachine2")], "runs"),
+        ("TIMER_PEER", "runTimer", "first::state_2", "entry", 0, [("Ev1", "second::MyStateMachine2")], "runs"),
     ]
     second = [brief(t, *KEYS) for t in timers(path, "second::MyStateMachine2")]
     assert second == [
@@ -50,22 +52,24 @@ def test_the_thesis_two_machines_timers_deliver_to_their_own_machine_or_the_othe
             "runTimer",
             "second::state_4",
             "entry",
-            "200 ms",
+            200 * MS,
             [("Ev2", "second::MyStateMachine2")],
             "wrapper",
         ),
-        ("TIMER_PEER", "runTimer", "second::state_4", "entry", "100 ms", [("Ev2", "first::MyStateMachine")], "runs"),
+        ("TIMER_PEER", "runTimer", "second::state_4", "entry", 100 * MS, [("Ev2", "first::MyStateMachine")], "runs"),
     ]
-    assert all(t["duration_ns"] == int(t["written"]) * 1_000_000 for t in timers(path, "first::MyStateMachine"))
+    shown = timers(path, "first::MyStateMachine")
+    assert all(t["duration_ns"] == int(t["written"]) * MS for t in shown)  # runTimer counts milliseconds
+    assert all(t["duration"] == shown_duration(t["duration_ns"]) for t in shown)
 
 
 def test_a_project_function_template_arms_the_timer_it_is_handed():
     path = FIXTURES / "constructs/timer_project_wrapper.cpp"
     found = timers(path, "pumping::Pump")
-    assert [brief(t, "timer", "api", "state", "context", "react_event", "duration") for t in found] == [
-        ("pumping::Pump::timeout", "steady_timer", "pumping::Priming", "entry", None, "300 ms"),
-        ("pumping::Pump::watchdog", "steady_timer", "pumping::Running", "entry", None, "2 s"),
-        ("pumping::Pump::timeout", "steady_timer", "pumping::Running", "react", "pumping::EvFed", "500 ms"),
+    assert [brief(t, "timer", "api", "state", "context", "react_event", "duration_ns") for t in found] == [
+        ("pumping::Pump::timeout", "steady_timer", "pumping::Priming", "entry", None, 300 * MS),
+        ("pumping::Pump::watchdog", "steady_timer", "pumping::Running", "entry", None, 2000 * MS),
+        ("pumping::Pump::timeout", "steady_timer", "pumping::Running", "react", "pumping::EvFed", 500 * MS),
     ]
     assert [t["deliveries"] for t in found] == [
         [("pumping::EvPrimed", "pumping::Pump")],

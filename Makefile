@@ -67,11 +67,13 @@ lint: $(INSTALLED)
 	$(BIN)/ruff check .
 	$(BIN)/ruff format --check .
 
-# make soak: the property tests at ten times their size (2,000 round-trip charts, 5,000
-# oracle charts); -rP prints the count each of them checked.
+# make soak: the tests whose size is the point at ten times their size in make test
+# (tests/support/soak.py): 2,000 round-trip charts, 5,000 oracle charts, 2,000 fuzzed
+# sources; -rP prints the count each of them checked.
+SOAK_TESTS := tests/integration/test_round_trip.py tests/unit/test_reachability_oracle.py tests/cli/test_fuzz.py
 soak: PACKAGES = $(TEST_PACKAGES)
 soak: debian-packages $(INSTALLED)
-	SCLINT_SOAK=1 $(BIN)/pytest -n $(JOBS) -q -rP tests/integration/test_round_trip.py tests/unit/test_reachability_oracle.py
+	SCLINT_SOAK=1 $(BIN)/pytest -n $(JOBS) -q -rP $(SOAK_TESTS)
 
 # Installs the missing Debian packages when root, else says exactly what to install.
 debian-packages:

@@ -1,7 +1,8 @@
-"""Fuzzing: 1,000 token-level mutants of the fixtures' sources (tokens deleted, duplicated
-or swapped), analysed by the real command line in batches of 100.  Whatever a mutant
-does to clang, sclint must not crash, hang past the per-TU time-out, print a traceback or
-silently drop a translation unit: each mutant gives facts or one ``sclint: error:`` line.
+"""Fuzzing: token-level mutants of the fixtures' sources (tokens deleted, duplicated or
+swapped), analysed by the real command line in batches of 100: 200 in ``make test``,
+2,000 in ``make soak``.  Whatever a mutant does to clang, sclint must not crash, hang
+past the per-TU time-out, print a traceback or silently drop a translation unit: each
+mutant gives facts or one ``sclint: error:`` line.
 
 Affordable: a precompiled header of the Boost.Statechart headers, given to clang after
 ``--`` as a user could, takes a mutant from ~0.9 s to ~0.3 s; the headers' include lines
@@ -24,9 +25,10 @@ from cli_process import error_lines, run_sclint
 from mutate import mutate
 from paths import FIXTURES
 from sclint.analyzer import libclang
+from soak import sized
 
 SEED = 20261212
-BATCHES = 10
+BATCHES = sized(2)
 BATCH_SIZE = 100
 TU_TIMEOUT = 60  # seconds; the largest fixture parses in about one
 SOURCES = sorted(FIXTURES.rglob("*.cpp"))

@@ -13,7 +13,6 @@ which proves that the generator writes only charts Boost accepts.
 
 from __future__ import annotations
 
-import os
 import shutil
 import subprocess
 
@@ -23,10 +22,10 @@ from hypothesis import strategies as st
 
 from charts import Batch, batches, describe, emit, emit_driver, expected_model
 from sclint.analyzer import Request, analyze
+from soak import sized
 
-SOAK = os.environ.get("SCLINT_SOAK") == "1"
 CHARTS_PER_BATCH = 25
-MIN_CHARTS = 2000 if SOAK else 200
+MIN_CHARTS = sized(200)
 BATCHES = -(-MIN_CHARTS // CHARTS_PER_BATCH)
 COMPILED_BATCHES = 3  # 75 charts through g++ (a compile each; the first batch Hypothesis draws is its simplest)
 SETTINGS = {

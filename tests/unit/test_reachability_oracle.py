@@ -16,7 +16,6 @@ proves equal to what the analyzer extracts from their C++; no C++ is needed here
 
 from __future__ import annotations
 
-import os
 from dataclasses import replace
 
 from hypothesis import HealthCheck, given, settings
@@ -25,9 +24,9 @@ from charts import Chart, ReactionSpec, Result, StateSpec, charts, expected_mode
 from oracle import Exploration, explore, initial_configuration, successors
 from sclint.model import Machine
 from sclint.rules import find_rule
+from soak import sized
 
-SOAK = os.environ.get("SCLINT_SOAK") == "1"
-MIN_CHARTS = 5000 if SOAK else 500
+MIN_CHARTS = sized(500)
 
 
 def reported(model, rule_id: str) -> set[str]:

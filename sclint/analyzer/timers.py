@@ -359,7 +359,7 @@ class _Walk:
         if name == RUN_TIMER and len(arguments) >= 3:
             self.run_timer(call, arguments, in_lambda)
         elif name == STOP_TIMER and arguments:
-            self.stops.append(Stop(STOP_TIMER, self.thesis_timer(arguments[0]), location(call)))
+            self.stops.append(Stop(STOP_TIMER, self.thesis_timer(arguments[0]), called_at(call)))
         elif name in EXPIRING | CANCELLING | {WAITING}:
             obj = member_object(call)
             api = asio_timer_api(obj.type) if obj is not None else None
@@ -380,8 +380,8 @@ class _Walk:
                 RUN_TIMER,
                 self.thesis_timer(arguments[0]),
                 self.duration_of(arguments[1], MILLISECOND),
-                [Send(events, receiver, location(call))],
-                location(call),
+                [Send(events, receiver, called_at(call))],
+                called_at(call),
                 in_handler=in_lambda,
             )
         )
@@ -395,7 +395,7 @@ class _Walk:
                 self.expiry[key] = self.duration_of(arguments[-1], None)
             return
         if name in CANCELLING:
-            self.stops.append(Stop(name, timer, location(call)))
+            self.stops.append(Stop(name, timer, called_at(call)))
             return
         if not arguments:
             return
@@ -409,7 +409,7 @@ class _Walk:
                 timer,
                 duration,
                 list(handler.sends),
-                location(call),
+                called_at(call),
                 checks_error=handler.checks_error,
                 uses_this=handler.uses_this,
                 in_handler=in_lambda,
@@ -419,7 +419,7 @@ class _Walk:
 
     def instantiate(self, summary: Summary, call: ci.Cursor, arguments: list[ci.Cursor], in_lambda: bool) -> None:
         """The timers a project function arms and stops with this call's arguments."""
-        where = location(call)
+        where = called_at(call)
 
         def value(param: Param, evaluate):
             if param.index >= len(arguments):
@@ -699,6 +699,15 @@ def member_name(declaration: ci.Cursor) -> str:
         return declaration.spelling
     scope = qualname(parent)
     return f"{scope}::{declaration.spelling}" if scope else declaration.spelling
+
+
+def called_at(call: ci.Cursor) -> Location:
+    """Where a call names its function (``async_wait`` of ``t.async_wait( h )``), as
+    compilers point at a member call."""
+    callee = next(iter(call.get_children()), None)
+    if callee is not None and stripped(callee).kind == K.MEMBER_REF_EXPR:
+        return location(stripped(callee))
+    return location(call)
 
 
 def member_object(call: ci.Cursor) -> ci.Cursor | None:

@@ -32,6 +32,7 @@ def brief(timer: dict, *keys: str) -> tuple:
     return tuple(timer[k] for k in keys)
 
 
+RULES = FIXTURES / "rules"
 KEYS = ("timer", "api", "state", "context", "duration_ns", "deliveries", "on_exit")
 MS = 1_000_000  # nanoseconds
 
@@ -85,6 +86,41 @@ def test_a_project_function_template_arms_the_timer_it_is_handed():
     assert {t["on_exit"] for t in found} == {"stopped"}
     assert all(t["checks_error"] for t in found)  # the template's lambda tests operation_aborted
     assert timers(path, "pumping::Supervisor") == []  # armed by a Pump state: the Pump's timer
+
+
+def test_asio_timers_of_each_kind_with_their_handlers():
+    steady = timers(RULES / "stale-timeout/machine_timer.cpp", "dial::Modem")
+    assert [brief(t, "timer", "api", "state", "duration_ns", "on_exit", "checks_error") for t in steady] == [
+        ("dial::Modem::limit", "steady_timer", "dial::Dialing", 60 * MS, "runs", True),
+        ("dial::Modem::idle", "steady_timer", "dial::Online", 1000 * MS, "stopped", True),
+        # main()'s own timer, which plays the line coming up: armed in no state
+        ("answer", "steady_timer", None, 10 * MS, None, False),
+    ]
+    assert steady[0]["written"] == "std::chrono::milliseconds(60)"
+    assert steady[2]["function"] == "main" and steady[2]["context"] == "function"
+
+    deadline = timers(RULES / "stale-timeout/aborted_wait.cpp", "kettle::Kettle")
+    assert [brief(t, "timer", "api", "state", "duration_ns", "on_exit", "checks_error") for t in deadline[:2]] == [
+        # a member of the state: destroyed with it, which cancels the wait
+        ("kettle::Heating::limit", "deadline_timer", "kettle::Heating", 200 * MS, "destroyed", False),
+        ("kettle::Keeping::limit", "deadline_timer", "kettle::Keeping", 30_000 * MS, "destroyed", True),
+    ]
+    # the bound handler, Kettle::on_limit, posts through the machine's own this
+    assert deadline[0]["deliveries"] == [("kettle::EvLimit", "kettle::Kettle")]
+
+    system = timers(RULES / "stale-timeout/state_this.cpp", "lamp::Lamp")
+    assert [brief(t, "timer", "api", "on_exit", "checks_error", "uses_this") for t in system] == [
+        ("lamp::Lamp::blink", "system_timer", "runs", True, True),
+    ]
+
+
+def test_a_timer_armed_in_a_react_and_again_on_entry_is_two_timers_of_one_member():
+    found = timers(RULES / "timer-restarted-without-stop/restarted.cpp", "bell::Button")
+    settle = [t for t in found if t["timer"] == "bell::Pressed::settle"]
+    assert [brief(t, "context", "react_event", "function") for t in settle] == [
+        ("entry", None, "bell::Pressed::Pressed"),
+        ("react", "bell::EvBounce", "bell::Pressed::react"),
+    ]
 
 
 def test_a_partial_build_recovers_the_event_a_timer_delivers(tmp_path):

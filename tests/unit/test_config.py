@@ -89,8 +89,8 @@ def test_selectors_are_prefixes_or_names_and_ignore_wins():
     assert ids(Config(select=["SC1"])) == {"SC101", "SC102", "SC103"}
     assert ids(Config(select=["sc20"], ignore=["SC202", "misnamed-reactions-typedef"])) == {"SC201", "SC204", "SC205"}
     assert "SC901" in ids(Config())
-    with pytest.raises(ConfigError, match="--select: unknown rule selector 'SC5'"):
-        check_selectors(["SC5"], "--select")
+    with pytest.raises(ConfigError, match="--select: unknown rule selector 'SC7'"):
+        check_selectors(["SC7"], "--select")
 
 
 def test_per_file_ignores_match_paths_and_bare_names_below_the_root(tmp_path):

@@ -1,0 +1,56 @@
+"""The timer rules (SC501-SC503) beyond their fixtures' markers: their declarations, and
+silence where the model's timer facts are a best reading."""
+
+from __future__ import annotations
+
+import copy
+from dataclasses import replace
+
+import pytest
+
+from models import model_of
+from paths import FIXTURES
+from sclint.rules import find_rule, stale_timeout, timer_restarted_without_stop, unhandled_timeout
+
+RULES = FIXTURES / "rules"
+BROKEN = [
+    (unhandled_timeout, RULES / "unhandled-timeout/unhandled.cpp"),
+    (stale_timeout, RULES / "stale-timeout/machine_timer.cpp"),
+    (timer_restarted_without_stop, RULES / "timer-restarted-without-stop/restarted.cpp"),
+]
+
+
+@pytest.mark.parametrize(
+    "id, name",
+    [("SC501", "unhandled-timeout"), ("SC502", "stale-timeout"), ("SC503", "timer-restarted-without-stop")],
+)
+def test_rule_is_declared_with_its_id_name_and_severity(id, name):
+    declared = find_rule(id)
+    assert (declared.name, declared.severity) == (name, "warning")
+    assert find_rule(name) is declared
+
+
+def with_timers(model, **changed):
+    """A copy of the model whose every timer has the given fields changed."""
+    model = copy.deepcopy(model)
+    for machine in model.machines.values():
+        machine.timers = [replace(t, **changed) for t in machine.timers]
+    return model
+
+
+@pytest.mark.parametrize("rule, path", BROKEN, ids=["SC501", "SC502", "SC503"])
+def test_no_finding_rests_on_timers_read_from_tokens_or_unresolved(rule, path):
+    model = model_of(path)
+    assert list(rule.check(model))  # the fixture triggers it
+    assert list(rule.check(with_timers(model, recovered=True))) == []
+    assert list(rule.check(with_timers(model, unresolved="its handler is a function object"))) == []
+
+
+def test_a_timer_that_delivers_to_another_machine_is_no_stale_timeout():
+    """The thesis' runTimer with a target puts the timer in the other machine's list,
+    which the arming state does not stop: by design, as figure 6.1's machines do."""
+    model = model_of(FIXTURES / "document/two_machines.cpp")
+    running = [t for m in model.machines.values() for t in m.timers if t.on_exit == "runs"]
+    assert [t.name for t in running] == ["TIMER_PEER", "TIMER_PEER"]
+    assert list(stale_timeout.check(model)) == []
+    assert list(unhandled_timeout.check(model)) == []

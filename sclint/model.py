@@ -92,7 +92,7 @@ class Reaction:
 class ReactMethod:
     """A ``react( const E & )`` member of a state."""
 
-    event: str  # USR of E
+    event: str | None  # USR of E; None when its parameter is no type sclint resolved
     location: Location
     defined: bool  # a body was seen in some analysed file
 
@@ -197,7 +197,7 @@ class Machine:
         """
         import networkx as nx  # here, when a rule asks: its import is most of a start's (bench/RESULTS.md)
 
-        graph = nx.MultiDiGraph()
+        graph: nx.MultiDiGraph[str] = nx.MultiDiGraph()
         graph.add_node(self.usr)
         graph.add_nodes_from(self.states)
         for state in self.states.values():

@@ -216,7 +216,7 @@ class BodyVisitor:
         parameters = [c.get_usr() for c in definition.get_children() if c.kind == K.PARM_DECL]
         self.sending[usr] = frozenset(), len(parameters)  # a recursive call sends nothing more
         position = {p: n for n, p in enumerate(parameters) if p}
-        sent = set()
+        sent: set[int] = set()  # positions of the parameters it sends
         if position:
             for node in definition.walk_preorder():
                 if node.kind == K.CALL_EXPR:

@@ -95,7 +95,7 @@ def map_strings(value, change: Callable[[str], str]):
     them) with ``change`` applied to every string in it."""
     if isinstance(value, str):
         return change(value)
-    if is_dataclass(value):
+    if is_dataclass(value) and not isinstance(value, type):
         return replace(value, **{f.name: map_strings(getattr(value, f.name), change) for f in fields(value) if f.init})
     if isinstance(value, tuple) and hasattr(value, "_fields"):
         return type(value)(*(map_strings(item, change) for item in value))
@@ -177,9 +177,11 @@ class CacheFolder:
         except FileNotFoundError:
             return None
         except OSError as err:  # a symlink: ELOOP for an entry, ENOTDIR for a sub-folder
-            return self._reject(name, f"cannot be read: a symlink or no regular file ({err.strerror or err})")
+            self._reject(name, f"cannot be read: a symlink or no regular file ({err.strerror or err})")
+            return None
         except FactsDataError as err:
-            return self._reject(name, str(err))
+            self._reject(name, str(err))
+            return None
         return value
 
     def store(self, key: str, text: bytes) -> None:
@@ -206,7 +208,6 @@ class CacheFolder:
 
     def _reject(self, name: str, why: str) -> None:
         self.rejected.append((str(self.folder / name[:2] / name), why))
-        return None
 
     def _read_entry(self, fd: int) -> bytes:
         stat = os.fstat(fd)

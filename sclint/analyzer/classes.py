@@ -59,9 +59,10 @@ class ClassVisitor:
     def visit_class(self, cls: ci.Cursor) -> None:
         found = self.resolver.statechart_base(cls, {}) or self.rejected_state_base(cls)
         if found is None:
-            recovered = self.recovery.base_clause(cls) if self.recovery is not None else None
-            if isinstance(recovered, StateFact):
-                self.recovery.reactions(cls, recovered)
+            if self.recovery is not None:
+                recovered = self.recovery.base_clause(cls)
+                if isinstance(recovered, StateFact):
+                    self.recovery.reactions(cls, recovered)
             return
         template, args, base = found
         if args and (args[0].unresolved or "").startswith("template parameter"):

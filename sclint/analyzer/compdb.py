@@ -226,7 +226,7 @@ def unknown_flags(messages: list[str], args: list[str]) -> list[str]:
 KNOWN_WITH_VALUE = ("-x", "-D", "-U", *PATH_FLAGS)
 KNOWN_PREFIXES = ("-D", "-U", "-std=", "-ferror-limit=", *PATH_FLAGS)
 #: CMake's build types and the commonest warning switches, as GCC and clang share them.
-KNOWN_EXACT = ("-g", "-O0", "-O1", "-O2", "-O3", "-Os", "-Oz", "-Og", "-fPIC", "-fPIE", "-pthread")
+KNOWN_EXACT: tuple[str, ...] = ("-g", "-O0", "-O1", "-O2", "-O3", "-Os", "-Oz", "-Og", "-fPIC", "-fPIE", "-pthread")
 KNOWN_EXACT += ("-Wall", "-Wextra", "-Wpedantic", "-pedantic")
 
 

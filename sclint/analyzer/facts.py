@@ -221,6 +221,10 @@ class TUFacts:
     #: them in another TU by C++ name lookup.
     written_names: dict[str, list[str]] = field(default_factory=dict)
 
+    def classes(self) -> list[MachineFact | StateFact | EventFact]:
+        """The machine, state and event classes the TU saw, in that order."""
+        return [*self.machines, *self.states, *self.events]
+
 
 #: The USR prefix of a class known only by a name written in tokens.
 RECOVERED_USR = "sclint:recovered:"

@@ -27,6 +27,7 @@ import os
 import types
 import typing
 from collections.abc import Callable
+from typing import Any, TypeVar
 
 from sclint.findings import SEVERITIES, SUBJECT_KINDS
 from sclint.model import (
@@ -92,7 +93,8 @@ class FactsDataError(ValueError):
 
 
 Decoder = Callable[[object], object]
-Encoder = Callable[[object], object]
+#: An encoder is given a field's value, of whichever type the field's annotation says.
+Encoder = Callable[[Any], object]
 
 _JSON_NAMES = {str: "a string", int: "an integer", bool: "true or false", list: "a list", dict: "an object"}
 
@@ -108,9 +110,14 @@ def json_name(kind: type) -> str:
     return _JSON_NAMES[kind]
 
 
-def _expect(value: object, kind: type) -> None:
-    if type(value) is not kind:  # not isinstance: true is no integer here, nor 1.0
-        raise FactsDataError(f"expected {json_name(kind)}, found {_kind_of(value)}")
+_T = TypeVar("_T")
+
+
+def _expect(value: object, kind: type[_T]) -> _T:
+    """``value``, which must be exactly of ``kind`` (not isinstance: true is no integer here, nor 1.0)."""
+    if type(value) is kind:
+        return value
+    raise FactsDataError(f"expected {json_name(kind)}, found {_kind_of(value)}")
 
 
 def _sized(value: list | dict) -> None:
@@ -125,8 +132,8 @@ def _sized(value: list | dict) -> None:
 def _decode_text(value: object) -> str:
     if type(value) is str and len(value) <= MAX_TEXT:
         return value
-    _expect(value, str)
-    raise FactsDataError(f"a string of {len(value):,} characters, more than the {MAX_TEXT:,} allowed")
+    text = _expect(value, str)
+    raise FactsDataError(f"a string of {len(text):,} characters, more than the {MAX_TEXT:,} allowed")
 
 
 def _decode_int(value: object) -> int:
@@ -137,8 +144,7 @@ def _decode_int(value: object) -> int:
 
 
 def _decode_bool(value: object) -> bool:
-    _expect(value, bool)
-    return value
+    return _expect(value, bool)
 
 
 #: Paths already found valid in this process: a run's TUs include the same headers, so
@@ -150,7 +156,7 @@ def decode_path(value: object) -> str:
     """A file name as the format holds it: "" (no file) or an absolute, normalized path."""
     if type(value) is str and value in _valid_paths:  # a list is unhashable: checked below
         return value
-    _decode_text(value)
+    value = _decode_text(value)
     if "\0" in value:
         raise FactsDataError("a file name holding a NUL character")
     if value and (not os.path.isabs(value) or os.path.normpath(value) != value):
@@ -161,8 +167,9 @@ def decode_path(value: object) -> str:
 
 def decode_paths(value: object) -> list[str]:
     """A list of file names (see decode_path), checked in one set operation when known."""
-    _expect(value, list)
+    value = _expect(value, list)
     _sized(value)
+    fresh: set[str] | None
     try:
         fresh = set(value).difference(_valid_paths)
     except TypeError:  # an unhashable item, found below
@@ -192,8 +199,8 @@ def _optional(decode: Decoder) -> Decoder:
 
 
 def _items(decode: Decoder, build: type) -> Decoder:
-    def decode_items(value: object):
-        _expect(value, list)
+    def decode_items(value: object) -> object:
+        value = _expect(value, list)
         _sized(value)
         out = []
         for index, item in enumerate(value):
@@ -208,7 +215,7 @@ def _items(decode: Decoder, build: type) -> Decoder:
 
 def _mapping(decode_key: Decoder, decode_value: Decoder) -> Decoder:
     def decode(value: object) -> dict:
-        _expect(value, dict)
+        value = _expect(value, dict)
         _sized(value)
         out = {}
         for key, item in value.items():
@@ -229,7 +236,9 @@ def _record(cls: type) -> tuple[Encoder, Decoder]:
     hints = typing.get_type_hints(cls)
     names = tuple(f.name for f in dataclasses.fields(cls))
     codecs = [_field_codec(cls, name, hints[name]) for name in names]
-    if cls.__dataclass_params__.frozen:
+    # every dataclass has __dataclass_params__, the one place its frozen flag is kept
+    # (there is no public accessor); typeshed declares a dataclass's fields only
+    if cls.__dataclass_params__.frozen:  # type: ignore[attr-defined]
         return _value(cls, names, codecs)
     expected = frozenset(names)
     encoders = tuple(zip(names, (encode for encode, _ in codecs), strict=True))
@@ -238,8 +247,8 @@ def _record(cls: type) -> tuple[Encoder, Decoder]:
     def encode(value) -> dict:
         return {name: enc(getattr(value, name)) for name, enc in encoders}
 
-    def decode(value: object):
-        _expect(value, dict)
+    def decode(value: object) -> object:
+        value = _expect(value, dict)
         if value.keys() != expected:
             missing, extra = sorted(expected - value.keys()), sorted(str(k)[:80] for k in value.keys() - expected)
             said = [f"lacks {', '.join(missing)}"] if missing else []
@@ -323,22 +332,27 @@ def _codec(hint, leaf: Decoder | None = None) -> tuple[Encoder, Decoder]:
         return (dict if plain else lambda value: {key: encode(item) for key, item in value.items()}), _mapping(
             _decode_text, decode
         )
-    if dataclasses.is_dataclass(hint):
+    if isinstance(hint, type) and dataclasses.is_dataclass(hint):
         return _record(hint)
     raise TypeError(f"factsdata cannot store {hint!r}: teach _codec this type")
 
 
-def codec(cls: type) -> tuple[Encoder, Decoder]:
+def codec(cls: type[_T]) -> tuple[Callable[[_T], Any], Callable[[object], _T]]:
     """(encode, decode) of a dataclass as this format stores it, checked as strictly as
-    the facts (file names absolute and normalized, kinds and severities known)."""
-    return _record(cls)
+    the facts (file names absolute and normalized, kinds and severities known).  The
+    encoder gives a JSON object (a dict), or an array for a frozen dataclass; the decoder
+    gives an instance of ``cls``."""
+    # a class is hashable; mypy reads type[_T] against Hashable through the unbound
+    # __hash__ of _T (python/mypy#11470), hence the ignore on the cached call
+    codecs = _record(cls)  # type: ignore[arg-type]
+    return typing.cast("tuple[Callable[[_T], Any], Callable[[object], _T]]", codecs)
 
 
 def to_data(facts: TUFacts) -> dict:
     """The facts as JSON-ready data (dicts, lists, strings, numbers), with their format."""
     from sclint.analyzer.facts import TUFacts
 
-    encode, _ = _record(TUFacts)
+    encode, _ = codec(TUFacts)
     return {"format": FORMAT, **encode(facts)}
 
 
@@ -350,7 +364,7 @@ def from_data(data: object) -> TUFacts:
         found = data.get("format") if type(data) is dict else None
         shown = repr(found)[:80] if isinstance(found, str) else "no format"
         raise FactsDataError(f"not {FORMAT} data ({shown})")
-    _, decode = _record(TUFacts)
+    _, decode = codec(TUFacts)
     return decode({key: value for key, value in data.items() if key != "format"})
 
 
@@ -358,14 +372,14 @@ def files_named(facts: TUFacts) -> set[str]:
     """Every file the facts' locations and diagnostics name (not their includes)."""
     named: set[str] = set()
 
-    def visit(value) -> None:
+    def visit(value: object) -> None:
         if isinstance(value, (Location, Diagnostic)):
             named.add(value.file)
         elif isinstance(value, list):
             for item in value:
                 visit(item)
         else:
-            for name in _nested(type(value)):
+            for name in _nested(type(value)):  # type: ignore[arg-type]  # hashable: see codec()
                 visit(getattr(value, name))
 
     visit(facts)

@@ -14,7 +14,7 @@ import glob
 import os
 import re
 from collections import defaultdict
-from collections.abc import Callable, Iterator
+from collections.abc import Callable, Iterable, Iterator
 from dataclasses import dataclass
 from typing import NamedTuple
 
@@ -126,7 +126,7 @@ def search_path(
     sysroot = ["", *values["--sysroot"], *values["-isysroot"]][-1]  # the last; -isysroot wins for headers
     env = {v: [f for f in os.environ.get(v, "").split(os.pathsep) if f] for v in ("CPATH", "CPLUS_INCLUDE_PATH")}
 
-    def folders(*groups: list[str]) -> tuple[str, ...]:
+    def folders(*groups: Iterable[str]) -> tuple[str, ...]:
         return tuple(dict.fromkeys(os.path.normpath(f) for group in groups for f in group if f))
 
     system = folders(values["-isystem"], env["CPLUS_INCLUDE_PATH"], builtin(sysroot), values["-idirafter"])

@@ -7,13 +7,17 @@ out of line in one .cpp gives its transit<> targets to the state its header decl
 from __future__ import annotations
 
 import os
+from collections.abc import Sequence
 from dataclasses import replace
 
 from sclint.analyzer import display_path
 from sclint.analyzer.facts import (
     RECOVERED_USR,
+    EventFact,
     HandoffFact,
+    MachineFact,
     ReactBody,
+    ReactionFact,
     ReactionsTypedef,
     StateFact,
     TimerFact,
@@ -47,9 +51,9 @@ class Merger:
     def __init__(self, root: str | None = None):
         self.root = root or os.getcwd()
         self.names: dict[str, str] = {}
-        self.machines = {}
+        self.machines: dict[str, MachineFact] = {}
         self.states: dict[str, StateFact] = {}
-        self.events = {}
+        self.events: dict[str, EventFact] = {}
         self.bodies: dict[tuple[str, str | None], list[ReactBody]] = {}
         self.posts: dict[str, set[Location]] = {}
         #: Timer facts, each once (a header that several TUs include gives it in each).
@@ -99,7 +103,7 @@ class Merger:
         defined in a header that several TUs include is defined at one place: one class.
         """
         renamed = {}
-        for fact in (*facts.machines, *facts.states, *facts.events):
+        for fact in facts.classes():
             known = self.definitions.setdefault(fact.usr, fact.location)
             if known != fact.location:
                 renamed[fact.usr] = f"{fact.usr}@{fact.location.file}:{fact.location.line}"
@@ -199,7 +203,7 @@ class Merger:
             found.append(Unplaced(self.loc(fact.location), fact.name, why))
         return sorted(found)
 
-    def build(self, failures: list[Failure] = ()) -> Model:
+    def build(self, failures: Sequence[Failure] = ()) -> Model:
         self.use_declared_names()
         self.bind_machine_parameters()
         model = Model(names=dict(self.names))
@@ -213,13 +217,13 @@ class Merger:
                 recovered=fact.recovered,
                 units=sorted(self.display(f) for f in self.units.get(usr, ())),
             )
-        for fact in sorted(self.states.values(), key=lambda s: natural_key(s.name)):
-            machine = self.machine_of(fact)
+        for state in sorted(self.states.values(), key=lambda s: natural_key(s.name)):
+            machine = self.machine_of(state)
             if machine is not None:
-                model.machines[machine].states[fact.usr] = self.state(fact, machine)
-        for usr, fact in sorted(self.events.items(), key=lambda item: natural_key(item[1].name)):
+                model.machines[machine].states[state.usr] = self.state(state, machine)
+        for usr, event in sorted(self.events.items(), key=lambda item: natural_key(item[1].name)):
             posted = sorted(self.loc(loc) for loc in self.posts.get(usr, ()))
-            model.events[usr] = Event(usr, fact.name, self.loc(fact.location), posted)
+            model.events[usr] = Event(usr, event.name, self.loc(event.location), posted)
         model.diagnostics = sorted(
             replace(d, file=self.display(d.file), instantiated_at=d.instantiated_at and self.loc(d.instantiated_at))
             for d in self.diagnostics
@@ -329,6 +333,7 @@ class Merger:
         return self._bodies_by_state.get(state, [])
 
     def state(self, fact: StateFact, machine: str) -> State:
+        assert fact.context is not None, "a state placed in a machine is placed through its context"
         unresolved = list(fact.unresolved)
         if None in fact.inner_initial:
             unresolved.append("an inner initial state is not a class sclint knows")
@@ -351,7 +356,9 @@ class Merger:
             history=fact.history,
             base=fact.base,
             crtp_argument=(
-                self.names.get(fact.most_derived, fact.most_derived) if fact.most_derived != fact.usr else None
+                self.names.get(fact.most_derived, fact.most_derived)
+                if fact.most_derived is not None and fact.most_derived != fact.usr
+                else None
             ),
             unresolved=unresolved,
             recovered=fact.recovered,
@@ -372,12 +379,12 @@ class Merger:
                 unresolved.append(typedef.unresolved)
             for index, reaction in enumerate(typedef.reactions):
                 state.reactions.append(self.reaction(fact, reaction, index, unresolved))
-                if (reaction.event or "").startswith(RECOVERED_USR):
+                if reaction.event and reaction.event.startswith(RECOVERED_USR):
                     event = self.names.get(reaction.event, reaction.event)
                     unresolved.append(f"event '{event}' is declared in no file sclint could read: named as written")
         return state
 
-    def reaction(self, fact: StateFact, reaction, index: int, unresolved: list[str]) -> Reaction:
+    def reaction(self, fact: StateFact, reaction: ReactionFact, index: int, unresolved: list[str]) -> Reaction:
         built = Reaction(
             state=fact.usr,
             kind=reaction.kind,

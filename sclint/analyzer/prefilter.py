@@ -119,7 +119,7 @@ class Prefilter:
         self._compilers: dict[str, list[str]] = {} if compiler is None else {"": compiler}
         self._scanned: dict[str, Scanned | None] = {}  # None: not a readable regular file
         self._is_file: dict[str, bool] = {}
-        self._found: dict[tuple, str | None] = {}
+        self._found: dict[tuple, tuple[str, bool] | None] = {}  # (path, is a system header)
         self._paths: dict[tuple[str, ...], SearchPath | str] = {}
         self._interned: dict[SearchPath, SearchPath] = {}
         self._identifiers: dict[str, frozenset[bytes]] = {}
@@ -306,8 +306,9 @@ class Prefilter:
                     found.append((path, system or folder in search.system))
             return found or [(None, system)]
         key = (here if quoted else "", name, id(search))
-        hit = self._found.get(key, False)
-        if hit is False:
+        try:
+            hit = self._found[key]
+        except KeyError:
             located = self.find(name, search.folders(quoted, here))
             hit = self._found[key] = located and (located[0], located[1] in search.system)
         if not hit:
@@ -386,7 +387,7 @@ class Screening:
             fact.name.split("<")[0].rsplit("::", 1)[-1].encode()
             for facts in results
             if isinstance(facts, TUFacts)
-            for fact in (*facts.machines, *facts.states, *facts.events)
+            for fact in facts.classes()
         }
         if not names:
             return []

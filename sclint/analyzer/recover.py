@@ -15,6 +15,7 @@ from __future__ import annotations
 
 from collections.abc import Callable
 from dataclasses import dataclass
+from functools import partial
 
 from clang import cindex as ci
 
@@ -401,10 +402,10 @@ class Recovery:
             usr = BOOST_EVENT_CLASSES[written]
             self.facts.names[usr] = written
             return usr
-        usr = self.lookup(written, scope)
-        if usr is not None:
-            self.facts.names[usr] = next(n for n, u in self.known.items() if u == usr)
-            return usr
+        declared = self.lookup(written, scope)
+        if declared is not None:
+            self.facts.names[declared] = next(n for n, u in self.known.items() if u == declared)
+            return declared
         guess = self.qualify(written, scope)
         usr = RECOVERED_USR + guess
         self.facts.names[usr] = guess
@@ -548,7 +549,7 @@ class Recovery:
             for member in inner:
                 use = template_use(member)
                 entered = HISTORY_NAMES.get(use[0]) if use is not None else None
-                written = class_written(use[1][0]) if entered and use[1] else class_written(member)
+                written = class_written(use[1][0]) if use is not None and entered and use[1] else class_written(member)
                 fact.inner_initial.append(self.state_usr(written, fact.name))
                 fact.inner_initial_history.append(entered)
 
@@ -594,15 +595,15 @@ class Recovery:
                     fact.reactions_typedefs = [t for t in fact.reactions_typedefs if t.member != "reactions"]
                     fact.reactions_typedefs.append(typedef)
         for params in parameter_lists(tokens, "react"):
-            written = spelled_name(parameter_type(params))
-            if any(d.event is None for d in fact.react_decls) and written:
+            event = spelled_name(parameter_type(params))
+            if any(d.event is None for d in fact.react_decls) and event:
                 decl = next(d for d in fact.react_decls if d.event is None)
                 fact.react_decls.remove(decl)
-                self.pending.append(
-                    lambda d=decl, w=written: fact.react_decls.append(
-                        ReactDecl(self.class_usr(w, fact.name), d.location)
-                    )
-                )
+                self.pending.append(partial(self.declare_react, fact, event, decl.location))
+
+    def declare_react(self, fact: StateFact, event: str, where: Location) -> None:
+        """A react() whose event clang did not resolve, as its tokens name it (once every class is known)."""
+        fact.react_decls.append(ReactDecl(self.class_usr(event, fact.name), where))
 
     def typedef_read(self, member: str, written: list[str], view: View, where) -> ReactionsTypedef | None:
         """The reactions a member type lists, read from tokens; None when it lists none
@@ -798,7 +799,7 @@ class Recovery:
             if result is None and token == "return" and statements[i + 1 : i + 3][-1:] == ["("]:
                 helper = statements[i + 1]
                 if is_identifier(helper) and helper not in followed:
-                    self.pending.append(lambda h=helper: self.follow_helper(h, body, scope, followed | {h}))
+                    self.pending.append(partial(self.follow_helper, helper, body, scope, followed | {helper}))
                 continue
             if result is None or statements[i + 1] not in ("(", "<"):
                 continue
@@ -807,7 +808,7 @@ class Recovery:
                 args = split_template_args(statements[i + 2 :])
                 transit = Transit(None, None, None, body.location)
                 body.transits.append(transit)
-                self.pending.append(lambda t=transit, a=args: self.transit(t, a, scope))
+                self.pending.append(partial(self.transit, transit, args, scope))
 
     def follow_helper(self, name: str, body: ReactBody, scope: str, followed: set[str]) -> None:
         parts = scope.split("::") if scope else []

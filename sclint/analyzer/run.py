@@ -14,6 +14,7 @@ from sclint.model import Failure, Model
 
 if TYPE_CHECKING:  # the facts' classes load with the parse: a run whose findings are reused needs none
     from sclint.analyzer.facts import TUFacts
+    from sclint.analyzer.prefilter import Screening
 
 
 def analyze(request: Request, progress: Callable[[int, int], None] | None = None) -> Model:
@@ -42,7 +43,7 @@ class Analysis:
         self.cache = FactsCache(request.cache_dir, root=request.root) if request.cache_dir is not None else None
         self.results: dict[int, TUFacts | Failure] = {}
         self.from_cache: list[int] = []
-        self.screening = None
+        self.screening: Screening | None = None
 
     def run(self, numbers, prefilter=None) -> None:
         """Analyse the TUs ``numbers``; ``prefilter``: one that has read their files already."""
@@ -62,17 +63,17 @@ class Analysis:
         always = [n for n in todo if commands[n].file in unsaved]
         self.parse(always + self.screening.to_parse if self.screening else todo)
         if self.screening:
-            self.parse_named_and_skip()
+            self.parse_named_and_skip(self.screening)
         if cache:
             cache.evict()
 
-    def parse_named_and_skip(self) -> None:
+    def parse_named_and_skip(self, screening: Screening) -> None:
         """After the pre-filter's TUs: those that name a class of the results (they may post
         its event), then the others are skipped, with no facts."""
         from sclint.analyzer.facts import TUFacts
 
-        self.parse(self.screening.also_to_parse(self.results.values()))
-        for number in self.screening.skipped:
+        self.parse(screening.also_to_parse(self.results.values()))
+        for number in screening.skipped:
             self.results[number] = TUFacts(self.commands[number].file)
         self.report_progress()
 
@@ -126,7 +127,7 @@ class Analysis:
             model.skipped = sorted(shown[n] for n in self.screening.skipped)
             model.in_doubt = sorted((shown[n], why) for n, why in self.screening.doubts.items())
         # every file the run read, for the findings memo's stamps
-        inputs = set(self.screening.prefilter.files_read()) if self.screening else set()
+        inputs: set[str] = set(self.screening.prefilter.files_read()) if self.screening else set()
         for result in self.results.values():
             if not isinstance(result, Failure):
                 inputs.update((result.file, *result.includes), files_named(result))

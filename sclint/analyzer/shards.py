@@ -153,14 +153,14 @@ def shard_document(analysis: Analysis, owned: list[int], shard: tuple[int, int])
     """What a shard found, as the JSON of ``sclint-shard/1``."""
     root = os.getcwd()
     screening = analysis.screening
-    skipped = set(screening.skipped) if screening else set()
-    doubts = screening.doubts if screening else {}
+    skipped: set[int] = set(screening.skipped) if screening else set()
+    doubts: dict[int, str] = screening.doubts if screening else {}
     from_cache = set(analysis.from_cache)
     units = []
     for number in owned:
         command, result = analysis.commands[number], analysis.results[number]
         unit = Unit(number, command.file, from_cache=number in from_cache, doubt=doubts.get(number))
-        if number in skipped:
+        if screening and number in skipped:
             args = [relocate_text(arg, root, ROOT_MARK) for arg in command.args]
             unit.skipped = SkippedUnit(command.directory, args, screening.project_files(number))
         elif isinstance(result, Failure):
@@ -229,7 +229,7 @@ def checked(shard: Shard) -> None:
         try:
             if not 0 <= unit.index < shard.planned:
                 raise FactsDataError(f"index {unit.index} is not one of the {shard.planned} planned", "index")
-            paths = [("file", factsdata.decode_path, unit.file)]
+            paths: list[tuple[str, Callable[[object], object], object]] = [("file", factsdata.decode_path, unit.file)]
             if unit.skipped:
                 paths += [
                     ("skipped.directory", factsdata.decode_path, unit.skipped.directory),
@@ -296,12 +296,13 @@ def merged_analysis(request: Request, progress: Callable[[int, int], None] | Non
     ]
     analysis = Analysis(request, commands, progress)
     for number, unit in enumerate(ordered):
-        if not unit.skipped:
-            analysis.results[number] = unit.facts or unit.failure
+        result = unit.facts or unit.failure  # checked(): exactly one of them, unless the unit was skipped
+        if result is not None:
+            analysis.results[number] = result
         if unit.from_cache:
             analysis.from_cache.append(number)
     skipped = {n: u.skipped.project_files for n, u in enumerate(ordered) if u.skipped}
-    analysis.screening = Screening.restored(commands, skipped)
-    analysis.screening.doubts.update((n, u.doubt) for n, u in enumerate(ordered) if u.doubt is not None)
-    analysis.parse_named_and_skip()
+    screening = analysis.screening = Screening.restored(commands, skipped)
+    screening.doubts.update((n, u.doubt) for n, u in enumerate(ordered) if u.doubt is not None)
+    analysis.parse_named_and_skip(screening)
     return analysis

@@ -74,7 +74,7 @@ def strip_sugar(t: ci.Type) -> tuple[ci.Type, ci.Cursor | None]:
 
 def refs_in(cursor: ci.Cursor, kinds: set) -> deque:
     """Declarations referenced below ``cursor``, in source order, of the given kinds."""
-    found = deque()
+    found: deque[ci.Cursor] = deque()
     for node in cursor.walk_preorder():
         if node.kind in (K.DECL_REF_EXPR, K.TEMPLATE_REF):
             ref = node.referenced
@@ -274,7 +274,9 @@ class TemplateResolver:
             args = self.template_args(t, decl, subst, nontype)
         # parameters are found by USR (non-type ones) or by name (type parameters);
         # a parameter pack (``class... T``, the last) takes the remaining arguments
-        inner = {key: a for p, a in zip(params, args, strict=False) for key in (p.get_usr(), p.spelling)}
+        inner: dict[str, TypeArg | tuple[TypeArg, ...]] = {
+            key: a for p, a in zip(params, args, strict=False) for key in (p.get_usr(), p.spelling)
+        }
         if params and "..." in (t.spelling for t in params[-1].get_tokens()):
             inner[PACK] = tuple(args[len(params) - 1 :])
             inner.pop(params[-1].spelling, None)

@@ -6,7 +6,9 @@ from __future__ import annotations
 def split_template_args(tokens: list[str]) -> list[list[str]]:
     """The comma-separated arguments of a template argument list, given the tokens after
     its ``<``; stops at the matching ``>`` (``>>`` closes two lists)."""
-    args, current, depth = [], [], 0
+    args: list[list[str]] = []
+    current: list[str] = []
+    depth = 0
     for token in tokens:
         closers = token.count(">") if set(token) == {">"} else 0
         if token == "," and depth == 0:
@@ -80,7 +82,9 @@ def member_types(tokens: list[str]) -> list[tuple[str, int, list[str]]]:
     and ``using name = T;`` directly in the body of the class whose tokens are given."""
     if "{" not in tokens:
         return []
-    found, statement, previous = [], [], -1
+    found: list[tuple[str, int, list[str]]] = []
+    statement: list[tuple[int, str]] = []  # (index, token)
+    previous = -1
     for i, token in top_level(tokens, tokens.index("{")):
         if i != previous + 1:
             statement = []  # a block was skipped (a function body): a statement ended there

@@ -105,7 +105,7 @@ def find_rule(key: str) -> Rule | None:
 def run_all(model: Model, rules: list[Rule] | None = None) -> list[Finding]:
     """The findings of the model-phase ``rules`` (default: all) over the model, sorted
     by location: the pipeline's first step (``sclint.lint`` does the rest)."""
-    findings = []
+    findings: list[Finding] = []
     for current in REGISTRY if rules is None else rules:
         if current.phase == "model":
             findings += current.check(model)

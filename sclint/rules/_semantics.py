@@ -30,7 +30,7 @@ def initial_graph(machine: Machine) -> nx.DiGraph:
     import networkx as nx  # here, not above: see the module docstring
 
     return nx.DiGraph(
-        (source, target) for source, target, kind in machine.graph.edges(data="kind") if kind == "initial"
+        (source, target) for source, target, kind in machine.graph.edges(data="kind", default="") if kind == "initial"
     )
 
 
@@ -73,7 +73,7 @@ def entry_graph(machine: Machine) -> nx.DiGraph:
     import networkx as nx  # here, not above: see the module docstring
 
     initials = initial_graph(machine)
-    graph = nx.DiGraph()
+    graph: nx.DiGraph[str] = nx.DiGraph()
     graph.add_node(machine.usr)
     graph.add_nodes_from(machine.states)
     for initial in machine.initial:

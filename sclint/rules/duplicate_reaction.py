@@ -1,7 +1,7 @@
 from __future__ import annotations
 
 from sclint.findings import Related
-from sclint.model import EVENT_BASE_USR
+from sclint.model import EVENT_BASE_USR, Reaction
 from sclint.rules import rule
 
 
@@ -45,7 +45,7 @@ def check(model):
     for state in model.states():
         if state.unresolved:
             continue  # the list as seen may be incomplete
-        first_by_event = {}
+        first_by_event: dict[str, Reaction] = {}
         catch_all = None
         for reaction in state.reactions:
             if not reaction.event:

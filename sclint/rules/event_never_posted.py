@@ -1,6 +1,7 @@
 from __future__ import annotations
 
 from sclint.findings import Related
+from sclint.model import Reaction
 from sclint.rules import rule
 
 
@@ -43,7 +44,7 @@ def check(model):
     """
     if model.failures:
         return  # the file that gave no facts may be the one that posts
-    reactions_by_event = {}
+    reactions_by_event: dict[str, list[Reaction]] = {}
     for reaction in model.reactions():
         reactions_by_event.setdefault(reaction.event, []).append(reaction)
     for event in model.events.values():

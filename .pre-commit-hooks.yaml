@@ -8,7 +8,8 @@
 - id: sclint
   name: sclint
   description: Static analysis of Boost.Statechart state machines.
-  entry: sclint check
+  # --tracked: a folder in args gives what is committed, not loose files beside it
+  entry: sclint check --tracked
   language: python
   types_or: [c++, c]
   # one process analyses the whole database (cached); parallel calls would repeat it
@@ -22,7 +23,7 @@
 - id: sclint-diagram
   name: sclint diagram
   description: Check that committed state machine diagrams match the code.
-  entry: sclint diagram --check
+  entry: sclint diagram --check --tracked
   language: python
   pass_filenames: false
   # on every commit, not only those changing C or C++ files: a diagram file that is

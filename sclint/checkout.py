@@ -34,8 +34,10 @@ class CheckoutError(UserError):
 def git(args: list[str], cwd: str) -> str:
     import subprocess  # see the module docstring
 
+    from sclint.analyzer.gitfiles import GIT
+
     try:
-        done = subprocess.run(["git", *args], cwd=cwd, capture_output=True, text=True)
+        done = subprocess.run([*GIT, *args], cwd=cwd, capture_output=True, text=True)
     except OSError as err:
         raise CheckoutError(f"cannot run git: {err.strerror or err}") from None
     if done.returncode:
@@ -69,12 +71,14 @@ def checked_out(commit: str, top: str) -> Iterator[str]:
     import subprocess
     import tempfile
 
+    from sclint.analyzer.gitfiles import GIT
+
     scratch = tempfile.mkdtemp(prefix="sclint-diff-")
     tree = os.path.join(scratch, "tree")
     env = {**os.environ, "GIT_INDEX_FILE": os.path.join(scratch, "index")}
     try:
         for args in (["read-tree", commit], ["checkout-index", "--all", "--force", f"--prefix={tree}{os.sep}"]):
-            done = subprocess.run(["git", *args], cwd=top, env=env, capture_output=True, text=True)
+            done = subprocess.run([*GIT, *args], cwd=top, env=env, capture_output=True, text=True)
             if done.returncode:
                 raise CheckoutError(f"git could not give the tree of {commit[:12]}: {done.stderr.strip()}")
         os.makedirs(tree, exist_ok=True)  # a commit without files

@@ -429,6 +429,12 @@ class Model:
     skipped: list[str] = field(default_factory=list)
     #: (TU, why): parsed though no Boost.Statechart was found, as something was not followed.
     in_doubt: list[tuple[str, str]] = field(default_factory=list)
+    #: (header, the TUs that analysed it): named headers no TU of the compile database
+    #: includes, analysed as without one (through includers of their tree, else alone).
+    outside_database: list[tuple[str, list[str]]] = field(default_factory=list)
+    database: str | None = None  # the compile database the run used, if any
+    #: Sources of the folders named that git ignores, or does not track (``--tracked``).
+    left_out: list[str] = field(default_factory=list)
     unplaced: list[Unplaced] = field(default_factory=list)  # states in no machine (shown by -v)
     #: Events handed to functions that may be timers sclint does not know (shown by -v).
     handoffs: list[Handoff] = field(default_factory=list)

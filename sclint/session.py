@@ -77,6 +77,7 @@ def prepare(
     ignore: list[str] | None = None,
     jobs: int | None = None,
     tu_timeout: float | None = 300.0,
+    tracked_only: bool = False,
     cache: bool = True,
     cache_dir: str | None = None,
     facts: list[str] | tuple[str, ...] = (),
@@ -85,7 +86,8 @@ def prepare(
     """The session of a command on ``paths``.  ``cache``: read and write the facts
     cache (in ``cache_dir``, else ``$SCLINT_CACHE_DIR``, else ``.sclint_cache``);
     ``facts``: the files of ``sclint facts`` to merge instead of analysing;
-    ``unsaved``: an editor's text of files that differ from the disk's.
+    ``unsaved``: an editor's text of files that differ from the disk's;
+    ``tracked_only``: folders give the files git tracks only.
 
     Raises a ``UserError`` for a configuration sclint cannot use, and
     ``NothingToAnalyse`` when the configuration excludes every input."""
@@ -102,6 +104,7 @@ def prepare(
         extra_args=[*config.extra_args, *extra_args],
         jobs=jobs,
         tu_timeout=tu_timeout,
+        tracked_only=tracked_only,
         cache_dir=(Path(cache_dir) if cache_dir else default_cache_dir()) if cache else None,
         facts=list(facts),
         unsaved=dict(unsaved or {}),

@@ -38,7 +38,9 @@ class CompileCommand:
 
 
 def find_database(build_dir: str | None, inputs: list[str]) -> Path | None:
-    """The database named by -p, or the first one found where clang-tidy users keep it."""
+    """The database named by -p, or the first one found where clang-tidy users keep it:
+    in a build folder of the working directory, of the inputs' folders and the folders
+    above them, then of the folders above the working directory."""
     if build_dir is not None:
         path = Path(build_dir)
         if not path.exists():
@@ -52,6 +54,7 @@ def find_database(build_dir: str | None, inputs: list[str]) -> Path | None:
     for item in inputs:
         parent = Path(os.path.realpath(item)).parent  # realpath: a symlink loop is a path, not an error
         bases += [parent, *parent.parents]
+    bases += Path.cwd().parents  # `cd src && sclint check`: the build folder is above
     seen = set()
     for base in bases:
         if base in seen:

@@ -16,20 +16,35 @@ from sclint.analyzer.request import (
 )
 
 
-def collect_sources(paths: list[str], language_given: bool = False, unsaved: dict[str, str] | None = None) -> list[str]:
+def collect_sources(
+    paths: list[str],
+    language_given: bool = False,
+    unsaved: dict[str, str] | None = None,
+    tracked_only: bool = False,
+    left_out: list[str] | None = None,
+) -> list[str]:
     """Files named, and the C++ sources below folders named (sorted, each once).  A named
     file must have a C or C++ suffix, unless the language is given (``-x`` after ``--``):
     a CMakeLists.txt parsed as C++ would give only clang errors.  A file of ``unsaved``
-    (an editor's buffer) need not be on disk: it may not be saved yet."""
+    (an editor's buffer) need not be on disk: it may not be saved yet.  In a git work
+    tree, a folder gives the sources git lists (``gitfiles``): not those it ignores,
+    nor with ``tracked_only`` those it does not track; they are added to ``left_out``."""
     found: dict[str, None] = {}
     for item in paths:
         path = Path(item)
         if path.is_dir():
+            from sclint.analyzer.gitfiles import listed_files, shown
+
+            listed = listed_files(item, tracked_only)
             for root, dirs, files in os.walk(path):  # os.walk does not follow symlink loops
                 dirs[:] = sorted(d for d in dirs if not d.startswith("."))
                 for name in sorted(files):
                     if name.endswith(SOURCE_SUFFIXES):
-                        found[os.path.abspath(os.path.join(root, name))] = None
+                        source = os.path.abspath(os.path.join(root, name))
+                        if listed is None or shown(source, listed):
+                            found[source] = None
+                        elif left_out is not None:
+                            left_out.append(source)
         # a dangling symlink too: that file's failure, not the run's
         elif os.path.lexists(path) or os.path.abspath(path) in (unsaved or {}):
             if not language_given and not item.endswith(SOURCE_SUFFIXES + HEADER_SUFFIXES + OTHER_CODE_SUFFIXES):
@@ -43,19 +58,21 @@ def collect_sources(paths: list[str], language_given: bool = False, unsaved: dic
     return list(found)
 
 
-def plan(request: Request) -> list[CompileCommand]:
+def plan(request: Request, left_out: list[str] | None = None) -> list[CompileCommand]:
     """The translation units to parse, with their flags.
 
     With a compile database, every one of its translation units is parsed even when
     paths are given: whole-model rules (unreachable states, unused events) need the
     whole program, and pre-commit passes only the changed files, perhaps split over
     several calls.  The paths then choose which findings are reported
-    (``report_scope``); a header among them is covered by the units that include it,
-    and a source the database does not know is parsed with the default flags.
+    (``report_scope``); a header among them is covered by the units that include it
+    (one that none includes, after the run: ``outside_database``), and a source the
+    database does not know is parsed with the default flags.
     Without a database, the paths are parsed themselves, except a header that sources
     of its tree include (``headers_through_includers``): those sources are parsed
     instead, and the paths choose the findings.  A header no source includes is parsed
-    as a header.
+    as a header.  ``left_out``: gets the sources of folders named that git ignores or,
+    with ``request.tracked_only``, does not track.
     """
     database = database_of(request)
     entries = load_database(database) if database else []
@@ -65,7 +82,7 @@ def plan(request: Request) -> list[CompileCommand]:
     commands = {entry.file: entry for entry in entries}
     through = {} if database else headers_through_includers(request)
     language_given = any(a.startswith("-x") for a in request.extra_args)
-    for path in collect_sources(request.paths, language_given, request.unsaved):
+    for path in collect_sources(request.paths, language_given, request.unsaved, request.tracked_only, left_out):
         if path in known or (database and path.endswith(HEADER_SUFFIXES)) or path in through:
             continue
         flags = HEADER_FLAGS if path.endswith(HEADER_SUFFIXES) else DEFAULT_FLAGS
@@ -85,6 +102,41 @@ def plan(request: Request) -> list[CompileCommand]:
     ]
 
 
+def named_headers(request: Request) -> list[str]:
+    """The headers named on the command line (absolute paths), in their order."""
+    return [os.path.abspath(p) for p in request.paths if os.path.isfile(p) and p.endswith(HEADER_SUFFIXES)]
+
+
+def outside_database(request: Request, reached: set[str]) -> dict[str, list[CompileCommand]]:
+    """With a compile database: each named header that none of its translation units
+    reached (a copy, a file left out of the build), with the commands that analyse it
+    as without a database: the sources of its tree that include it and that the
+    database does not list (with the ``-I`` folders they need), else the header alone.
+    Without this, such a header's findings, clang's errors among them, were lost."""
+    database = database_of(request)
+    if database is None:
+        return {}
+    excluded = request.exclude or (lambda file: False)
+    missed = [h for h in named_headers(request) if h not in reached and not excluded(h)]
+    if not missed:
+        return {}
+    from sclint.analyzer.includes import includers  # a scan of the tree's text: only for such a header
+
+    listed = {entry.file for entry in load_database(database)}
+    extra = tuple(request.extra_args)
+    found = {}
+    for header in missed:
+        sources, folders = includers(header, SOURCE_SUFFIXES, HEADER_SUFFIXES)
+        include = tuple(arg for folder in folders for arg in ("-I", folder))
+        commands = [
+            CompileCommand(source, os.path.dirname(source), DEFAULT_FLAGS + include + extra)
+            for source in sources
+            if source not in listed
+        ]
+        found[header] = commands or [CompileCommand(header, os.path.dirname(header), HEADER_FLAGS + extra)]
+    return found
+
+
 def database_of(request: Request) -> Path | None:
     asked = (request.build_dir, tuple(request.paths), request.use_database)
     if request._database is None or request._database[0] != asked:
@@ -98,7 +150,7 @@ def headers_through_includers(request: Request) -> dict[str, tuple[list[str], li
     database, which says how each unit is compiled."""
     if not request.paths or database_of(request) is not None:
         return {}
-    named = [os.path.abspath(p) for p in request.paths if os.path.isfile(p) and p.endswith(HEADER_SUFFIXES)]
+    named = named_headers(request)
     if not named:
         return {}
     from sclint.analyzer.includes import includers  # a scan of the tree's text: only for a named header

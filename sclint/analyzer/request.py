@@ -34,6 +34,8 @@ class Request:
     cache_dir: Path | None = None  # None: no cache
     #: Translation units not to parse (the configuration's ``exclude``); None: parse all.
     exclude: Callable[[str], bool] | None = None
+    #: Walk folders for the files git tracks only (``--tracked``, the pre-commit hooks).
+    tracked_only: bool = False
     #: Leave out the TUs whose #includes provably reach no Boost.Statechart (prefilter.py).
     prefilter: bool = True
     #: The checkout the inputs are in, for a cache shared by checkouts (``sclint diff``).

@@ -8,7 +8,7 @@ from functools import partial
 from typing import TYPE_CHECKING
 
 from sclint.analyzer.compdb import CompileCommand
-from sclint.analyzer.planning import plan
+from sclint.analyzer.planning import database_of, outside_database, plan
 from sclint.analyzer.request import Request
 from sclint.model import Failure, Model
 
@@ -26,9 +26,14 @@ def analyze(request: Request, progress: Callable[[int, int], None] | None = None
         from sclint.analyzer.shards import merged_analysis
 
         return merged_analysis(request, progress).model()
-    commands = plan(request)
+    left_out: list[str] = []
+    commands = plan(request, left_out)
     analysis = Analysis(request, commands, progress)
+    analysis.left_out = left_out
     analysis.run(range(len(commands)))
+    analysis.outside = outside_database(request, analysis.files_reached())
+    if analysis.outside:
+        analysis.parse_also([command for commands in analysis.outside.values() for command in commands])
     return analysis.model()
 
 
@@ -44,18 +49,16 @@ class Analysis:
         self.results: dict[int, TUFacts | Failure] = {}
         self.from_cache: list[int] = []
         self.screening: Screening | None = None
+        #: Named headers no TU of the database reached, each with the TUs that analysed it.
+        self.outside: dict[str, list[CompileCommand]] = {}
+        self.left_out: list[str] = []  # sources of folders named that git ignores (plan's ``left_out``)
 
     def run(self, numbers, prefilter=None) -> None:
         """Analyse the TUs ``numbers``; ``prefilter``: one that has read their files already."""
         from sclint.analyzer.prefilter import Screening
 
-        commands, cache, results, unsaved = self.commands, self.cache, self.results, self.request.unsaved
-        for number in numbers:
-            cached = cache.get(commands[number]) if cache and commands[number].file not in unsaved else None
-            if cached is not None and not self.reads_unsaved(cached):
-                results[number] = cached
-                self.from_cache.append(number)
-        todo = [n for n in numbers if n not in results]
+        commands, unsaved = self.commands, self.request.unsaved
+        todo = self.take_from_cache(numbers)
         self.report_progress()
         # an unsaved TU is always parsed; the pre-filter reads the editor's text of the headers
         screened = [n for n in todo if commands[n].file not in unsaved]
@@ -64,8 +67,34 @@ class Analysis:
         self.parse(always + self.screening.to_parse if self.screening else todo)
         if self.screening:
             self.parse_named_and_skip(self.screening)
-        if cache:
-            cache.evict()
+        if self.cache:
+            self.cache.evict()
+
+    def take_from_cache(self, numbers) -> list[int]:
+        """The TUs of ``numbers`` whose cached facts are still valid get them; the others,
+        returned, are to be parsed."""
+        commands, cache, unsaved = self.commands, self.cache, self.request.unsaved
+        for number in numbers:
+            cached = cache.get(commands[number]) if cache and commands[number].file not in unsaved else None
+            if cached is not None and not self.reads_unsaved(cached):
+                self.results[number] = cached
+                self.from_cache.append(number)
+        return [n for n in numbers if n not in self.results]
+
+    def parse_also(self, commands: list[CompileCommand]) -> None:
+        """Analyse more TUs after the run (``outside_database``): from the cache or parsed,
+        never skipped (they were named)."""
+        first = len(self.commands)
+        self.commands = [*self.commands, *commands]
+        self.parse(self.take_from_cache(range(first, len(self.commands))))
+
+    def files_reached(self) -> set[str]:
+        """Every file a TU of the run includes or is, and those the pre-filter read."""
+        reached = set(self.screening.prefilter.files_read()) if self.screening else set()
+        for result in self.results.values():
+            if not isinstance(result, Failure):
+                reached.update((result.file, *result.includes))
+        return reached
 
     def parse_named_and_skip(self, screening: Screening) -> None:
         """After the pre-filter's TUs: those that name a class of the results (they may post
@@ -127,9 +156,16 @@ class Analysis:
             model.skipped = sorted(shown[n] for n in self.screening.skipped)
             model.in_doubt = sorted((shown[n], why) for n, why in self.screening.doubts.items())
         # every file the run read, for the findings memo's stamps
-        inputs: set[str] = set(self.screening.prefilter.files_read()) if self.screening else set()
+        inputs = self.files_reached()
         for result in self.results.values():
             if not isinstance(result, Failure):
-                inputs.update((result.file, *result.includes), files_named(result))
+                inputs.update(files_named(result))
         model.inputs = sorted(inputs - {""})
+        model.left_out = sorted(merger.display(file) for file in self.left_out)
+        database = database_of(self.request)
+        model.database = merger.display(str(database)) if database else None
+        model.outside_database = [
+            (merger.display(header), [merger.display(c.file) for c in commands])
+            for header, commands in self.outside.items()
+        ]
         return model

@@ -86,7 +86,32 @@ def analyze_one(
             facts.diagnostics.append(Diagnostic(facts.file, 0, 0, "note", NOTHING_FOUND, True))
         return facts
     except Exception as err:  # libclang reports a failed parse as a bare error
-        return Failure(command.file, f"clang could not parse it ({err})")
+        refused = refused_flag(args)
+        if refused is not None:
+            return Failure(command.file, f"clang refuses the flag {refused} (the parse succeeds without it)")
+        return Failure(command.file, f"clang could not parse it, and libclang gives no reason ({err})")
+
+
+def refused_flag(args: list[str]) -> str | None:
+    """The flag without which clang takes the command line, when a parse failed:
+    libclang then says only "Error parsing translation unit", for ``-std=c++99`` as for
+    ``-std=c99`` on C++.  Each try parses an empty file (milliseconds), after a failure
+    only."""
+    from sclint.analyzer import libclang
+
+    try:
+        libclang.parse_flags_alone(args)
+        return None  # the flags are not the cause
+    except Exception:  # the same bare error
+        pass
+    for at, arg in enumerate(args):
+        if arg.startswith("-") and arg != "-x":
+            try:
+                libclang.parse_flags_alone(args[:at] + args[at + 1 :])
+            except Exception:  # not this one
+                continue
+            return arg
+    return None
 
 
 def extracted(file: str, args: list[str], skip_preamble_bodies: bool, unsaved: dict[str, str] | None):

@@ -68,6 +68,11 @@ def add_input_arguments(parser: argparse.ArgumentParser, command: str, merge: bo
         "--no-cache", action="store_true", help="parse everything again; neither read nor write the cache"
     )
     parser.add_argument("--cache-dir", metavar="DIR", help=f"facts cache (default: ${CACHE_ENV} or {DEFAULT_DIR})")
+    parser.add_argument(
+        "--tracked",
+        action="store_true",
+        help="in folders named, only the files git tracks (what is staged; the pre-commit hooks pass it)",
+    )
     if merge:
         parser.add_argument(
             "--facts",
@@ -103,6 +108,7 @@ def session_of(args: argparse.Namespace, extra: list[str], paths: list[str] | No
         ignore=getattr(args, "ignore", None),
         jobs=args.jobs,
         tu_timeout=args.tu_timeout,
+        tracked_only=getattr(args, "tracked", False),
         cache=not args.no_cache,
         cache_dir=args.cache_dir,
         facts=getattr(args, "facts", None) or [],
@@ -130,6 +136,7 @@ def analyze_showing_progress(session: Session, notes: bool = True) -> Model:
     if notes:
         print_includer_notes(session)
     model = analyze_with_progress_bar(session) if sys.stderr.isatty() else analyze(session.request)
+    print_outside_database_notes(model)
     if model.failures and not model.files:
         units = f"{len(model.failures)} translation unit" + ("" if len(model.failures) == 1 else "s")
         print(
@@ -169,6 +176,16 @@ def print_includer_notes(session: Session) -> None:
         print(
             f"sclint: note: {display_path(header, here)}: no compile database, so analysed through the sources "
             f"that include it{' with' + flags if flags else ''}: {', '.join(display_path(s, here) for s in sources)}",
+            file=sys.stderr,
+        )
+
+
+def print_outside_database_notes(model: Model) -> None:
+    """One note on stderr for each named header that no unit of the database includes."""
+    for header, units in model.outside_database:
+        how = f"through the sources that include it: {', '.join(units)}" if units != [header] else "alone"
+        print(
+            f"sclint: note: {header}: no translation unit of the compile database includes it, so analysed {how}",
             file=sys.stderr,
         )
 

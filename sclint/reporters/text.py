@@ -62,10 +62,13 @@ def handoff_line(model: Model, handoff: Handoff) -> str:
 
 
 def summary(model: Model, findings: list[Finding]) -> str:
-    """One line for stderr: "2 warnings, 1 note in 12 files" (most severe first)."""
+    """One line for stderr: "2 warnings, 1 note in 12 files" (most severe first), and
+    the translation units the pre-filter skipped, which were not analysed: ", 11 skipped"."""
     counts = Counter(f.severity for f in findings)
     parts = [plural(counts[s], s) for s in reversed(SEVERITIES) if counts[s]]
-    return f"{', '.join(parts) or 'no findings'} in {plural(len(model.files), 'file')}"
+    analysed = len(model.files) - len(model.skipped)
+    skipped = f", {len(model.skipped)} skipped" if model.skipped else ""
+    return f"{', '.join(parts) or 'no findings'} in {plural(analysed, 'file')}{skipped}"
 
 
 def verbose_lines(model: Model, in_scope: Callable[[str], bool]) -> list[str]:
@@ -93,6 +96,13 @@ def verbose_lines(model: Model, in_scope: Callable[[str], bool]) -> list[str]:
         lines.append(
             f"sclint: skipped {len(model.skipped)} of {len(model.files)} translation units: "
             "no file they include names Boost.Statechart or a class of the others' machines"
+        )
+    if model.left_out:
+        shown = ", ".join(model.left_out[:5]) + (
+            f" and {len(model.left_out) - 5} more" if len(model.left_out) > 5 else ""
+        )
+        lines.append(
+            f"sclint: left out {plural(len(model.left_out), 'source')} that git ignores or does not track: {shown}"
         )
     for file, why in model.in_doubt:
         lines.append(f"sclint: parsed {file}, though it may not use Boost.Statechart: {why}")

@@ -31,25 +31,38 @@ def check(model):
     ## Use instead
     Give sclint the flags the compiler gets: `sclint check -p build` reads the build's
     `compile_commands.json`, or pass them after `--` (`sclint check src -- -Iinclude`).
+    A header that the database's flags do not find is most often one the build
+    generates: it exists once the build has run.
 
     A missing header is reported once for each `#include` that could not be found;
     the errors that follow it in a file (often hundreds: every type it declared is
     unknown) are summed up in one finding at the first of them.  `sclint check -v`
     lists them all, and `--format json` gives them under `diagnostics`.
     """
-    for file, errors in errors_by_file(project_errors(model.diagnostics)):
-        missing = [d for d in errors if d.missing_header is not None]
-        cascade = [d for d in errors if d.missing_header is None and d.after_missing_header]
-        own = [d for d in errors if d.missing_header is None and not d.after_missing_header]
-        yield from (missing_header_finding(d) for d in missing)
+    errors = project_errors(model.diagnostics)
+    # errors are summed up as the missing headers' doing only when one is reported:
+    # one missed in a system header is nobody's to fix here
+    shown_missing = any(d.missing_header is not None for d in errors)
+    outside = {file for header, units in model.outside_database for file in (header, *units)}
+    for file, in_file in errors_by_file(errors):
+        missing = [d for d in in_file if d.missing_header is not None]
+        cascade = [d for d in in_file if d.missing_header is None and d.after_missing_header and shown_missing]
+        own = [d for d in in_file if d.missing_header is None and d not in cascade]
+        with_database = model.database if file not in outside else None
+        yield from (missing_header_finding(d, with_database) for d in missing)
         yield from (error_finding(d) for d in own)
         if cascade:
             yield cascade_finding(file, cascade)
 
 
-#: What to do about a missing header, said once for each.
+#: What to do about a missing header, said once for each: without a compile database...
 MISSING_HEADER_HINT = (
     "pass -p BUILD_DIR (its compile_commands.json) or -I folders after -- (sclint check src -- -Iinclude)"
+)
+#: ... and with one, whose flags did not find it.
+DATABASE_MISSING_HEADER_HINT = (
+    "{database} gives no include folder that holds it (a header the build generates "
+    "exists once the build has run; else -I folders after --)"
 )
 
 
@@ -68,8 +81,9 @@ def error_finding(diagnostic: Diagnostic) -> Finding:
     return check.RULE.finding(f"clang: {diagnostic.message}", location_of(diagnostic), Subject.of_file(diagnostic.file))
 
 
-def missing_header_finding(diagnostic: Diagnostic) -> Finding:
-    message = f"clang: {diagnostic.message}; {MISSING_HEADER_HINT}"
+def missing_header_finding(diagnostic: Diagnostic, database: str | None) -> Finding:
+    hint = DATABASE_MISSING_HEADER_HINT.format(database=database) if database else MISSING_HEADER_HINT
+    message = f"clang: {diagnostic.message}; {hint}"
     return check.RULE.finding(message, location_of(diagnostic), Subject.of_file(diagnostic.file))
 
 

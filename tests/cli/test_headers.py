@@ -3,6 +3,8 @@ findings reported once however many translation units include them."""
 
 from __future__ import annotations
 
+import json
+
 import pytest
 
 from models import model_of
@@ -115,3 +117,44 @@ def test_without_a_database_a_header_is_analysed_through_the_sources_including_i
         "that include it with -I include: src/lamp.cpp",
         "1 warning in 1 file",
     ]
+
+
+def database_project(tmp_path):
+    """lamp.hpp with its source in the compile database, and two headers it never reaches:
+    a copy with a broken include (in no file's includes) and one a loose tool includes."""
+    (tmp_path / "lamp.hpp").write_text(HEADER.replace("static_assert", "// static_assert"))
+    (tmp_path / "a.cpp").write_text(SOURCE.format(name="a"))
+    (tmp_path / "extra").mkdir()
+    (tmp_path / "extra" / "lamp2.hpp").write_text('#include "no_such_timer.hpp"\n' + HEADER)
+    (tmp_path / "tools").mkdir()
+    (tmp_path / "tools" / "probe.hpp").write_text(HEADER.replace("Lamp", "Probe"))
+    (tmp_path / "tools" / "probe.cpp").write_text('#include "probe.hpp"\nint main() { Probe probe; }\n')
+    entry = {"directory": str(tmp_path), "file": "a.cpp", "arguments": ["c++", "-c", "a.cpp"]}
+    (tmp_path / "compile_commands.json").write_text(json.dumps([entry]))
+    (tmp_path / ".git").mkdir()  # the tree whose sources may include a header
+
+
+def test_a_named_header_no_database_unit_includes_is_analysed_and_said_so(tmp_path, monkeypatch, capsys):
+    """It was skipped: `no findings`, exit 0, the clang error of a broken copy lost."""
+    database_project(tmp_path)
+    monkeypatch.chdir(tmp_path)
+    code = cli.main(["check", "--no-cache", "extra/lamp2.hpp", "tools/probe.hpp", "lamp.hpp"])
+    out, err = capsys.readouterr()
+    assert code == cli.EXIT_FINDINGS
+    found = [line.split(": ", 1)[0] + " " + line.rsplit("[", 1)[1] for line in out.splitlines() if "[" in line]
+    assert "extra/lamp2.hpp:1:10 SC001 clang-diagnostic]" in found
+    assert "tools/probe.hpp:10:8 SC101 unreachable-state]" in found
+    assert "lamp.hpp:10:8 SC101 unreachable-state]" in found
+    assert err.splitlines()[:2] == [
+        "sclint: note: extra/lamp2.hpp: no translation unit of the compile database includes it, so analysed alone",
+        "sclint: note: tools/probe.hpp: no translation unit of the compile database includes it, "
+        "so analysed through the sources that include it: tools/probe.cpp",
+    ]
+    assert "no_such_timer.hpp' file not found; pass -p BUILD_DIR" in out  # its flags were not the database's
+
+
+def test_a_header_the_database_reaches_gives_no_note(tmp_path, monkeypatch, capsys):
+    database_project(tmp_path)
+    monkeypatch.chdir(tmp_path)
+    assert cli.main(["check", "--no-cache", "lamp.hpp"]) == cli.EXIT_FINDINGS
+    assert "note" not in capsys.readouterr().err

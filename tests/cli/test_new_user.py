@@ -80,7 +80,8 @@ def test_a_named_file_that_is_not_c_or_cpp_is_refused_in_one_line(capsys, tmp_pa
 
 def test_a_file_of_another_suffix_is_parsed_when_its_language_is_given(capsys, tmp_path, monkeypatch):
     monkeypatch.chdir(tmp_path)
-    (tmp_path / "machine.inc").write_text("int answer = 42;\n")
+    # it names Boost.Statechart, so the pre-filter has it parsed (and the summary counts it)
+    (tmp_path / "machine.inc").write_text("// boost::statechart\nint answer = 42;\n")
     assert run(capsys, "check", "--no-cache", "machine.inc", "--", "-x", "c++") == (
         cli.EXIT_CLEAN,
         "",
@@ -144,3 +145,11 @@ def test_a_clang_error_in_a_boost_header_shows_at_the_project_line_that_instanti
     [boost_error] = [d for d in model_of(MISSING_REACT).diagnostics if d.severity == "error"]
     assert (boost_error.file, boost_error.in_project) == (str(REAL_BOOST), False)
     assert boost_error.to_json()["instantiated_at"] == {"file": MISSING_REACT, "line": 39, "column": 8}
+
+
+def test_a_unit_the_pre_filter_skips_is_counted_as_skipped_not_analysed(capsys, tmp_path, monkeypatch):
+    """A binary file named .cpp among them: it was "no findings in 1 file"."""
+    monkeypatch.chdir(tmp_path)
+    (tmp_path / "blob.cpp").write_bytes(bytes(range(256)) * 4)
+    (tmp_path / "lamp.cpp").write_text("// boost::statechart\nint answer = 42;\n")
+    assert run(capsys, "check", "--no-cache", ".") == (cli.EXIT_CLEAN, "", "no findings in 1 file, 1 skipped\n")

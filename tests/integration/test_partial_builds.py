@@ -311,3 +311,40 @@ def test_a_reactions_list_sclint_cannot_compute_is_said_so(tmp_path):
         "which is no reaction list sclint can read"
     ) in states["Up"].unresolved
     assert any(u.startswith("reactions is 'mpl::joint_view<") for u in states["Down"].unresolved)
+
+
+def test_errors_after_a_header_missed_in_a_system_header_are_the_code_s_own(tmp_path, capsys, monkeypatch):
+    """The missing header is nobody's to fix here (not reported): no word of it."""
+    (tmp_path / "sys").mkdir()
+    (tmp_path / "sys" / "vendor.hpp").write_text('#include "vendor_config.h"\nint vendor_ok();\n')
+    (tmp_path / "m.cpp").write_text("// a boost::statechart unit\n#include <vendor.hpp>\nint x = vendor_value;\n")
+    monkeypatch.chdir(tmp_path)
+    code, out, _ = run(capsys, "check", "--no-cache", "m.cpp", "--", "-isystem", "sys")
+    assert code == cli.EXIT_FINDINGS
+    own = "m.cpp:3:9: error: clang: use of undeclared identifier 'vendor_value' [SC001 clang-diagnostic]"
+    assert out.splitlines() == [own]
+
+
+def test_a_header_the_database_s_flags_miss_is_not_told_to_pass_p(tmp_path, capsys, monkeypatch):
+    (tmp_path / "m.cpp").write_text('// a boost::statechart unit\n#include "gen/ids.hpp"\n')
+    entry = {"directory": str(tmp_path), "file": "m.cpp", "arguments": ["c++", "-c", "m.cpp"]}
+    (tmp_path / "build").mkdir()
+    (tmp_path / "build" / "compile_commands.json").write_text(json.dumps([entry]))
+    monkeypatch.chdir(tmp_path)
+    code, out, _ = run(capsys, "check", "--no-cache", "-p", "build", "m.cpp")
+    assert code == cli.EXIT_FINDINGS
+    assert out.splitlines() == [
+        "m.cpp:2:10: error: clang: 'gen/ids.hpp' file not found; build/compile_commands.json gives no include "
+        "folder that holds it (a header the build generates exists once the build has run; else -I folders "
+        "after --) [SC001 clang-diagnostic]"
+    ]
+
+
+@pytest.mark.parametrize("flag", ["-std=c++99", "-std=c99"])
+def test_a_flag_clang_refuses_is_named(tmp_path, capsys, monkeypatch, flag):
+    """libclang says only "Error parsing translation unit" of these."""
+    (tmp_path / "m.cpp").write_text("// a boost::statechart unit\nint x;\n")
+    monkeypatch.chdir(tmp_path)
+    code, _, err = run(capsys, "check", "--no-cache", "m.cpp", "--", flag)
+    assert code == cli.EXIT_FAILURE
+    assert f"sclint: error: m.cpp: clang refuses the flag {flag} (the parse succeeds without it)" in err.splitlines()

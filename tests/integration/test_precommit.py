@@ -29,6 +29,17 @@ pytestmark = pytest.mark.skipif(
 )
 
 
+#: A second machine in an untracked file: in the diagram of src/, were it walked.
+SCRATCH_MACHINE = """\
+#include <boost/statechart/state_machine.hpp>
+#include <boost/statechart/simple_state.hpp>
+namespace sc = boost::statechart;
+struct Idea;
+struct Sketch : sc::state_machine< Sketch, Idea > {};
+struct Idea : sc::simple_state< Idea, Sketch > {};
+"""
+
+
 def test_a_commit_adding_an_unreachable_state_is_refused(tmp_path):
     STORE.mkdir(parents=True, exist_ok=True)
     env = {**os.environ, **GIT_IDENTITY, "PRE_COMMIT_HOME": str(STORE / "home")}
@@ -59,6 +70,8 @@ def test_a_commit_adding_an_unreachable_state_is_refused(tmp_path):
     subprocess.run([*pre_commit, "install"], cwd=project, env=env, check=True, capture_output=True)
 
     git("add", ".", cwd=project)
+    # a scratch file beside the code, never added: the hooks check what is committed
+    (project / "src" / "scratch.cpp").write_text(SCRATCH_MACHINE)
     clean = git("commit", "-m", "door machine", cwd=project, env=env, check=False)
     shown = clean.stdout + clean.stderr  # git prints the hook's output on stderr
     assert clean.returncode == 0, shown

@@ -117,6 +117,25 @@ def test_database_found_in_a_parent_of_an_input(tmp_path, monkeypatch):
     assert found == tmp_path / "proj" / "build" / "compile_commands.json"
 
 
+def test_database_found_above_the_current_directory_without_inputs(tmp_path, monkeypatch):
+    """``cd src && sclint check``: it said "no input" with ../build/compile_commands.json there."""
+    (tmp_path / "src" / "deep").mkdir(parents=True)
+    (tmp_path / "build").mkdir()
+    (tmp_path / "build" / "compile_commands.json").write_text("[]")
+    monkeypatch.chdir(tmp_path / "src" / "deep")
+    assert find_database(None, []) == tmp_path / "build" / "compile_commands.json"
+
+
+def test_an_input_s_database_comes_before_one_above_the_current_directory(tmp_path, monkeypatch):
+    for folder in ("work/build", "work/here", "lib/build"):
+        (tmp_path / folder).mkdir(parents=True)
+    (tmp_path / "work" / "build" / "compile_commands.json").write_text("[]")
+    (tmp_path / "lib" / "build" / "compile_commands.json").write_text("[]")
+    monkeypatch.chdir(tmp_path / "work" / "here")
+    found = find_database(None, [str(tmp_path / "lib" / "a.cpp")])
+    assert found == tmp_path / "lib" / "build" / "compile_commands.json"
+
+
 def write_database(folder, sources, flags=("-std=c++17",)):
     entries = [
         {"directory": str(folder), "file": name, "arguments": ["c++", *flags, "-c", name, "-o", name + ".o"]}

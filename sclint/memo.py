@@ -26,7 +26,7 @@ As for the facts cache, a header newly created earlier on a TU's include path th
 one it includes is not noticed.
 
 Entries live in the facts cache's folder, in the same form (``CacheFolder``): JSON
-(``sclint-findings/2``) decoded as strictly as facts are (factsdata's codec of the
+(``sclint-findings/3``) decoded as strictly as facts are (factsdata's codec of the
 findings' own fields; file names absolute), never unpickled; an entry that is
 malformed, or that names a file it does not stamp, is a miss, and the run is made in
 full and remembered again.
@@ -59,7 +59,7 @@ from sclint.model import Diagnostic, Location
 if TYPE_CHECKING:  # a check without --baseline loads no fingerprints
     from sclint.fingerprint import Fingerprint
 
-FORMAT = "sclint-findings/2"
+FORMAT = "sclint-findings/3"
 #: The stamp of each file a run read, by column, with the JSON type of each column's items.
 _STAMP_COLUMNS = {"path": str, "size": int, "mtime_ns": int}
 #: Environment variables that change what clang and the pre-filter include.
@@ -74,6 +74,8 @@ class Report:
     files: list[str]  # the model's translation units, as it names them
     diagnostics: list[Diagnostic]  # the model's: the errors the formats show
     verbose: list[str]  # the lines ``-v`` prints
+    skipped: list[str]  # the model's translation units the pre-filter skipped
+    notes: list[str]  # the notes printed before the summary (``text.outside_database_notes``)
 
 
 _encode_report, _decode_report = codec(Report)

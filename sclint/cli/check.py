@@ -85,7 +85,7 @@ def check_findings(session: Session, baseline) -> tuple[Model, list[Finding], li
     analysed and linted now, and remembered for the next run."""
     from sclint.analyzer import plan
     from sclint.memo import FindingsMemo, Report
-    from sclint.reporters.text import verbose_lines
+    from sclint.reporters.text import outside_database_notes, verbose_lines
 
     request = session.request
     print_includer_notes(session)
@@ -96,11 +96,15 @@ def check_findings(session: Session, baseline) -> tuple[Model, list[Finding], li
     )
     reused = memo.get() if memo else None
     if reused is not None:
-        return Model(files=reused.files, diagnostics=reused.diagnostics), reused.findings, [REUSED, *reused.verbose]
+        for note in reused.notes:
+            print(note, file=sys.stderr)
+        model = Model(files=reused.files, diagnostics=reused.diagnostics, skipped=reused.skipped)
+        return model, reused.findings, [REUSED, *reused.verbose]
 
     model, lint = analyze_for_linting(session, notes=False)
     findings = lint(model, session.config, scope=session.scope, baseline=baseline)
     verbose = verbose_lines(model, session.in_scope)
     if memo and not model.failures:  # a TU that gave no facts is tried again next time
-        memo.put(Report(findings, model.files, model.diagnostics, verbose), model.inputs)
+        notes = outside_database_notes(model)
+        memo.put(Report(findings, model.files, model.diagnostics, verbose, model.skipped, notes), model.inputs)
     return model, findings, verbose

@@ -182,12 +182,10 @@ def print_includer_notes(session: Session) -> None:
 
 def print_outside_database_notes(model: Model) -> None:
     """One note on stderr for each named header that no unit of the database includes."""
-    for header, units in model.outside_database:
-        how = f"through the sources that include it: {', '.join(units)}" if units != [header] else "alone"
-        print(
-            f"sclint: note: {header}: no translation unit of the compile database includes it, so analysed {how}",
-            file=sys.stderr,
-        )
+    from sclint.reporters.text import outside_database_notes
+
+    for line in outside_database_notes(model):
+        print(line, file=sys.stderr)
 
 
 def analyze_with_progress_bar(session: Session) -> Model:

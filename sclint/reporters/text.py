@@ -71,6 +71,17 @@ def summary(model: Model, findings: list[Finding]) -> str:
     return f"{', '.join(parts) or 'no findings'} in {plural(analysed, 'file')}{skipped}"
 
 
+def outside_database_notes(model: Model) -> list[str]:
+    """A note for each named header that no unit of the compile database includes."""
+    notes = []
+    for header, units in model.outside_database:
+        how = f"through the sources that include it: {', '.join(units)}" if units != [header] else "alone"
+        notes.append(
+            f"sclint: note: {header}: no translation unit of the compile database includes it, so analysed {how}"
+        )
+    return notes
+
+
 def verbose_lines(model: Model, in_scope: Callable[[str], bool]) -> list[str]:
     """What ``check -v`` prints on stderr: what sclint could not resolve or did not
     parse, its notes on the parse (each once, with how many translation units it

@@ -144,7 +144,7 @@ def test_a_changed_baseline_makes_a_full_run(project, capsys):
 
 
 def garble(entry: Path) -> None:
-    entry.write_bytes(b'{"format": "sclint-findings/2", "report": ')
+    entry.write_bytes(b'{"format": "sclint-findings/3", "report": ')
 
 
 def truncate(entry: Path) -> None:

@@ -158,3 +158,20 @@ def test_a_header_the_database_reaches_gives_no_note(tmp_path, monkeypatch, caps
     monkeypatch.chdir(tmp_path)
     assert cli.main(["check", "--no-cache", "lamp.hpp"]) == cli.EXIT_FINDINGS
     assert "note" not in capsys.readouterr().err
+
+
+def test_a_warm_check_whose_findings_are_reused_says_the_same(tmp_path, monkeypatch, capsys):
+    """The findings memo keeps the notes and the skipped units that the summary counts."""
+    database_project(tmp_path)
+    (tmp_path / "plain.cpp").write_text("int plain() { return 0; }\n")  # the pre-filter skips it
+    entries = json.loads((tmp_path / "compile_commands.json").read_text())
+    entries.append({**entries[0], "file": "plain.cpp", "arguments": ["c++", "-c", "plain.cpp"]})
+    (tmp_path / "compile_commands.json").write_text(json.dumps(entries))
+    monkeypatch.chdir(tmp_path)
+    runs = []
+    for _ in range(2):
+        code = cli.main(["check", "--cache-dir", str(tmp_path / "cache"), "extra/lamp2.hpp"])
+        runs.append((code, *capsys.readouterr()))
+    assert runs[0] == runs[1]
+    assert runs[0][2].splitlines()[0].startswith("sclint: note: extra/lamp2.hpp: no translation unit")
+    assert runs[0][2].splitlines()[-1].endswith("in 2 files, 1 skipped")

@@ -418,7 +418,7 @@ def test_a_repository_that_ships_a_planted_cache_runs_none_of_it(case):
     assert not marker.exists()
     assert (again.returncode, error_lines(again.stderr), results(sarif_log(out))) == (clean.returncode, [], expected)
     # rebuilt as data: the facts entries and the findings memo's (sclint/memo.py)
-    assert {json.loads(entry.read_bytes())["format"] for entry in planted} == {"sclint-cache/1", "sclint-findings/2"}
+    assert {json.loads(entry.read_bytes())["format"] for entry in planted} == {"sclint-cache/1", "sclint-findings/3"}
 
 
 PLUGIN = """\

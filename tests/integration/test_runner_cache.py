@@ -641,6 +641,6 @@ def test_two_concurrent_runs_sharing_one_cache_give_one_run_s_findings(project, 
     assert [out for out, _ in outputs] == [alone.stdout, alone.stdout]
     # one entry a TU, and the findings memo's one entry that both runs wrote whole
     formats = sorted(json.loads(entry.read_text())["format"] for entry in entries(cache))
-    assert formats == ["sclint-cache/1", "sclint-cache/1", "sclint-findings/2"]
+    assert formats == ["sclint-cache/1", "sclint-cache/1", "sclint-findings/3"]
     assert not list(cache.glob("*/.*.tmp"))
     assert len(run_cached(project, cache).from_cache) == 2

@@ -172,6 +172,20 @@ class Machine:
     def timers_of(self, state_usr: str) -> list[Timer]:
         return [t for t in self.timers if t.state == state_usr]
 
+    def after(self, state_usr: str, event_usr: str) -> str | None:
+        """How diagrams and the table say that a state's reaction is taken by a timeout it
+        arms itself: ``after`` the duration (each, when its timers differ), or ``after
+        timeout`` without a constant one; None when none of its timers delivers the event
+        to this machine."""
+        shown = [
+            t.after
+            for t in self.timers_of(state_usr)
+            if any(d.event == event_usr and d.machine == self.usr for d in t.deliveries)
+        ]
+        if not shown:
+            return None
+        return "after " + " or ".join(dict.fromkeys(after.removeprefix("after ") for after in shown))
+
     def children(self, parent_usr: str) -> list[State]:
         return [s for s in self.states.values() if s.parent == parent_usr]
 

@@ -264,7 +264,11 @@ class _Builder:
         return "event_base" if usr == EVENT_BASE_USR else self.namer.name(usr)
 
     def label(self, reaction: Reaction) -> str:
-        return self.display(reaction.event) + (f" / {self.display(reaction.action)}" if reaction.action else "")
+        """``event``, then its timeout (``after`` a duration) when a timer its state arms
+        delivers it, and `` / action``."""
+        after = self.machine.after(reaction.state, reaction.event)
+        event = self.display(reaction.event) + (f" {after}" if after else "")
+        return event + (f" / {self.display(reaction.action)}" if reaction.action else "")
 
     def build(self) -> MachineDiagram:
         machine = self.machine

@@ -1,6 +1,8 @@
 """The transition table and the statistics of each machine (``sclint table``).
 
-One row per reaction: machine, source state, event, kind, target(s), action, location.
+One row per reaction: machine, source state, event, the timeout that takes it (``after``
+a duration, when a timer the state arms delivers the event), kind, target(s), action,
+location; the text and markdown tables show the timeout column only when a row has one.
 Names follow ``sclint.reporters.names`` (relative to the machine's namespace, states
 as paths from the machine: ``Shooting/Focusing``), so that rows stay short and
 same-named states in different composites stay apart.  Machines and states are sorted
@@ -22,8 +24,9 @@ from sclint.model import EVENT_BASE_USR, Location, Machine, Model, Reaction, nat
 from sclint.reporters.names import Namer
 
 FORMATS = ("text", "markdown", "csv", "json")
-COLUMNS = ("machine", "state", "event", "kind", "targets", "action", "location")
-HEADINGS = ("Machine", "State", "Event", "Kind", "Target", "Action", "Location")
+COLUMNS = ("machine", "state", "event", "timer", "kind", "targets", "action", "location")
+HEADINGS = ("Machine", "State", "Event", "Timer", "Kind", "Target", "Action", "Location")
+TIMER_COLUMN = COLUMNS.index("timer")
 
 #: Added to the kind of a reaction Boost never uses, so no reader takes it for live.
 SHADOWED = "shadowed, SC201"
@@ -39,6 +42,7 @@ class Row:
     machine: str
     state: str  # path from the machine, e.g. "Shooting/Focusing"
     event: str
+    timer: str  # Machine.after: the timeout that takes it; "" when no timer of the state gives it
     kind: str  # one of model.REACTION_KINDS
     targets: tuple[str, ...]  # state paths; "(discard)" etc. for a custom reaction's other outcomes
     action: str
@@ -52,6 +56,7 @@ class Row:
             self.machine,
             self.state,
             self.event,
+            self.timer,
             f"{self.kind} ({SHADOWED})" if self.shadowed else self.kind,
             ", ".join(self.targets),
             self.action,
@@ -63,6 +68,7 @@ class Row:
         return {
             "state": self.state,
             "event": self.event,
+            "timer": self.timer or None,
             "kind": self.kind,
             "shadowed": self.shadowed,
             "targets": list(self.targets),
@@ -91,6 +97,7 @@ def machine_rows(model: Model, machine: Machine) -> list[Row]:
                 machine=machine.name,
                 state=namer.path(reaction.state),
                 event=namer.name(reaction.event),
+                timer=machine.after(reaction.state, reaction.event) or "",
                 kind=reaction.kind,
                 targets=targets(namer, reaction),
                 action=namer.name(reaction.action) if reaction.action else "",
@@ -282,5 +289,12 @@ def render(model: Model, findings: list[Finding], format: str = "text") -> str:
     layout = {"text": aligned, "markdown": markdown_table}.get(format)
     if layout is None:
         raise ValueError(f"unknown table format {format!r} (one of {', '.join(FORMATS)})")
+    heading = HEADINGS
+    if not any(line[TIMER_COLUMN] for line in table):  # a column of blanks says nothing
+        heading, table = without(TIMER_COLUMN, heading), [without(TIMER_COLUMN, line) for line in table]
     stats_heading, stats_lines = statistic_rows(statistics(model, findings))
-    return layout(HEADINGS, table) + "\n" + layout(stats_heading, stats_lines, numeric_from=1)
+    return layout(heading, table) + "\n" + layout(stats_heading, stats_lines, numeric_from=1)
+
+
+def without(column: int, line: tuple[str, ...]) -> tuple[str, ...]:
+    return line[:column] + line[column + 1 :]

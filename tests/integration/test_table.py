@@ -159,15 +159,15 @@ def test_events_defined_and_unused_are_project_wide(in_root):
 
 
 def test_text_columns_are_aligned(in_root):
-    """Every line of the transition table is its cells padded to the ruler's widths."""
+    """Every line of the transition table is its cells padded to the ruler's widths (no
+    timer column: no state of this machine arms one)."""
     model = model_of(DOCUMENT / "motion_old.cpp")
     heading, ruler, *lines = table.render(model, [], "text").split("\n\n")[0].splitlines()
     widths = [len(dashes) for dashes in ruler.split("  ")]
-    assert len(widths) == len(table.HEADINGS)
+    assert len(widths) == len(table.HEADINGS) - 1
     assert len(lines) == len(table.rows(model))
-    for cells, line in zip(
-        [table.HEADINGS, *(row.cells() for row in table.rows(model))], [heading, *lines], strict=True
-    ):
+    shown = [table.without(table.TIMER_COLUMN, c) for c in [table.HEADINGS, *(r.cells() for r in table.rows(model))]]
+    for cells, line in zip(shown, [heading, *lines], strict=True):
         assert line == "  ".join(cell.ljust(width) for cell, width in zip(cells, widths, strict=True)).rstrip()
 
 
@@ -194,6 +194,7 @@ def test_json_has_the_issues_shape(in_root):
     assert machine["rows"][0] == {
         "state": "running",
         "event": "evStartStop",
+        "timer": None,
         "kind": "transition",
         "shadowed": False,
         "targets": ["stopped"],
@@ -244,7 +245,7 @@ def test_rows_keep_list_order_within_a_state_and_mark_shadowed_reactions(in_root
         ("Moving", "boost::statechart::event_base", ("Idle",), False),
         ("Moving", "EvStop", ("Idle",), True),
     ]
-    assert rows[1].cells()[3] == "transition (shadowed, SC201)" and rows[0].cells()[3] == "transition"
+    assert rows[1].cells()[4] == "transition (shadowed, SC201)" and rows[0].cells()[4] == "transition"
     text = table.render(model, [], "text")
     assert text.index("Moving  ") < text.index("transition (shadowed, SC201)  Idle")
     assert [r["shadowed"] for r in json.loads(table.render(model, [], "json"))["machines"][0]["rows"]] == [

@@ -12,6 +12,7 @@ from models import model_of
 from paths import FIXTURES
 from sclint.analyzer import Request, analyze
 from sclint.model import shown_duration
+from sclint.reporters import diagram, table
 
 
 def timers(path, machine: str) -> list[dict]:
@@ -162,3 +163,17 @@ def test_check_v_names_the_events_handed_to_functions_it_cannot_see_into(capsys,
     ]
     _, out, _ = run(capsys, "model", "--no-cache", str(where))
     assert json.loads(out)["schema"] == "sclint-model/3"
+
+
+def test_diagrams_and_the_table_say_after_how_long_a_timeout_takes_an_edge():
+    """Through the writers' shared diagram model: the thesis' two machines draw their
+    timer edges with the duration, and the reaction to the peer's timer stays plain."""
+    model = model_of(FIXTURES / "document/two_machines.cpp")
+    labels = {(d.display_of(e.source), e.label) for d in diagram.diagram(model, []) for e in d.edges}
+    after = shown_duration
+    assert ("state_2", f"Ev2 after {after(500 * MS)}") in labels
+    assert ("state_4", f"Ev2 after {after(200 * MS)}") in labels
+    assert ("state_3", "Ev1") in labels  # Ev1 comes from the other machine's timer
+    rows = {(r.state, r.event): r.timer for r in table.rows(model)}
+    assert rows[("globalState/state_1", "Ev1")] == f"after {after(1000 * MS)}"
+    assert rows[("globalState/state_3", "Ev1")] == ""

@@ -4,6 +4,7 @@ reactions lists and react() declarations of states."""
 from __future__ import annotations
 
 from collections import deque
+from dataclasses import replace
 
 from clang import cindex as ci
 
@@ -35,8 +36,10 @@ from sclint.analyzer.statechart import (
 )
 from sclint.analyzer.templates import (
     CLASS_KINDS,
+    TEMPLATE_PARAMETER_KINDS,
     Names,
     TemplateResolver,
+    is_templated,
     primary,
     qualname,
     refs_in,
@@ -46,6 +49,16 @@ from sclint.analyzer.tokens import split_template_args
 
 K = ci.CursorKind
 TYPEDEF_KINDS = {K.TYPEDEF_DECL, K.TYPE_ALIAS_DECL}
+
+
+def with_templates(arg: TypeArg, named: dict[str, tuple[str, str]]) -> TypeArg:
+    """A written type whose class templates known only by their names as written
+    (``written_type``) are the ones ``named`` has."""
+    args = tuple(with_templates(a, named) for a in arg.args)
+    found = named.get(arg.name.rsplit("::", 1)[-1]) if arg.usr is None and arg.template == arg.name else None
+    if found is not None:
+        return replace(arg, usr=found[0], name=found[1], template=found[1], args=args, unresolved=None)
+    return replace(arg, args=args) if args != arg.args else arg
 
 
 class ClassVisitor:
@@ -77,7 +90,9 @@ class ClassVisitor:
             self.facts.events.append(EventFact(usr, name, where))
         elif template in MACHINE_BASES:
             initial = args[1] if len(args) > 1 else TypeArg(unresolved="no initial state")
-            self.facts.machines.append(MachineFact(usr, name, where, MACHINE_BASES[template], initial.usr))
+            machine = MachineFact(usr, name, where, MACHINE_BASES[template], initial.usr)
+            machine.initial_arg = initial if is_templated(initial) else None
+            self.facts.machines.append(machine)
         else:
             state = self.visit_state(cls, usr, name, where, STATE_BASES[template], args)
             if self.recovery is not None:
@@ -133,21 +148,28 @@ class ClassVisitor:
 
     def visit_state(self, cls, usr, name, where, base, args) -> StateFact:
         most_derived = args[0] if args else TypeArg(unresolved="no arguments")
-        context = args[1] if len(args) > 1 else TypeArg(unresolved="no context")
-        # a state templated on its machine: bound to the machine that enters it, in merge.py
-        parameter = context.name if (context.unresolved or "").startswith("template parameter") else None
-        unresolved = [f"context: {context.unresolved}"] if context.unresolved and not parameter else []
+        # a state templated on its machine or its outer state: made for each use, in merge.py
+        named = self.templates_named(cls)
+        context = with_templates(args[1], named) if len(args) > 1 else TypeArg(unresolved="no context")
+        context_arg = context if is_templated(context) else None
+        unresolved = [f"context: {context.unresolved}"] if context.unresolved and context_arg is None else []
         inner_initial: list[str | None] = []
         inner_initial_history: list[str | None] = []
+        inner_args: list[TypeArg] = []
         if len(args) > 2:
             inner = args[2]
             members = inner.args if inner.template and is_list_template(inner.template) else (inner,)
             # sc::shallow_history< J > / sc::deep_history< N >: J and N, entered through history
             entered = [HISTORY_TEMPLATES.get(m.template or "") for m in members]
-            members = [m.args[0] if h and m.args else m for m, h in zip(members, entered, strict=True)]
+            members = [
+                with_templates(m.args[0] if h and m.args else m, named) for m, h in zip(members, entered, strict=True)
+            ]
             inner_initial = [m.usr for m in members]
             inner_initial_history = entered if any(entered) else []
-            unresolved += [f"inner initial state: {m.unresolved}" for m in members if m.unresolved]
+            inner_args = members if any(is_templated(m) for m in members) else []
+            unresolved += [
+                f"inner initial state: {m.unresolved}" for m in members if m.unresolved and not is_templated(m)
+            ]
         history = "none"
         if len(args) > 3:
             history = HISTORY_MODE_VALUES.get(args[3].value, "none")
@@ -165,7 +187,9 @@ class ClassVisitor:
             inner_initial_history=inner_initial_history,
             history=history,
             unresolved=unresolved,
-            context_parameter=parameter,
+            parameters=[c.spelling for c in cls.get_children() if c.kind in TEMPLATE_PARAMETER_KINDS],
+            context_arg=context_arg,
+            inner_args=inner_args,
         )
         for member in cls.get_children():
             if member.kind in TYPEDEF_KINDS:
@@ -180,6 +204,17 @@ class ClassVisitor:
                 fact.reactions_typedefs.append(inherited)
         self.facts.states.append(fact)
         return fact
+
+    def templates_named(self, cls: ci.Cursor) -> dict[str, tuple[str, str]]:
+        """(USR, qualified name) of each class template a class's base clause names, by
+        its name: what a dependent type names only in its spelling (``typename Outer<
+        M >::template orthogonal< 1 >``) is found among them."""
+        named = {}
+        for base in cls.get_children():
+            if base.kind == K.CXX_BASE_SPECIFIER:
+                for ref in refs_in(base, {K.CLASS_TEMPLATE}):
+                    named.setdefault(ref.spelling, self.names.name_of(primary(ref.referenced)))
+        return named
 
     def inherited_reactions(self, cls: ci.Cursor, subst: dict, depth: int = 0) -> ReactionsTypedef | None:
         """The reactions typedef of a project class template the class derives from:
@@ -241,7 +276,8 @@ class ClassVisitor:
                     reaction.history = HISTORY_TEMPLATES[target.template]
                     target = target.args[0] if target.args else TypeArg(unresolved="history default")
                 reaction.target = target.usr
-                if target.unresolved:
+                reaction.target_arg = target if is_templated(target) else None
+                if target.unresolved and reaction.target_arg is None:
                     typedef.unresolved = f"transition target: {target.unresolved}"
             if len(element.args) >= ACTION_ARITY.get(kind, 99) and computed:
                 context, action = element.args[ACTION_ARITY[kind] - 2 : ACTION_ARITY[kind]]

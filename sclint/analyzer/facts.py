@@ -26,7 +26,7 @@ class TypeArg:
     usr: str | None = None
     name: str = ""
     template: str | None = None
-    args: tuple = ()
+    args: tuple[TypeArg, ...] = ()
     value: int | None = None
     unresolved: str | None = None
 
@@ -42,6 +42,7 @@ class ReactionFact:
     history: str | None = None
     action: str | None = None
     recovered: bool = False  # read from tokens, not from clang's types
+    target_arg: TypeArg | None = None  # the target as written, when it is a template's (see StateFact)
 
 
 @dataclass
@@ -82,9 +83,14 @@ class StateFact:
     react_decls: list[ReactDecl] = field(default_factory=list)
     unresolved: list[str] = field(default_factory=list)
     recovered: bool = False  # its base clause read from tokens, not from clang's types
-    #: The context is this state template's own parameter (``template< class M > struct
-    #: S : sc::simple_state< S< M >, M >``): its name, for merge.py to bind to a machine.
-    context_parameter: str | None = None
+    #: A class template's parameters, in order. One whose context names them (``template<
+    #: class M > struct S : sc::simple_state< S< M >, M >``, Boost's own tests) is a
+    #: state for each set of arguments the machines give it: merge.py makes them.
+    parameters: list[str] = field(default_factory=list)
+    #: The context, and the inner initial states, as written, when they are templates'
+    #: (``Outer< M >::orthogonal< 1 >``, ``Spare< Self< M > >``); None, empty: they are not.
+    context_arg: TypeArg | None = None
+    inner_args: list[TypeArg] = field(default_factory=list)
 
 
 @dataclass
@@ -97,6 +103,7 @@ class MachineFact:
     kind: str  # "sync" or "async"
     initial: str | None  # USR
     recovered: bool = False  # its base clause read from tokens, not from clang's types
+    initial_arg: TypeArg | None = None  # the initial state as written, when it is a template's
 
 
 @dataclass

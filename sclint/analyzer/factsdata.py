@@ -332,9 +332,18 @@ def _codec(hint, leaf: Decoder | None = None) -> tuple[Encoder, Decoder]:
         return (dict if plain else lambda value: {key: encode(item) for key, item in value.items()}), _mapping(
             _decode_text, decode
         )
+    if isinstance(hint, type) and dataclasses.is_dataclass(hint) and hint in _RECORDS_MADE:
+        # a field of its own type (TypeArg.args): its codec, once it is made
+        return (lambda value: _record(hint)[0](value)), (lambda value: _record(hint)[1](value))
     if isinstance(hint, type) and dataclasses.is_dataclass(hint):
+        _RECORDS_MADE.add(hint)
         return _record(hint)
     raise TypeError(f"factsdata cannot store {hint!r}: teach _codec this type")
+
+
+#: The dataclasses whose codec is made or being made: one that holds values of its own
+#: type reads and writes them through its codec once it is there.
+_RECORDS_MADE: set[type] = set()
 
 
 def codec(cls: type[_T]) -> tuple[Callable[[_T], Any], Callable[[object], _T]]:
@@ -365,7 +374,10 @@ def from_data(data: object) -> TUFacts:
         shown = repr(found)[:80] if isinstance(found, str) else "no format"
         raise FactsDataError(f"not {FORMAT} data ({shown})")
     _, decode = codec(TUFacts)
-    return decode({key: value for key, value in data.items() if key != "format"})
+    try:
+        return decode({key: value for key, value in data.items() if key != "format"})
+    except RecursionError:  # a written type nested past Python's stack (TypeArg.args)
+        raise FactsDataError("nested too deeply to be sclint's") from None
 
 
 def files_named(facts: TUFacts) -> set[str]:

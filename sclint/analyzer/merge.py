@@ -23,7 +23,9 @@ from sclint.analyzer.facts import (
     TimerFact,
     TimerStopFact,
     TUFacts,
+    TypeArg,
 )
+from sclint.analyzer.instances import Instances, is_template_of_states
 from sclint.model import (
     Diagnostic,
     Event,
@@ -66,6 +68,7 @@ class Merger:
         self.definitions: dict[str, Location] = {}  # USR -> where its class is defined
         self.written: dict[str, list[str]] = {}  # TUFacts.written_names of every TU
         self._bodies_by_state: dict[str, list] | None = None
+        self.template_of: dict[str, str] = {}  # a state made of a class template -> the template
 
     def add(self, facts: TUFacts) -> None:
         self.files.append(facts.file)
@@ -164,37 +167,35 @@ class Merger:
             self.bodies.setdefault((body.state, body.event), []).append(body)
         self._bodies_by_state = None
 
-    def bind_machine_parameters(self) -> None:
-        """States templated on their machine (``template< class M > struct S :
-        sc::simple_state< S< M >, M >``, as Boost.Statechart's own tests write them) get
-        the machine whose initial state they are, or that a state of it enters: every
-        instantiation of a class-template machine has these same states."""
-        unbound = {usr for usr, s in self.states.items() if s.context is None and s.context_parameter}
-        if not unbound:
-            return
-        pending = [(m.initial, usr) for usr, m in self.machines.items() if m.initial in unbound]
-        while pending:
-            usr, machine = pending.pop()
-            if usr not in unbound:
-                continue
-            unbound.discard(usr)
-            state = self.states[usr] = replace(self.states[usr], context=machine)
-            entered = [u for u in state.inner_initial if u]
-            entered += [r.target for t in state.reactions_typedefs for r in t.reactions if r.target]
-            entered += [t.target for _, bodies in self.bodies_of(usr) for b in bodies for t in b.transits if t.target]
-            pending += [(u, machine) for u in entered if u in unbound]
-            pending += [(u, machine) for u, s in self.states.items() if s.context == usr and u in unbound]
+    def instantiate_templates(self) -> None:
+        """States that are class templates whose context names their parameters (Boost's
+        own tests: ``S0< M >`` of a machine ``TransitionTest< T >``, the spare state
+        ``Default0< S1< M > >`` in a region of ``S1``) are, as C++ makes them, one state
+        for each set of arguments that a machine, a state or a reaction gives the
+        template; named with its arguments (``Default0<S1>``) but for the machine's, so
+        that every instantiation of a class-template machine has these same states."""
+        patterns = {usr: s for usr, s in self.states.items() if is_template_of_states(s)}
+        made = Instances(self, patterns)
+        for usr, machine in list(self.machines.items()):
+            if machine.initial_arg is not None:
+                self.machines[usr] = replace(machine, initial=made.value(machine.initial_arg, {}, usr))
+        states = {usr: made.placed(s, {}) for usr, s in self.states.items() if usr not in patterns}
+        made.enter_through_bodies()
+        states |= {u: s for u, s in patterns.items() if u not in made.instantiated} | made.states
+        bare = patterns.keys() - states.keys()
+        self.states = {usr: made.settled(s, bare) for usr, s in states.items()}
+        self.template_of = made.template_of
+        self._bodies_by_state = None
 
     def unplaced(self) -> list[Unplaced]:
         found = []
         for fact in self.states.values():
             if self.machine_of(fact) is not None:
                 continue
-            if fact.context_parameter:
-                why = (
-                    f"its context is its template parameter '{fact.context_parameter}', "
-                    "and no machine sclint saw enters it"
-                )
+            if is_template_of_states(fact):
+                parameter = fact.context_arg.name if fact.context_arg.name in fact.parameters else None
+                context = f"its template parameter '{parameter}'" if parameter else "made of its template parameters"
+                why = f"its context is {context}, and no machine sclint saw enters it"
             elif fact.context:
                 why = "its context leads to no machine sclint saw"
             else:  # say why, when the facts do (a name no file declares, in a partial build)
@@ -205,7 +206,7 @@ class Merger:
 
     def build(self, failures: Sequence[Failure] = ()) -> Model:
         self.use_declared_names()
-        self.bind_machine_parameters()
+        self.instantiate_templates()
         model = Model(names=dict(self.names))
         for usr, fact in sorted(self.machines.items(), key=lambda item: natural_key(item[1].name)):
             model.machines[usr] = Machine(
@@ -325,7 +326,9 @@ class Merger:
         return "runs"
 
     def bodies_of(self, state: str) -> list[tuple[str | None, list[ReactBody]]]:
-        """(event, react() bodies) of one state, in a stable order."""
+        """(event, react() bodies) of one state (of its class template, for a state made
+        of one), in a stable order."""
+        state = self.template_of.get(state, state)
         if self._bodies_by_state is None:  # indexed once: a scan per state was quadratic
             self._bodies_by_state = {}
             for (owner, event), bodies in sorted(self.bodies.items(), key=lambda item: str(item[0])):
@@ -365,7 +368,7 @@ class Merger:
         )
         declared_events = {d.event for d in fact.react_decls}
         for decl in fact.react_decls:
-            defined = bool(self.bodies.get((fact.usr, decl.event)))
+            defined = bool(self.bodies.get((self.template_of.get(fact.usr, fact.usr), decl.event)))
             state.react_methods.append(ReactMethod(decl.event, self.loc(decl.location), defined))
         for event, bodies in self.bodies_of(fact.usr):
             if event not in declared_events:  # defined, never declared in class
@@ -398,7 +401,7 @@ class Merger:
         )
         if reaction.kind != "custom":
             return built
-        bodies = self.bodies.get((fact.usr, reaction.event), [])
+        bodies = self.bodies.get((self.template_of.get(fact.usr, fact.usr), reaction.event), [])
         if not bodies:
             if any(d.event == reaction.event for d in fact.react_decls):
                 event = self.names.get(reaction.event or "", "?")
@@ -422,13 +425,20 @@ def rename_usrs(facts: TUFacts, renamed: dict[str, str]) -> TUFacts:
     def new(usr):
         return renamed.get(usr, usr)
 
+    def arg(a: TypeArg | None) -> TypeArg | None:
+        return a and replace(a, usr=new(a.usr), args=tuple(arg(x) for x in a.args))
+
     def typedef(t: ReactionsTypedef) -> ReactionsTypedef:
-        reactions = [replace(r, event=new(r.event), target=new(r.target)) for r in t.reactions]
+        reactions = [
+            replace(r, event=new(r.event), target=new(r.target), target_arg=arg(r.target_arg)) for r in t.reactions
+        ]
         return replace(t, reactions=reactions)
 
     return replace(
         facts,
-        machines=[replace(m, usr=new(m.usr), initial=new(m.initial)) for m in facts.machines],
+        machines=[
+            replace(m, usr=new(m.usr), initial=new(m.initial), initial_arg=arg(m.initial_arg)) for m in facts.machines
+        ],
         states=[
             replace(
                 s,
@@ -436,6 +446,8 @@ def rename_usrs(facts: TUFacts, renamed: dict[str, str]) -> TUFacts:
                 most_derived=new(s.most_derived),
                 context=new(s.context),
                 inner_initial=[new(u) for u in s.inner_initial],
+                context_arg=arg(s.context_arg),
+                inner_args=[arg(a) for a in s.inner_args],
                 reactions_typedefs=[typedef(t) for t in s.reactions_typedefs],
                 react_decls=[replace(d, event=new(d.event)) for d in s.react_decls],
             )

@@ -30,6 +30,7 @@ from sclint.analyzer.facts import (
     StateFact,
     Transit,
     TUFacts,
+    TypeArg,
 )
 from sclint.analyzer.libclang import location
 from sclint.analyzer.statechart import (
@@ -42,7 +43,7 @@ from sclint.analyzer.statechart import (
     SC,
     STATE_BASES,
 )
-from sclint.analyzer.templates import CLASS_KINDS, Names, primary, qualname
+from sclint.analyzer.templates import CLASS_KINDS, Names, is_templated, primary, qualname
 from sclint.analyzer.tokens import (
     declared_by_macros,
     directive_end_offset,
@@ -82,6 +83,12 @@ def class_written(tokens: list[str]) -> str:
     """The class a template argument names, without its own template arguments."""
     head = tokens[: tokens.index("<")] if "<" in tokens else tokens
     return spelled_name(head)
+
+
+def history_default(tokens: list[str]) -> list[str]:
+    """``sc::deep_history< S >`` -> the tokens of S."""
+    use = template_use(tokens)
+    return use[1][0] if use is not None and use[1] else tokens
 
 
 def history_target(tokens: list[str]) -> tuple[str | None, str]:
@@ -568,7 +575,7 @@ class Recovery:
         for member, start, written in own:
             if member in readable:
                 continue
-            typedef = self.typedef_read(member, written, view, location(code.tokens[start]))
+            typedef = self.typedef_read(member, written, view, location(code.tokens[start]), fact.parameters)
             if typedef is None:
                 continue
             if is_written_list(written):  # each entry where it is written
@@ -590,7 +597,7 @@ class Recovery:
             inherited = self.base_member(view, "reactions", 0)
             if inherited is not None:
                 written, owner, where = inherited
-                typedef = self.typedef_read("reactions", written, owner, where or fact.location)
+                typedef = self.typedef_read("reactions", written, owner, where or fact.location, fact.parameters)
                 if typedef is not None:
                     fact.reactions_typedefs = [t for t in fact.reactions_typedefs if t.member != "reactions"]
                     fact.reactions_typedefs.append(typedef)
@@ -605,10 +612,12 @@ class Recovery:
         """A react() whose event clang did not resolve, as its tokens name it (once every class is known)."""
         fact.react_decls.append(ReactDecl(self.class_usr(event, fact.name), where))
 
-    def typedef_read(self, member: str, written: list[str], view: View, where) -> ReactionsTypedef | None:
+    def typedef_read(
+        self, member: str, written: list[str], view: View, where, parameters: list[str]
+    ) -> ReactionsTypedef | None:
         """The reactions a member type lists, read from tokens; None when it lists none
         (another member type), but ``reactions`` itself is always one: when sclint
-        cannot read it, it says so."""
+        cannot read it, it says so.  ``parameters``: the state's template parameters."""
         entries = self.entries(written, view, where, 0)
         uses = [(template_use(e.tokens), e) for e in entries or []]
         if not any(use is not None and use[0] in REACTION_NAMES for use, _ in uses):
@@ -618,10 +627,10 @@ class Recovery:
             return ReactionsTypedef(member, where, [], why)
         typedef = ReactionsTypedef(member, where)
         for use, entry in uses:
-            self.reaction(typedef, use, entry.where, entry.scope)
+            self.reaction(typedef, use, entry.where, entry.scope, parameters)
         return typedef
 
-    def reaction(self, typedef: ReactionsTypedef, element, where, scope: str) -> None:
+    def reaction(self, typedef: ReactionsTypedef, element, where, scope: str, parameters: list[str]) -> None:
         if element is None or element[0] not in REACTION_NAMES:
             typedef.unresolved = "an element of the reactions list is not a reaction sclint can read"
             return
@@ -635,12 +644,31 @@ class Recovery:
             if kind == "transition" and len(args) > 1:
                 reaction.history, written = history_target(args[1])
                 reaction.target = self.state_usr(written, scope)
-                if reaction.target is None:
+                target = history_default(args[1]) if reaction.history else args[1]
+                arg = self.written_arg(target, scope, parameters)
+                reaction.target_arg = arg if arg is not None and is_templated(arg) else None
+                if reaction.target is None and reaction.target_arg is None:
                     typedef.unresolved = f"transition target '{written}' names no state sclint knows"
             if len(args) >= ACTION_ARITY.get(kind, 99):
                 reaction.action = self.action(args[-1], scope)
 
         self.pending.append(resolve)
+
+    def written_arg(self, tokens: list[str], scope: str, parameters: list[str]) -> TypeArg | None:
+        """A type as written (``Spare< Outer< M > >``, ``M``) as a TypeArg: a template
+        parameter of the state, or a class sclint knows with its arguments; None: neither."""
+        words = [t for t in tokens if t not in ("typename", "template", "struct", "class")]
+        if len(words) == 1 and words[0] in parameters:
+            return TypeArg(name=words[0], unresolved=f"template parameter '{words[0]}'")
+        use = template_use(words)
+        usr = self.state_usr(class_written(words), scope) if use is not None else None
+        if usr is None:
+            return None
+        args = [self.written_arg(a, scope, parameters) for a in use[1]]
+        if None in args:
+            return None
+        name = self.facts.names[usr]
+        return TypeArg(usr=usr, name=name, template=name if args else None, args=tuple(args))
 
     def entries(self, written: list[str], view: View, where, depth: int) -> list[Entry] | None:
         """The entries of the reactions list a member type names, in the order Boost

@@ -3,6 +3,7 @@ arguments through wrapper templates, Boost.Statechart bases seen through CRTP he
 
 from __future__ import annotations
 
+import re
 from collections import deque
 
 from clang import cindex as ci
@@ -83,6 +84,32 @@ def refs_in(cursor: ci.Cursor, kinds: set) -> deque:
     return found
 
 
+#: ``typename Outer< M >::template orthogonal< 1 >`` as clang spells it: a region of a
+#: state that depends on template parameters.
+DEPENDENT_ORTHOGONAL = re.compile(r"(?:typename )?(?P<outer>.+?)::(?:template )?orthogonal<(?P<region>\d+)>")
+
+
+def written_type(spelling: str, subst: dict) -> TypeArg:
+    """A dependent type as clang spells it (``Outer< M >``, ``M``): a parameter the
+    wrapper's arguments give (``subst``, by spelling), else one of the template's own
+    (a name), or a class template, its name as written, its USR for the caller to find."""
+    spelling = spelling.removeprefix("typename ").removeprefix("template ").strip()
+    if spelling in subst:
+        return subst[spelling]
+    if "<" not in spelling:
+        return TypeArg(name=spelling, unresolved=f"template parameter '{spelling}'")
+    name = spelling[: spelling.index("<")].strip()
+    args = tuple(written_type(a, subst) for a in template_argument_spellings(spelling))
+    return TypeArg(name=name, template=name, args=args, unresolved=f"class template '{name}' as written")
+
+
+def is_templated(arg: TypeArg) -> bool:
+    """Whether a written type is a template's: a template parameter, a specialization
+    (``Spare< Outer >``) or a region of one (``Outer< M >::orthogonal< 1 >``)."""
+    is_parameter = arg.usr is None and (arg.unresolved or "").startswith("template parameter")
+    return is_parameter or bool(arg.args) and (arg.usr is not None or arg.template == ORTHOGONAL_TEMPLATE)
+
+
 class Names:
     """Qualified names by USR: those the facts mention (``recorded``), and a cache."""
 
@@ -126,6 +153,10 @@ class TemplateResolver:
         if decl.kind == K.NO_DECL_FOUND:
             decl = t.get_canonical().get_declaration()
         if decl.kind == K.NO_DECL_FOUND:
+            region = DEPENDENT_ORTHOGONAL.fullmatch(t.spelling)
+            if region is not None:
+                outer = written_type(region["outer"], subst)
+                return TypeArg(template=ORTHOGONAL_TEMPLATE, value=int(region["region"]), args=(outer,))
             why = "template parameter" if t.get_canonical().spelling.startswith("type-parameter") else "type"
             return TypeArg(name=t.spelling, unresolved=f"{why} '{t.spelling}'")
         main = primary(decl)

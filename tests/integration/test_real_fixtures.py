@@ -296,17 +296,17 @@ LISTING_DRIVER = """\
 #include <boost/type_traits/add_pointer.hpp>
 #include <iostream>
 #include <typeinfo>
-struct Print {{
+struct Print {
   const char * state;
   template< class R > void operator()( R * ) const
-  {{ std::cout << state << "|" << boost::core::demangle( typeid( R ).name() ) << "\\n"; }}
-}};
+  { std::cout << state << "|" << boost::core::demangle( typeid( R ).name() ) << "\\n"; }
+};
 template< class S > void list( const char * name )
-{{
+{
   typedef typename boost::statechart::detail::make_list< typename S::reactions >::type reactions;  // as react_impl
-  boost::mpl::for_each< reactions, boost::add_pointer< boost::mpl::_1 > >( Print{{ name }} );
-}}
-int main() {{ {calls} return 0; }}
+  boost::mpl::for_each< reactions, boost::add_pointer< boost::mpl::_1 > >( Print{ name } );
+}
+int main() { {calls} return 0; }
 """
 BOOST_KINDS = {
     "transition": "transition",
@@ -336,15 +336,21 @@ def member_named(spelling: str) -> str:
     return re.split(r"[<(]", re.sub(r"^&(\(\w+ )?", "", spelling), maxsplit=1)[0]
 
 
-def boost_reactions(case: Path, states: list[str], tmp_path: Path) -> dict[str, list[tuple]]:
+def run_against_boost(case: Path, driver: str, tmp_path: Path) -> str:
+    """What a driver program prints, built with g++ on the fixture and real Boost; the
+    driver includes the fixture's one source, ``{source}``, and the folders it needs."""
     (source,) = sorted(case.glob("*.cpp"))
+    (tmp_path / "driver.cpp").write_text(driver.replace("{source}", str(source)))
+    program = tmp_path / "driver"
+    flags = [f"-I{case}", f"-I{case / 'include'}"]
+    subprocess.run(["g++", "-std=c++17", *flags, str(tmp_path / "driver.cpp"), "-o", str(program)], check=True)
+    return subprocess.run([program], capture_output=True, text=True, check=True).stdout
+
+
+def boost_reactions(case: Path, states: list[str], tmp_path: Path) -> dict[str, list[tuple]]:
     calls = " ".join(f'list< ::{name} >( "{name}" );' for name in states)
-    driver = tmp_path / "listing.cpp"
-    driver.write_text(LISTING_DRIVER.format(source=source, calls=calls))
-    program = tmp_path / "listing"
-    subprocess.run(["g++", "-std=c++17", f"-I{case / 'include'}", str(driver), "-o", str(program)], check=True)
     listed: dict[str, list[tuple]] = {name: [] for name in states}
-    for line in subprocess.run([program], capture_output=True, text=True, check=True).stdout.splitlines():
+    for line in run_against_boost(case, LISTING_DRIVER.replace("{calls}", calls), tmp_path).splitlines():
         state, spelling = line.split("|")
         template, args = boost_arguments(spelling)
         kind = BOOST_KINDS[template]
@@ -370,3 +376,108 @@ def test_reactions_are_those_of_boosts_own_lists(name, partial, tmp_path):
         targets = r["targets"] if r["kind"] == "transition" else []
         ours[r["state"]].append((r["kind"], r["event"], targets, r["action"] if r["kind"] == "transition" else None))
     assert ours == boost_reactions(case, sorted(ours), tmp_path)
+
+
+#: The states a machine is in, as Boost has them: after initiate() and after each event,
+#: every innermost state and the outer states around it, each with its outer state.
+CONFIGURATION_DRIVER = """\
+#define main fixture_main
+#include "{source}"
+#undef main
+#include <boost/core/demangle.hpp>
+#include <iostream>
+#include <typeinfo>
+template< class M > void show( const M & machine )
+{
+  for ( typename M::state_iterator leaf = machine.state_begin(); leaf != machine.state_end(); ++leaf )
+  {
+    for ( const typename M::state_base_type * state = &*leaf; state != 0; state = state->outer_state_ptr() )
+    {
+      const typename M::state_base_type * outer = state->outer_state_ptr();
+      std::cout << boost::core::demangle( typeid( *state ).name() ) << "|"
+                << ( outer ? boost::core::demangle( typeid( *outer ).name() ) : "" ) << "\\n";
+    }
+  }
+  std::cout << "--\\n";
+}
+int main()
+{
+  {machine} machine;
+  machine.initiate();
+  show( machine );
+  {events}
+  return 0;
+}
+"""
+
+
+def boost_configurations(case: Path, machine: str, events: list[str], tmp_path: Path) -> list[set[tuple[str, str]]]:
+    """Each configuration as (state, outer state) pairs, the machine's own arguments
+    left out of the names (``rig::Spare1<rig::Powered<rig::Rig<rig::Quiet> > >`` is
+    ``rig::Spare1<rig::Powered>``), as sclint names the states of a class-template machine."""
+    sent = " ".join(f"machine.process_event( {event}() ); show( machine );" for event in events)
+    driver = CONFIGURATION_DRIVER.replace("{machine}", machine).replace("{events}", sent)
+    printed = run_against_boost(case, driver, tmp_path)
+    own = re.compile(r"<" + re.escape(machine.replace(" ", "")).replace(">", " ?>") + r" ?>")
+
+    def named(spelling: str) -> str:
+        return own.sub("", spelling.replace(" >", ">").replace("< ", "<").replace(", ", ","))
+
+    return [
+        {tuple(named(part) for part in line.split("|")) for line in block.splitlines()}
+        for block in printed.split("--\n")
+        if block.strip()
+    ]
+
+
+@pytest.mark.skipif(shutil.which("g++") is None, reason="g++ is not installed")
+@pytest.mark.parametrize("partial", [False, True], ids=["full", "partial"])
+@pytest.mark.parametrize(
+    ("name", "machine", "events"),
+    [
+        ("templated_states_through_wrappers", "rig::Rig<rig::Quiet>", ["rig::EvLift", "rig::EvStall"]),
+        ("class_template_machine", "tick::Counter<tick::Loud>", ["tick::EvTick", "tick::EvTick"]),
+    ],
+)
+def test_states_are_those_boost_enters(name, machine, events, partial, tmp_path):
+    """Differential: the machine's initial configuration is the one Boost enters, and
+    every state Boost is in after the events, with its outer state, is in the model."""
+    model = analysed(REAL / name, partial).to_json()
+    (ours,) = model["machines"]
+    parent = {s["name"]: s["parent"] for s in ours["states"]}
+    entered, pending = set(), list(ours["initial"])
+    while pending:
+        state = pending.pop()
+        entered.add(state)
+        pending += next(s["initial"] for s in ours["states"] if s["name"] == state)
+    configurations = boost_configurations(REAL / name, machine, events, tmp_path)
+    boost_parent = {state: outer or ours["name"] for state, outer in set().union(*configurations)}
+    assert {state for state, _ in configurations[0]} == entered
+    assert {state: parent.get(state) for state in boost_parent} == boost_parent
+
+
+def test_a_template_of_states_named_without_its_arguments_is_said_unresolved(tmp_path):
+    """A react()'s transit< Spare< Top > >() reaches sclint as the template alone: no
+    guess among the states made of it, and no 'not a state' finding."""
+    from sclint.config import Config
+    from sclint.lint import lint
+
+    (tmp_path / "spare.cpp").write_text(
+        "#include <boost/statechart/state_machine.hpp>\n#include <boost/statechart/simple_state.hpp>\n"
+        "#include <boost/statechart/custom_reaction.hpp>\n#include <boost/statechart/event.hpp>\n"
+        "#include <boost/mpl/list.hpp>\nnamespace sc = boost::statechart;\n"
+        "struct EvRestart : sc::event< EvRestart > {};\nstruct Top;\n"
+        "struct Plain : sc::state_machine< Plain, Top > {};\n"
+        "template< class Outer > struct Spare : sc::simple_state< Spare< Outer >, Outer > {};\n"
+        "struct Top : sc::simple_state< Top, Plain, boost::mpl::list< Spare< Top > > > {\n"
+        "  typedef sc::custom_reaction< EvRestart > reactions;\n"
+        "  sc::result react( const EvRestart & ) { return transit< Spare< Top > >(); }\n};\n"
+    )
+    model = model_of(tmp_path / "spare.cpp")
+    states = {s.name: s for s in model.states()}
+    assert sorted(states) == ["Spare<Top>", "Top"]
+    assert states["Spare<Top>"].parent == states["Top"].usr
+    assert states["Top"].unresolved == [
+        "react()'s transit<> names the class template 'Spare' alone: which of its states is unknown"
+    ]
+    assert not [f for f in lint(model, Config()) if f.rule == "SC404"]

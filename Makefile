@@ -50,12 +50,13 @@ demo: debian-packages $(INSTALLED)
 	@ls out/*.svg | sed 's/^/  /;s/$$/   diagram/'
 
 # ruff first ([tool.ruff] in pyproject.toml): a lint error fails in seconds, not after the suite.
+# --durations: the 15 slowest tests close the output (bench/RESULTS.md, "Test suite time").
 # The tests also pip-install sclint into a venv of the oldest and of the newest Python
 # they find (pyenv's, else python3.X on PATH; tests/integration/test_python_versions.py).
 test: PACKAGES = $(TEST_PACKAGES)
 test: debian-packages $(INSTALLED) $(RENDERERS) $(PLANTUML)
 	$(BIN)/ruff check .
-	$(BIN)/pytest -n $(JOBS) -q
+	$(BIN)/pytest -n $(JOBS) -q --durations=15
 
 # tests/unit: pure Python, no parse, renderer or browser (the pre-filter's tests read the
 # C++ standard library's headers, which libboost-dev brings).

@@ -255,11 +255,11 @@ class Merger:
         in the machine its events reach); a timer whose machine sclint cannot tell, and
         every hand-off, in ``model.handoffs`` for ``check -v``."""
         stops: dict[str, list[tuple[str | None, TimerStop]]] = {}
-        for fact in sorted(self.timer_stops.values(), key=lambda f: f.location):
-            state, machine = self.placed(fact.owner)
-            context = self.context(fact.function, fact.name, state)
-            stop = TimerStop(self.loc(fact.location), fact.call, context, state, fact.name)
-            stops.setdefault(fact.timer, []).append((machine, stop))
+        for stopping in sorted(self.timer_stops.values(), key=lambda f: f.location):
+            state, machine = self.placed(stopping.owner)
+            context = self.context(stopping.function, stopping.name, state)
+            stop = TimerStop(self.loc(stopping.location), stopping.call, context, state, stopping.name)
+            stops.setdefault(stopping.timer, []).append((machine, stop))
         for fact in sorted(self.timers.values(), key=lambda f: f.location):
             state, machine = self.placed(fact.owner)
             deliveries = tuple(
@@ -298,10 +298,10 @@ class Merger:
             )
             timer.on_exit = self.on_exit(fact, timer)
             model.machines[machine].timers.append(timer)
-        for fact in self.handoffs.values():
-            events = tuple(e for e in fact.events if e in self.events)
+        for handed in self.handoffs.values():
+            events = tuple(e for e in handed.events if e in self.events)
             if events:
-                model.handoffs.append(Handoff(self.loc(fact.location), fact.callee, fact.how, events))
+                model.handoffs.append(Handoff(self.loc(handed.location), handed.callee, handed.how, events))
         model.handoffs.sort()
 
     @staticmethod

@@ -301,10 +301,12 @@ def owner_of(function: ci.Cursor) -> str:
 def timer_fact(arm: Arm, site: dict) -> TimerFact:
     timer, duration = arm.timer, arm.duration
     assert isinstance(timer, TimerRef) and isinstance(duration, Duration)
+    # the function's own arms: every value is its own, none a parameter's (see depends)
     deliveries = [
         Delivery(event, send.receiver, send.location)
         for send in arm.sends
-        for event in send.events  # type: ignore[union-attr]
+        if not isinstance(send.events, Param) and not isinstance(send.receiver, Param)
+        for event in send.events
     ]
     return TimerFact(
         api=arm.api,
@@ -341,7 +343,7 @@ class _Walk:
         self.stops: list[Stop] = []
         self.handoffs: list | None = None  # HandoffFacts, when the walk is a definition's own
         #: The duration last given to each timer (by key, or parameter position).
-        self.expiry: dict[str | int, Duration] = {}
+        self.expiry: dict[str | int, Duration | Param] = {}
         self.declarations: dict[str, ci.Cursor] = {}  # timer variables, by USR
 
     def visit(self, node: ci.Cursor, in_lambda: bool) -> None:
@@ -478,7 +480,7 @@ class _Walk:
                 events, how = self.visitor.sent_classes(argument), "the event"
             else:
                 continue
-            if events:
+            if events and self.handoffs is not None:
                 shown = qualname(callee) if callee is not None else name
                 self.handoffs.append(HandoffFact(shown or name, how, events, location(argument)))
 

@@ -289,7 +289,7 @@ def render(model: Model, findings: list[Finding], format: str = "text") -> str:
     layout = {"text": aligned, "markdown": markdown_table}.get(format)
     if layout is None:
         raise ValueError(f"unknown table format {format!r} (one of {', '.join(FORMATS)})")
-    heading = HEADINGS
+    heading: tuple[str, ...] = HEADINGS
     if not any(line[TIMER_COLUMN] for line in table):  # a column of blanks says nothing
         heading, table = without(TIMER_COLUMN, heading), [without(TIMER_COLUMN, line) for line in table]
     stats_heading, stats_lines = statistic_rows(statistics(model, findings))

@@ -75,6 +75,6 @@ def _may_run_while_pending(machine, earlier: Timer, later: Timer) -> bool:
         return True  # pending whatever state is active
     if later.context == "entry" and (later.state == earlier.state or later.state in machine.ancestors(earlier.state)):
         return False  # entering it (or an outer state) means the earlier state was exited
-    if later.context == "exit":
+    if later.context == "exit" or later.state is None or earlier.state is None:
         return False
     return may_be_active_together(machine, later.state, earlier.state)

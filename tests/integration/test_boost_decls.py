@@ -50,7 +50,17 @@ def bundled_model(paths, extra):
     return merger.build([]), real_headers, seconds
 
 
-@pytest.mark.parametrize("paths, extra", [c[1:] for c in CASES], ids=[c[0] for c in CASES])
+def uses_asio(paths) -> bool:
+    """Whether a case includes Boost.Asio, which the bundled headers do not declare (the
+    README: a program including other Boost libraries needs Boost installed)."""
+    files = [f for p in paths for f in ([p] if p.is_file() else p.rglob("*.[ch]pp"))]
+    return any("#include <boost/asio" in f.read_text(encoding="utf-8", errors="replace") for f in files)
+
+
+BUNDLED_CASES = [c for c in CASES if not uses_asio(c[1])]
+
+
+@pytest.mark.parametrize("paths, extra", [c[1:] for c in BUNDLED_CASES], ids=[c[0] for c in BUNDLED_CASES])
 def test_bundled_headers_give_the_real_boost_model(paths, extra):
     real = model_of(*paths, extra=extra)
     bundled, real_headers, seconds = bundled_model(paths, extra)

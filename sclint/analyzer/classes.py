@@ -251,7 +251,7 @@ class ClassVisitor:
                 why = f"reactions is '{written.spelling}', which is no reaction list sclint can read"
                 return ReactionsTypedef("reactions", location(member), [], why)
             return None
-        actions = refs_in(source, {K.CXX_METHOD}) if not computed else deque()
+        actions = self.actions_in(source) if not computed else deque()
         element_refs = deque(
             ref
             for ref in refs_in(source, {K.CLASS_TEMPLATE})
@@ -287,10 +287,34 @@ class ClassVisitor:
                         typedef.unresolved = f"action of a {kind}: {action.unresolved}"
             elif len(element.args) >= ACTION_ARITY.get(kind, 99):
                 # a helper's member typedef (``BackToIdle< EvStop >::reaction``) holds its own action
-                own = refs_in(helper, {K.CXX_METHOD}) if helper is not None else actions
-                reaction.action = qualname(own.popleft()) if own else None
+                own = self.actions_in(helper) if helper is not None else actions
+                reaction.action, why = own.popleft() if own else (None, None)
+                if why is not None:
+                    typedef.unresolved = f"action of a {kind}: {why}"
             typedef.reactions.append(reaction)
         return typedef
+
+    def actions_in(self, source: ci.Cursor) -> deque[tuple[str | None, str | None]]:
+        """The member functions a reactions list gives as actions, in source order, each
+        as (qualified name, None), or (None, why not) for one whose class sclint cannot
+        tell. In a class template clang leaves ``&S0< M >::Transit`` dependent, naming
+        no method: its class template is the one written, its name the last token."""
+        found: deque[tuple[str | None, str | None]] = deque()
+        for node in source.walk_preorder():
+            if node.kind != K.DECL_REF_EXPR:
+                continue
+            ref = node.referenced
+            if ref is not None:
+                if ref.kind == K.CXX_METHOD:
+                    found.append((qualname(ref), None))
+                continue
+            owner = next((c.referenced for c in node.get_children() if c.kind in (K.TEMPLATE_REF, K.TYPE_REF)), None)
+            tokens = [t.spelling for t in node.get_tokens()]
+            if owner is not None and owner.kind in CLASS_KINDS and len(tokens) > 1 and tokens[-2] == "::":
+                found.append((f"{self.names.qualname(primary(owner))}::{tokens[-1]}", None))
+            else:
+                found.append((None, f"'&{''.join(tokens)}' names a member of a class sclint cannot tell"))
+        return found
 
     @staticmethod
     def helper_typedefs(written, count: int) -> list:

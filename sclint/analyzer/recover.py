@@ -788,8 +788,17 @@ class Recovery:
         return self.codes[usr]
 
     def action(self, tokens: list[str], scope: str) -> str | None:
-        """``& Class :: member`` -> the member's qualified name, its class looked up."""
-        written = spelled_name([t for t in (tokens[: tokens.index("<")] if "<" in tokens else tokens) if t != "&"])
+        """``& Class :: member`` -> the member's qualified name, its class looked up; its
+        template arguments (``& S0< M > :: Transit``, in a class template) left out."""
+        outside, depth = [], 0
+        for token in tokens:
+            if token == "<":
+                depth += 1
+            elif token in (">", ">>"):
+                depth = max(0, depth - len(token))
+            elif depth == 0 and token != "&":
+                outside.append(token)
+        written = spelled_name(outside)
         owner, _, member = written.rpartition("::")
         if not owner or not is_identifier(member):
             return None

@@ -189,12 +189,14 @@ def machine_diff(base: Side, old: Machine | None, head: Side, new: Machine | Non
             reactions[change] += found
     initial = {}
     if old and new:
-        before = [renamed.get(base.model.name(usr), base.model.name(usr)) for usr in old.initial]
-        after = [head.model.name(usr) for usr in new.initial]
-        if before != after:
-            initial = {"initial": {"base": before, "head": after}}
+        was_initial = [renamed.get(base.model.name(usr), base.model.name(usr)) for usr in old.initial]
+        now_initial = [head.model.name(usr) for usr in new.initial]
+        if was_initial != now_initial:
+            initial = {"initial": {"base": was_initial, "head": now_initial}}
+    shown = new or old
+    assert shown is not None, "a machine of the base, of the head or of both"
     return {
-        "name": (new or old).name,
+        "name": shown.name,
         "change": "added" if old is None else "removed" if new is None else "changed",
         **initial,
         "states": states,

@@ -152,9 +152,12 @@ class FindingsMemo:
         if self._moved(stored, self._displayed) != report:
             return  # a file name that would not read back as it is shown: not remembered
         paths = sorted(set(inputs) | _files_named(stored))
-        stamps = [_stamp(path) for path in paths]
-        if None in stamps or any(mtime >= self.started_ns for _, mtime in stamps):
-            return  # a file vanished, is no regular file or changed during the run: nothing to trust
+        stamps: list[tuple[int, int]] = []
+        for path in paths:
+            stamp = _stamp(path)
+            if stamp is None or stamp[1] >= self.started_ns:
+                return  # a file vanished, is no regular file or changed during the run: nothing to trust
+            stamps.append(stamp)
         sizes, mtimes = zip(*stamps, strict=True) if stamps else ((), ())
         inputs_data = {"path": paths, "size": sizes, "mtime_ns": mtimes}
         self.folder.store(self.key, dumps({"format": FORMAT, "report": _encode_report(stored), "inputs": inputs_data}))

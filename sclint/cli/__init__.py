@@ -81,15 +81,18 @@ def terminal_columns() -> int:
         columns = 0
     if columns > 0:
         return columns
+    if sys.__stdout__ is None:  # no stdout
+        return 80
     try:
         return os.get_terminal_size(sys.__stdout__.fileno()).columns or 80
-    except (AttributeError, ValueError, OSError):  # no stdout, or not a terminal
+    except (ValueError, OSError):  # not a terminal, or closed
         return 80
 
 
 class ArgumentParser(argparse.ArgumentParser):
     def __init__(self, *args, **kwargs) -> None:
-        super().__init__(*args, formatter_class=HelpFormatter, **kwargs)
+        kwargs.setdefault("formatter_class", HelpFormatter)
+        super().__init__(*args, **kwargs)
 
     def error(self, message):  # argparse would exit itself; we want one line and exit 2
         raise UsageError(message)
@@ -174,10 +177,10 @@ def entry_point() -> NoReturn:
     or an interrupt exits as Python does, with its clean-up."""
     gc.set_threshold(START_COLLECTION_THRESHOLD)
     try:
-        code = main()
+        code: int | str | None = main()
     except SystemExit as exited:  # argparse's end of --help and --version (usage errors: UsageError)
         code = exited.code
-    if code not in (EXIT_CLEAN, EXIT_FINDINGS):
+    if not isinstance(code, int) or code not in (EXIT_CLEAN, EXIT_FINDINGS):
         sys.exit(code)
     try:
         sys.stdout.flush()

@@ -90,9 +90,10 @@ def check_findings(session: Session, baseline) -> tuple[Model, list[Finding], li
     request = session.request
     print_includer_notes(session)
     # the shards' facts files are no input the memo stamps: their findings are made anew
-    remembers = request.cache_dir and not request.facts
     memo = (
-        FindingsMemo(request.cache_dir, plan(request), session.config, session.scope, baseline) if remembers else None
+        FindingsMemo(request.cache_dir, plan(request), session.config, session.scope, baseline)
+        if request.cache_dir and not request.facts
+        else None
     )
     reused = memo.get() if memo else None
     if reused is not None:

@@ -6,6 +6,7 @@ from __future__ import annotations
 
 import os
 import re
+from collections.abc import Sequence
 
 from lsprotocol import types
 
@@ -75,7 +76,8 @@ def react_declaration_edit(snapshot: Snapshot, finding: Finding) -> types.TextEd
     alias = STATECHART_ALIAS.search(text)
     result = f"{alias.group(1)}::result" if alias else "boost::statechart::result"
     line_start = text.rfind("\n", 0, end) + 1
-    indent = re.match(r"[ \t]*", text[line_start:]).group()
+    closing = text[line_start:end]  # the line of the class's closing brace, up to the brace
+    indent = closing[: len(closing) - len(closing.lstrip(" \t"))]
     event = spelled_in(model.name(reaction.event), state.name)
     declaration = f"{indent}  {result} react( const {event} & );\n"
     line = text.count("\n", 0, line_start)
@@ -86,7 +88,7 @@ def react_declaration_edit(snapshot: Snapshot, finding: Finding) -> types.TextEd
     return types.TextEdit(types.Range(at, at), declaration)
 
 
-def code_actions(snapshot: Snapshot, uri: str, path: str, diagnostics: list[types.Diagnostic]) -> list:
+def code_actions(snapshot: Snapshot, uri: str, path: str, diagnostics: Sequence[types.Diagnostic]) -> list:
     actions = []
     text = snapshot.text_of(path)
     for diagnostic in diagnostics:
@@ -109,8 +111,9 @@ def code_actions(snapshot: Snapshot, uri: str, path: str, diagnostics: list[type
             at = finding.location
             if finding.rule == MISSING_REACT.id and os.path.abspath(at.file) == path and at.line == line:
                 declaration = react_declaration_edit(snapshot, finding)
-                if declaration is not None:
-                    state_uri = uri_of(snapshot.model.state(finding.subject.usr).location.file)
+                state = snapshot.model.state(finding.subject.usr)
+                if declaration is not None and state is not None:
+                    state_uri = uri_of(state.location.file)
                     actions.append(
                         types.CodeAction(
                             title="Add the missing react()",

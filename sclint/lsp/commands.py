@@ -69,7 +69,8 @@ def diagram_command(snapshot: Snapshot, arguments: tuple) -> dict | None:
         machine = next((m for m in machines if wanted in (m.name, short_name(m.name))), None)
     else:
         path = path_of(str(argument.get("uri", "")))
-        spot = argument.get("position") if isinstance(argument.get("position"), dict) else {}
+        spot = argument.get("position")
+        spot = spot if isinstance(spot, dict) else {}
         position = types.Position(int(spot.get("line", 0)), int(spot.get("character", 0)))
         machine = machine_at(snapshot, path, position) if path else None
     return diagram_of(snapshot, machine) if machine else None

@@ -29,11 +29,8 @@ def thing_at(snapshot: Snapshot, path: str, text: str, position: types.Position)
         return None
     word, column = found
     model = snapshot.model
-    named = [
-        thing
-        for thing in [*model.machines.values(), *model.states(), *model.events.values()]
-        if short_name(thing.name) == word
-    ]
+    things: list[Machine | State | Event] = [*model.machines.values(), *model.states(), *model.events.values()]
+    named = [thing for thing in things if short_name(thing.name) == word]
 
     def rank(thing) -> int:
         at = thing.location

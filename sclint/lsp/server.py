@@ -73,8 +73,8 @@ class SclintServer(LanguageServer):
                 return
             self.snapshot, self.analyzed = snapshot, texts
             if snapshot.problem:
-                message = types.ShowMessageParams(types.MessageType.Error, f"sclint: {snapshot.problem}")
-                self.window_show_message(message)
+                problem = f"sclint: {snapshot.problem}"
+                self.window_show_message(types.ShowMessageParams(types.MessageType.Error, problem))
             model = snapshot.model
             self.window_log_message(
                 types.LogMessageParams(

@@ -340,11 +340,12 @@ class _Builder:
         for state in self.machine.states.values():
             for mode in HISTORY_MODES_OF.get(state.history, ()):
                 defaults.setdefault((state.usr, mode), set())
-            for inner, mode in zip(state.initial, state.initial_history, strict=False):
-                if mode and inner in self.machine.states:  # history as inner initial state
-                    defaults.setdefault((state.usr, mode), set()).add(inner)
+            for inner, entered in zip(state.initial, state.initial_history, strict=False):
+                if entered and inner in self.machine.states:  # history as inner initial state
+                    defaults.setdefault((state.usr, entered), set()).add(inner)
         for edge in edges:
             if edge.target_kind == "history":
+                assert edge.history and edge.default, "an edge to a history pseudo-state has both (edges())"
                 defaults.setdefault((edge.target, edge.history), set()).add(edge.default)
         for (container, mode), chosen in sorted(defaults.items()):
             history = Node(

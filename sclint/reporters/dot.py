@@ -117,7 +117,7 @@ class MachineDrawing:
     def anchor_id(self, container: str) -> str:
         return f"{dot_id(container)}.anchor"
 
-    def history_id(self, container: str, mode: str) -> str:
+    def history_id(self, container: str, mode: str | None) -> str:  # mode: a history node's or edge's
         return f"{dot_id(container)}.{'H' if mode == 'shallow' else 'Hstar'}"
 
     # -- emitting -------------------------------------------------------------------

@@ -30,7 +30,7 @@ def command(level: str, message: str, properties: dict[str, str | int]) -> str:
 
 def position(location: Location) -> dict[str, str | int]:
     """file, and line and col where known (0 means unknown in the model)."""
-    known = {"file": location.file}
+    known: dict[str, str | int] = {"file": location.file}
     if location.line >= 1:
         known["line"] = location.line
         if location.column >= 1:

@@ -167,6 +167,7 @@ class MachineWriter:
                 drawn.setdefault((block, self.ids[edge.source], "[*]"), []).extend(words)
                 continue
             target = edge.default if edge.target_kind == "history" else edge.target
+            assert target is not None, "an edge to a history pseudo-state names its default (edges())"
             after = (" (custom)" if arrow.custom else "") + shadowed
             if edge.target_kind == "history":
                 after = (" (H)" if edge.history == "shallow" else " (H*)") + shadowed

@@ -21,6 +21,7 @@ import json
 import urllib.parse
 import xml.etree.ElementTree as ET
 from importlib import resources
+from typing import Any
 
 from sclint import __version__
 from sclint.findings import SEVERITIES, Finding
@@ -40,7 +41,7 @@ ASSETS = ("report.css", "report.js")
 
 
 def asset(name: str) -> str:
-    return resources.files("sclint.reporters").joinpath("report_assets", name).read_text(encoding="utf-8")
+    return resources.files("sclint.reporters").joinpath("report_assets").joinpath(name).read_text(encoding="utf-8")
 
 
 def esc(text: object) -> str:
@@ -82,7 +83,8 @@ class Page:
         return None, None
 
     def page_data(self) -> dict:
-        rows, states = [], {}
+        rows: list[dict[str, object]] = []
+        states: dict[str, dict[str, Any]] = {}  # by state key: the state's page data
         for machine in self.machines:
             namer = Namer(self.model, machine)
             drawing = self.diagrams[machine.usr]
@@ -110,9 +112,9 @@ class Page:
                     states[target]["in"].append(len(rows))
                 rows.append({"state": source, "targets": targets, "cells": row.cells()[1:]})
         for index, finding in enumerate(self.findings):
-            state, _ = self.subject_key(finding)
-            if state:
-                states[state]["findings"].append(index)
+            key, _ = self.subject_key(finding)
+            if key:
+                states[key]["findings"].append(index)
         return {
             "states": states,
             "rows": rows,
@@ -144,8 +146,8 @@ def interactive_svg(svg: str, page: Page, drawing: MachineDiagram) -> str:
             group.set("tabindex", "0")
             group.set("role", "button")
             group.set("aria-label", f"state {page.data['states'][key]['name']}")
-        elif kind in ("edge", "node") and group.get("id") in edges:  # an arrow's edges and label
-            source, targets = edges[group.get("id")]
+        elif kind in ("edge", "node") and group.get("id", "") in edges:  # an arrow's edges and label
+            source, targets = edges[group.get("id", "")]
             group.set("data-from", page.state_key[source])
             group.set("data-to", " ".join(page.state_key[t] for t in targets))
     root.set("class", "diagram")

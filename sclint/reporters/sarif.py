@@ -158,7 +158,7 @@ def render(
 
     results = []
     for finding, line_hash in zip(kept, line_hashes(kept, sources), strict=True):
-        result = {"ruleId": finding.rule}
+        result: dict[str, object] = {"ruleId": finding.rule}
         if finding.rule in rule_index:
             result["ruleIndex"] = rule_index[finding.rule]
         result |= {

@@ -291,7 +291,9 @@ class _ChartBuilder:
         if not reaction.results:
             self.used.add("react")
             return [made(None, react_unread=True)]
-        results = [(r, None) for r in RESULT_ORDER if r in reaction.results and r != "transit"]
+        results: list[tuple[str, str | None]] = [
+            (r, None) for r in RESULT_ORDER if r in reaction.results and r != "transit"
+        ]
         results = [("transit", t) for t in inside] + results
         several = len(results) + ("forward" in reaction.results) > 1
         found = []

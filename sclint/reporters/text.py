@@ -126,6 +126,6 @@ def verbose_lines(model: Model, in_scope: Callable[[str], bool]) -> list[str]:
         lines.append(f"sclint: note: {where}: {message}")
     for error in project_errors(model.diagnostics):
         if in_scope(error.file):
-            at = f"{error.file}:{error.line}:{error.column}"
-            lines.append(f"sclint: clang: {at}: {error.severity}: {error.message}")
+            where = f"{error.file}:{error.line}:{error.column}"
+            lines.append(f"sclint: clang: {where}: {error.severity}: {error.message}")
     return lines

@@ -447,6 +447,9 @@ class Model:
     #: includes, analysed as without one (through includers of their tree, else alone).
     outside_database: list[tuple[str, list[str]]] = field(default_factory=list)
     database: str | None = None  # the compile database the run used, if any
+    #: Each translation unit's project headers: those it includes below the working
+    #: directory, Boost's own aside (display paths).  Naming a source reports on them too.
+    project_includes: dict[str, list[str]] = field(default_factory=dict)
     #: Sources of the folders named that git ignores, or does not track (``--tracked``).
     left_out: list[str] = field(default_factory=list)
     unplaced: list[Unplaced] = field(default_factory=list)  # states in no machine (shown by -v)

@@ -17,12 +17,17 @@ editor.
 
 from __future__ import annotations
 
+import os
 from dataclasses import dataclass, replace
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 from sclint import UserError
 from sclint.analyzer import Request, in_scope, plan, report_scope
 from sclint.config import Config, check_selectors, find_config, load_config
+
+if TYPE_CHECKING:
+    from sclint.model import Model
 
 
 class NothingToAnalyse(UserError):
@@ -41,6 +46,25 @@ class Session:
 
     def in_scope(self, path: str) -> bool:
         return in_scope(path, self.scope)
+
+    def widen_to_included_headers(self, model: Model) -> list[str]:
+        """Add to the scope the project headers that the named sources (or the sources of
+        the named folders) include: naming ``src/lamp.cpp`` reports on ``lamp.h`` too,
+        as it does without a database, where the source is the whole model.  The
+        headers added (display paths), for the note that says so."""
+        if self.scope is None:
+            return []
+        added = sorted(
+            {
+                header
+                for unit, headers in model.project_includes.items()
+                if self.in_scope(unit)
+                for header in headers
+                if not self.in_scope(header)
+            }
+        )
+        self.scope = [*self.scope, *(os.path.abspath(header) for header in added)]
+        return added
 
     def at_checkout(self, top: str, root: str) -> Session | None:
         """The same session for the tree of another revision, checked out at ``root``

@@ -3,6 +3,7 @@ processes, or skipped by the pre-filter, merged into one model."""
 
 from __future__ import annotations
 
+import os
 from collections.abc import Callable
 from functools import partial
 from typing import TYPE_CHECKING
@@ -162,6 +163,11 @@ class Analysis:
                 inputs.update(files_named(result))
         model.inputs = sorted(inputs - {""})
         model.left_out = sorted(merger.display(file) for file in self.left_out)
+        model.project_includes = {
+            merger.display(result.file): project_headers(result.includes, merger.display)
+            for result in self.results.values()
+            if not isinstance(result, Failure) and result.includes
+        }
         database = database_of(self.request)
         model.database = merger.display(str(database)) if database else None
         model.outside_database = [
@@ -169,3 +175,11 @@ class Analysis:
             for header, commands in self.outside.items()
         ]
         return model
+
+
+def project_headers(includes: list[str], display: Callable[[str], str]) -> list[str]:
+    """The headers of ``includes`` below the working directory, Boost's own aside."""
+    from sclint.analyzer.statechart import is_boost_header
+
+    shown = (display(path) for path in includes if not is_boost_header(path))
+    return sorted(path for path in shown if not os.path.isabs(path) and not path.startswith(".."))

@@ -85,7 +85,7 @@ def check_findings(session: Session, baseline) -> tuple[Model, list[Finding], li
     analysed and linted now, and remembered for the next run."""
     from sclint.analyzer import plan
     from sclint.memo import FindingsMemo, Report
-    from sclint.reporters.text import outside_database_notes, verbose_lines
+    from sclint.reporters.text import included_headers_note, outside_database_notes, verbose_lines
 
     request = session.request
     print_includer_notes(session)
@@ -103,9 +103,12 @@ def check_findings(session: Session, baseline) -> tuple[Model, list[Finding], li
         return model, reused.findings, [REUSED, *reused.verbose]
 
     model, lint = analyze_for_linting(session, notes=False)
+    notes = included_headers_note(session.widen_to_included_headers(model))
+    for note in notes:
+        print(note, file=sys.stderr)
     findings = lint(model, session.config, scope=session.scope, baseline=baseline)
     verbose = verbose_lines(model, session.in_scope)
     if memo and not model.failures:  # a TU that gave no facts is tried again next time
-        notes = outside_database_notes(model)
+        notes = outside_database_notes(model) + notes
         memo.put(Report(findings, model.files, model.diagnostics, verbose, model.skipped, notes), model.inputs)
     return model, findings, verbose

@@ -182,8 +182,9 @@ def run(args: argparse.Namespace, extra: list[str]) -> int:
 
 
 def updating_command(argv: list[str]) -> str:
-    """The ``diagram --check`` command line without ``--check``: what writes the files it
-    compares (a pre-commit user never typed the command the hook ran)."""
+    """The ``diagram --check`` command line without ``--check`` and the hook's
+    ``--tracked``: what writes the files it compares (a pre-commit user never typed the
+    command the hook ran)."""
     ours, extra = split_extra_args(argv)
-    words = ["sclint", *(word for word in ours if word != "--check")]
+    words = ["sclint", *(word for word in ours if word not in ("--check", "--tracked"))]
     return shlex.join(words + (["--", *extra] if extra else []))

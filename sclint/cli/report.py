@@ -20,6 +20,7 @@ from sclint.cli.output import links_from, write_output
 from sclint.graphviz import DotError, GraphvizMissing, run_dot
 from sclint.reporters.dot import dot_of, to_dot
 from sclint.reporters.report import render as html_report
+from sclint.reporters.text import included_headers_note
 from sclint.reporters.text import summary as findings_summary
 
 
@@ -39,6 +40,8 @@ def run(args: argparse.Namespace, extra: list[str]) -> int:
     session = session_of(args, extra)
     baseline = baseline_of(args)
     model, lint = analyze_for_linting(session)
+    for note in included_headers_note(session.widen_to_included_headers(model)):
+        print(note, file=sys.stderr)
     findings = lint(model, session.config, scope=session.scope, baseline=baseline)
     model = model.with_machines(m.usr for m in chosen_machines(model, session, args.machine))
     folder = links_from(args.output)

@@ -82,6 +82,14 @@ def outside_database_notes(model: Model) -> list[str]:
     return notes
 
 
+def included_headers_note(headers: list[str]) -> list[str]:
+    """The note that a check reports on the project headers its named sources include."""
+    if not headers:
+        return []
+    shown = ", ".join(headers[:5]) + (f" and {len(headers) - 5} more" if len(headers) > 5 else "")
+    return [f"sclint: note: also reporting on the project headers the named sources include: {shown}"]
+
+
 def verbose_lines(model: Model, in_scope: Callable[[str], bool]) -> list[str]:
     """What ``check -v`` prints on stderr: what sclint could not resolve or did not
     parse, its notes on the parse (each once, with how many translation units it

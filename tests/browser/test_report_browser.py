@@ -188,6 +188,23 @@ def test_the_keyboard_selects_states_tab_enter_and_arrows(chromium, examples):
         quiet(seen)
 
 
+def test_an_arrow_from_an_inner_state_goes_to_a_state_beside_it_not_out(chromium, examples):
+    """↓ from Idle went to NotShooting, the outer state whose box holds it."""
+    with visit(chromium, examples) as seen:
+        page = seen.page
+        part = machine_section(page, "Camera")
+        part.locator('[data-action="actual"]').click()
+        inner = state_node(part, "NotShooting/Idle")
+        inner.click()
+        inner.focus()
+        for key in ("ArrowDown", "ArrowUp", "ArrowRight", "ArrowLeft"):
+            inner.focus()
+            page.keyboard.press(key)
+            now = page.evaluate("document.activeElement.getAttribute('aria-label')")
+            assert now not in ("state NotShooting", "state Camera"), key
+        quiet(seen)
+
+
 def visible_findings(page) -> list[tuple[str, str]]:
     rows = page.locator(".findings tbody tr:visible")
     return [(row.get_attribute("data-rule"), row.get_attribute("data-severity")) for row in rows.all()]

@@ -175,3 +175,22 @@ def test_a_warm_check_whose_findings_are_reused_says_the_same(tmp_path, monkeypa
     assert runs[0] == runs[1]
     assert runs[0][2].splitlines()[0].startswith("sclint: note: extra/lamp2.hpp: no translation unit")
     assert runs[0][2].splitlines()[-1].endswith("in 2 files, 1 skipped")
+
+
+def test_naming_a_source_reports_on_the_project_headers_it_includes(tmp_path, monkeypatch, capsys):
+    """With a database it reported nothing (the scope was the source alone); without one,
+    the header's findings: now both say the same, and which headers were added."""
+    database_project(tmp_path)
+    monkeypatch.chdir(tmp_path)
+    code = cli.main(["check", "--no-cache", "a.cpp"])
+    out, err = capsys.readouterr()
+    assert code == cli.EXIT_FINDINGS
+    assert [line.split(": ", 1)[0] for line in out.splitlines() if "[SC" in line] == ["lamp.hpp:10:8"]
+    assert (
+        err.splitlines()[0] == "sclint: note: also reporting on the project headers the named sources include: lamp.hpp"
+    )
+    (tmp_path / "compile_commands.json").unlink()
+    assert cli.main(["check", "--no-cache", "a.cpp"]) == cli.EXIT_FINDINGS
+    assert [line.split(": ", 1)[0] for line in capsys.readouterr().out.splitlines() if "[SC" in line] == [
+        "lamp.hpp:10:8"
+    ]

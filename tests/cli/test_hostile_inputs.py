@@ -183,7 +183,7 @@ def test_empty_file(workspace, case):
     done, log = check(workspace, "test_empty_file/empty.cpp")
     assert_analysed_cleanly(done, log)
     (summary,) = done.stderr.splitlines()
-    assert summary.endswith(" in 2 files")  # the empty file counted, adding nothing
+    assert summary.endswith(" in 1 file, 1 skipped")  # the empty file counted as skipped, adding nothing
 
 
 def test_five_megabyte_generated_file(workspace, case):

@@ -83,11 +83,17 @@ def test_a_finding_in_a_shared_header_is_reported_once(jammed, capsys):
     assert err == "1 warning in 2 files\n"
 
 
-def test_only_findings_in_the_files_passed_are_reported(jammed, capsys):
+def test_only_findings_in_the_files_passed_and_the_headers_their_sources_include(jammed, capsys):
+    """A header passed stands for itself; a source passed for itself and the project
+    headers it includes, as it does without a database."""
     finding = "include/door/closed.hpp:36:10: warning: state 'door::Jammed'"
-    for passed in (["src/main.cpp"], ["src/closed.cpp", "include/door/locked.hpp"]):
-        assert check(capsys, "-p", "build", *passed)[:2] == (cli.EXIT_CLEAN, ""), passed
-    for passed in (["include/door/closed.hpp"], ["include"], ["src/main.cpp", "include/door/closed.hpp"]):
+    assert check(capsys, "-p", "build", "include/door/locked.hpp")[:2] == (cli.EXIT_CLEAN, "")
+    for passed in (
+        ["include/door/closed.hpp"],
+        ["include"],
+        ["src/main.cpp"],
+        ["src/closed.cpp", "include/door/locked.hpp"],
+    ):
         code, out, _ = check(capsys, "-p", "build", *passed)
         assert code == cli.EXIT_FINDINGS and out.startswith(finding), passed
 

@@ -232,8 +232,14 @@
       }
     }
 
-    /** The state nearest to ``node`` in a direction (dx, dy), by the centres of their boxes. */
+    /** The state nearest to ``node`` in a direction (dx, dy), by the centres of their boxes;
+     * never one whose box holds node's (an outer state's centre may lie below its inner
+     * states: ↓ went out to it instead of to the next state).  From an outer state, the
+     * arrows go into it. */
     neighbourTowards(node, dx, dy) {
+      const holds = (outer, inner) =>
+        outer.left <= inner.left && outer.top <= inner.top && outer.right >= inner.right && outer.bottom >= inner.bottom;
+      const box = node.getBoundingClientRect();
       const centre = (part) => {
         const rect = part.getBoundingClientRect();
         return { x: (rect.left + rect.right) / 2, y: (rect.top + rect.bottom) / 2 };
@@ -242,7 +248,8 @@
       let best = null;
       let bestScore = Infinity;
       for (const other of this.states.values()) {
-        if (other === node) {
+        const otherBox = other.getBoundingClientRect();
+        if (other === node || holds(otherBox, box)) {
           continue;
         }
         const to = centre(other);

@@ -209,7 +209,7 @@ class ClassVisitor:
         """(USR, qualified name) of each class template a class's base clause names, by
         its name: what a dependent type names only in its spelling (``typename Outer<
         M >::template orthogonal< 1 >``) is found among them."""
-        named = {}
+        named: dict[str, tuple[str, str]] = {}
         for base in cls.get_children():
             if base.kind == K.CXX_BASE_SPECIFIER:
                 for ref in refs_in(base, {K.CLASS_TEMPLATE}):
@@ -288,9 +288,9 @@ class ClassVisitor:
             elif len(element.args) >= ACTION_ARITY.get(kind, 99):
                 # a helper's member typedef (``BackToIdle< EvStop >::reaction``) holds its own action
                 own = self.actions_in(helper) if helper is not None else actions
-                reaction.action, why = own.popleft() if own else (None, None)
-                if why is not None:
-                    typedef.unresolved = f"action of a {kind}: {why}"
+                reaction.action, unread = own.popleft() if own else (None, None)
+                if unread is not None:
+                    typedef.unresolved = f"action of a {kind}: {unread}"
             typedef.reactions.append(reaction)
         return typedef
 

@@ -62,7 +62,8 @@ class Instances:
         if arg.usr not in self.patterns:
             return arg.usr
         args = [self.value(a, env, machine) for a in arg.args]
-        return self.instance(arg.usr, args) if args and None not in args else None
+        known = [a for a in args if a is not None]
+        return self.instance(arg.usr, known) if known and len(known) == len(args) else None
 
     def instance(self, template: str, args: list[str]) -> str | None:
         """The state ``template< args >``, made once."""
@@ -107,10 +108,11 @@ class Instances:
     def targets(self, typedef: ReactionsTypedef, env: dict[str, str], unresolved: list[str]) -> ReactionsTypedef:
         reactions = []
         for reaction in typedef.reactions:
-            if reaction.target_arg is not None:
-                reaction = replace(reaction, target=self.value(reaction.target_arg, env))
+            target_arg = reaction.target_arg
+            if target_arg is not None:
+                reaction = replace(reaction, target=self.value(target_arg, env))
                 if reaction.target is None:
-                    unresolved.append(f"transition target '{written(reaction.target_arg)}' names no state sclint knows")
+                    unresolved.append(f"transition target '{written(target_arg)}' names no state sclint knows")
             reactions.append(reaction)
         return replace(typedef, reactions=reactions)
 
@@ -125,9 +127,10 @@ class Instances:
             for _, bodies in self.merger.bodies_of(self.template_of.get(usr, usr)):
                 for target in {t.target for b in bodies for t in b.transits}:
                     pattern = self.patterns.get(target or "")
-                    if machine is None or pattern is None or target in self.instantiated:
+                    if machine is None or target is None or pattern is None or target in self.instantiated:
                         continue
-                    if len(pattern.parameters) == 1 and pattern.context_arg.name == pattern.parameters[0]:
+                    context = pattern.context_arg
+                    if len(pattern.parameters) == 1 and context is not None and context.name == pattern.parameters[0]:
                         made = self.instance(target, [machine])
                         pending += [made] if made is not None else []
 

@@ -193,7 +193,8 @@ class Merger:
             if self.machine_of(fact) is not None:
                 continue
             if is_template_of_states(fact):
-                parameter = fact.context_arg.name if fact.context_arg.name in fact.parameters else None
+                written = fact.context_arg
+                parameter = written.name if written is not None and written.name in fact.parameters else None
                 context = f"its template parameter '{parameter}'" if parameter else "made of its template parameters"
                 why = f"its context is {context}, and no machine sclint saw enters it"
             elif fact.context:
@@ -425,19 +426,21 @@ def rename_usrs(facts: TUFacts, renamed: dict[str, str]) -> TUFacts:
     def new(usr):
         return renamed.get(usr, usr)
 
-    def arg(a: TypeArg | None) -> TypeArg | None:
-        return a and replace(a, usr=new(a.usr), args=tuple(arg(x) for x in a.args))
+    def arg(a: TypeArg) -> TypeArg:
+        return replace(a, usr=new(a.usr), args=tuple(arg(x) for x in a.args))
 
     def typedef(t: ReactionsTypedef) -> ReactionsTypedef:
         reactions = [
-            replace(r, event=new(r.event), target=new(r.target), target_arg=arg(r.target_arg)) for r in t.reactions
+            replace(r, event=new(r.event), target=new(r.target), target_arg=r.target_arg and arg(r.target_arg))
+            for r in t.reactions
         ]
         return replace(t, reactions=reactions)
 
     return replace(
         facts,
         machines=[
-            replace(m, usr=new(m.usr), initial=new(m.initial), initial_arg=arg(m.initial_arg)) for m in facts.machines
+            replace(m, usr=new(m.usr), initial=new(m.initial), initial_arg=m.initial_arg and arg(m.initial_arg))
+            for m in facts.machines
         ],
         states=[
             replace(
@@ -446,7 +449,7 @@ def rename_usrs(facts: TUFacts, renamed: dict[str, str]) -> TUFacts:
                 most_derived=new(s.most_derived),
                 context=new(s.context),
                 inner_initial=[new(u) for u in s.inner_initial],
-                context_arg=arg(s.context_arg),
+                context_arg=s.context_arg and arg(s.context_arg),
                 inner_args=[arg(a) for a in s.inner_args],
                 reactions_typedefs=[typedef(t) for t in s.reactions_typedefs],
                 react_decls=[replace(d, event=new(d.event)) for d in s.react_decls],

@@ -662,13 +662,14 @@ class Recovery:
             return TypeArg(name=words[0], unresolved=f"template parameter '{words[0]}'")
         use = template_use(words)
         usr = self.state_usr(class_written(words), scope) if use is not None else None
-        if usr is None:
+        if use is None or usr is None:
             return None
         args = [self.written_arg(a, scope, parameters) for a in use[1]]
-        if None in args:
+        read = [a for a in args if a is not None]
+        if len(read) < len(args):
             return None
         name = self.facts.names[usr]
-        return TypeArg(usr=usr, name=name, template=name if args else None, args=tuple(args))
+        return TypeArg(usr=usr, name=name, template=name if read else None, args=tuple(read))
 
     def entries(self, written: list[str], view: View, where, depth: int) -> list[Entry] | None:
         """The entries of the reactions list a member type names, in the order Boost

@@ -25,13 +25,14 @@ def delivers_only_while_active(timer: Timer) -> bool:
     return timer.on_exit == "destroyed" and timer.checks_error
 
 
-def timers_in_known_machines(model: Model) -> Iterator[tuple[Machine, set[str], Timer]]:
-    """(machine, its reachable states, timer) for every timer armed in a reachable state
-    of a machine whose reachability is known, and whose facts are not a best reading."""
+def timers_in_known_machines(model: Model) -> Iterator[tuple[Machine, set[str], Timer, State]]:
+    """(machine, its reachable states, timer, the state that armed it) for every timer
+    armed in a reachable state of a machine whose reachability is known, and whose facts
+    are not a best reading."""
     for machine, _, reachable in known_machines(model):
         for timer in machine.timers:
             if timer.state in reachable and not timer.recovered and timer.unresolved is None:
-                yield machine, reachable, timer
+                yield machine, reachable, timer, machine.states[timer.state]
 
 
 def own_deliveries(machine: Machine, timer: Timer) -> list[TimerDelivery]:

@@ -52,8 +52,7 @@ def check(model):
     };
     ```
     """
-    for machine, reachable, timer in timers_in_known_machines(model):
-        state = machine.states[timer.state]
+    for machine, reachable, timer, state in timers_in_known_machines(model):
         stopped = timer.on_exit in STOPPED_ON_EXIT or timer.on_exit == "destroyed"
         asio = timer.api != "runTimer"
         if asio and timer.uses_this and not stopped:

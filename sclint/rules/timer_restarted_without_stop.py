@@ -48,7 +48,7 @@ def check(model):
     ```
     """
     seen = set()
-    for machine, reachable, later in timers_in_known_machines(model):
+    for machine, reachable, later, later_state in timers_in_known_machines(model):
         if later.api == "runTimer" or later.in_handler or later.location in seen:
             continue
         for earlier in machine.timers:
@@ -63,7 +63,7 @@ def check(model):
                 f"the timer '{later.name}' is armed again here while its wait armed in {armed} may be pending, "
                 f"and its handler does not check for operation_aborted: the cancelled wait still delivers {events}",
                 later.location,
-                subject=Subject.of(machine.states[later.state]),
+                subject=Subject.of(later_state),
                 related=(Related(earlier.location, "the earlier wait is armed here"),) if earlier is not later else (),
             )
             break

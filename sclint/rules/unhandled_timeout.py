@@ -60,10 +60,9 @@ def check(model):
     };
     ```
     """
-    for machine, reachable, timer in timers_in_known_machines(model):
+    for machine, reachable, timer, state in timers_in_known_machines(model):
         if not delivers_only_while_active(timer):
             continue  # it may arrive in any state of its machine
-        state = machine.states[timer.state]
         active = active_with(machine, state.usr, reachable)
         for event in dict.fromkeys(d.event for d in own_deliveries(machine, timer)):
             if reacting(active, event):

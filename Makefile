@@ -1,6 +1,8 @@
 # make demo: sclint on the bundled fixtures, outputs under out/.
-# make test: the linter, then the test suite.  Both install what they need on a fresh Debian machine.
-# make test-fast: the unit tests alone (tests/unit); make lint: ruff's linter and its formatter's check.
+# make test: the linter, the formatter's check and the type checker, then the test suite.  Both install
+# what they need on a fresh Debian machine.
+# make test-fast: the unit tests alone (tests/unit); make lint: ruff's linter and its formatter's check;
+# make typecheck: mypy over sclint/ ([tool.mypy] in pyproject.toml).  .pre-commit-config.yaml runs the same.
 PYTHON ?= python3
 VENV := .venv
 BIN := $(VENV)/bin
@@ -26,7 +28,7 @@ PLANTUML_VERSION := 1.2026.10
 PLANTUML_SHA256 := b0387a5d8edf062a288017fa1b52aa1774ae6f7e90705194eaecff5ab8b80662
 PLANTUML := tools/plantuml/plantuml-mit-$(PLANTUML_VERSION).jar
 
-.PHONY: demo test test-fast lint soak debian-packages clean
+.PHONY: demo test test-fast lint typecheck soak debian-packages clean
 
 # The bundled example machines, from the 2013 thesis on timers for Boost.Statechart and
 # the Boost Statechart viewer, which sclint succeeds (README.md says what each is).
@@ -49,13 +51,13 @@ demo: debian-packages $(INSTALLED)
 	@echo "  out/table.txt      transition table and statistics"
 	@ls out/*.svg | sed 's/^/  /;s/$$/   diagram/'
 
-# ruff first ([tool.ruff] in pyproject.toml): a lint error fails in seconds, not after the suite.
+# lint and typecheck first ([tool.ruff], [tool.mypy] in pyproject.toml): an error there fails in
+# seconds, not after the suite.
 # --durations: the 15 slowest tests close the output (bench/RESULTS.md, "Test suite time").
 # The tests also pip-install sclint into a venv of the oldest and of the newest Python
 # they find (pyenv's, else python3.X on PATH; tests/integration/test_python_versions.py).
 test: PACKAGES = $(TEST_PACKAGES)
-test: debian-packages $(INSTALLED) $(RENDERERS) $(PLANTUML)
-	$(BIN)/ruff check .
+test: debian-packages $(INSTALLED) lint typecheck $(RENDERERS) $(PLANTUML)
 	$(BIN)/pytest -n $(JOBS) -q --durations=15
 
 # tests/unit: pure Python, no parse, renderer or browser (the pre-filter's tests read the
@@ -67,6 +69,9 @@ test-fast: debian-packages $(INSTALLED)
 lint: $(INSTALLED)
 	$(BIN)/ruff check .
 	$(BIN)/ruff format --check .
+
+typecheck: $(INSTALLED)
+	$(BIN)/mypy
 
 # make soak: the tests whose size is the point at ten times their size in make test
 # (tests/support/soak.py): 2,000 round-trip charts, 5,000 oracle charts, 2,000 fuzzed
@@ -116,4 +121,4 @@ $(PLANTUML):
 	mv tools/plantuml/.download/plantuml-mit-$(PLANTUML_VERSION).jar $@ && rm -rf tools/plantuml/.download
 
 clean:
-	rm -rf $(VENV) out .sclint_cache tools/node_modules tools/plantuml
+	rm -rf $(VENV) out .sclint_cache .mypy_cache tools/node_modules tools/plantuml

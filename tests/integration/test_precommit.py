@@ -5,7 +5,8 @@ PyPI: libclang-ng, networkx), which takes a minute the first time; its store is 
 under .pytest_cache/ so that later runs reuse that environment.  The repository the
 hooks come from is a clone of this one whose last commit holds the working tree's
 tracked files, committed with a fixed date: the same code gives the same rev, which
-is what pre-commit caches environments by.
+is what pre-commit caches environments by.  The repository's own hooks
+(.pre-commit-config.yaml: ruff and mypy on sclint's code) run in such a clone too.
 """
 
 from __future__ import annotations
@@ -107,3 +108,31 @@ def test_a_commit_adding_an_unreachable_state_is_refused(tmp_path):
     git("tag", "v0.1.0", cwd=repo)
     subprocess.run([*pre_commit, "autoupdate"], cwd=project, env=env, check=True, capture_output=True)
     assert "    rev: v0.1.0  " in (project / ".pre-commit-config.yaml").read_text()
+
+
+def test_the_repository_s_own_hooks_pass_on_a_clean_clone(tmp_path):
+    """.pre-commit-config.yaml's ruff and mypy, each in the environment pre-commit makes
+    of PyPI's packages (no venv of make's), pass on the working tree's tracked files, and
+    the mypy hook fails on a type error."""
+    home = STORE / "own-hooks"
+    env = {**os.environ, **GIT_IDENTITY, "PRE_COMMIT_HOME": str(home)}
+    clone = tmp_path / "sclint"
+    working_tree_repository(clone, env)
+    pre_commit = [sys.executable, "-m", "pre_commit"]
+
+    run = subprocess.run([*pre_commit, "run", "--all-files"], cwd=clone, env=env, capture_output=True, text=True)
+    shown = run.stdout + run.stderr
+    assert run.returncode == 0, shown
+    verdicts = dict(re.findall(r"^(\w[\w ]*?)\.{3,}(Passed|Failed|Skipped)$", shown, re.M))
+    assert verdicts == {"ruff check": "Passed", "ruff format": "Passed", "mypy": "Passed"}, shown
+    # a hook environment no configuration on disk uses any more (older pins) goes
+    subprocess.run([*pre_commit, "gc"], env=env, check=True, capture_output=True)
+
+    module = clone / "sclint" / "__init__.py"
+    module.write_text(module.read_text() + '\n\nWIDTH: int = "eighty"\n')
+    wrong = subprocess.run(
+        [*pre_commit, "run", "mypy", "--all-files"], cwd=clone, env=env, capture_output=True, text=True
+    )
+    shown = wrong.stdout + wrong.stderr
+    assert wrong.returncode != 0, shown
+    assert "sclint/__init__.py:" in shown and 'expression has type "str", variable has type "int"' in shown, shown

@@ -13,7 +13,6 @@ turned off for the call.
 from __future__ import annotations
 
 import os
-import subprocess
 
 #: git, as sclint runs it on a tree it analyses: without the program a repository's
 #: configuration may name for ``core.fsmonitor``, which commands reading the index start.
@@ -25,6 +24,10 @@ def listed_files(folder: str, tracked_only: bool) -> set[str] | None:
     ``tracked_only`` the untracked ones no ignore rule matches; a submodule is listed as
     its folder.  None when the folder is in no git work tree (or git is missing or
     fails): then every file of it counts."""
+    if not in_work_tree(folder):  # no git to start, nor subprocess to import (a warm check's start)
+        return None
+    import subprocess
+
     command = [*GIT, "-C", folder, "ls-files", "-z", "--cached"]
     if not tracked_only:
         command += ["--others", "--exclude-standard"]
@@ -36,6 +39,17 @@ def listed_files(folder: str, tracked_only: bool) -> set[str] | None:
         return None
     base = os.path.abspath(folder)
     return {os.path.join(base, os.fsdecode(name)) for name in done.stdout.split(b"\0") if name}
+
+
+def in_work_tree(folder: str) -> bool:
+    """Whether a folder at or above ``folder`` holds ``.git`` (a folder, or a worktree's file)."""
+    candidate = os.path.abspath(folder)
+    while not os.path.exists(os.path.join(candidate, ".git")):
+        parent = os.path.dirname(candidate)
+        if parent == candidate:
+            return False
+        candidate = parent
+    return True
 
 
 def shown(path: str, listed: set[str]) -> bool:

@@ -48,6 +48,12 @@ SHOWN_UNITS = (
     ("ms", 1_000_000),
     ("us", 1_000),
 )
+#: The calls that send an event: simple_state's and state_machine's post_event and
+#: process_event, fifo_scheduler's queue_event, and the timer states' runTimer.
+SENDING_CALLS = ("post_event", "process_event", "queue_event", "runTimer")
+#: When a post runs: in a state's constructor (its entry), its destructor or exit()
+#: (its exit), its react(), or in any other function (an action is one, by its name).
+POST_CONTEXTS = TIMER_CONTEXTS
 
 
 def natural_key(name: str) -> tuple:
@@ -69,6 +75,21 @@ class Location:
         return {"file": self.file, "line": self.line, "column": self.column}
 
 
+@dataclass(frozen=True)
+class Transit:
+    """One ``transit<>()`` a custom reaction's react() may return."""
+
+    target: str  # USR
+    history: str | None = None  # "shallow"/"deep": transit< sc::shallow_history< T > >()
+    action: str | None = None  # transit< T >( &C::action, evt ): the action's qualified name
+
+    def to_json(self, name) -> dict:
+        return {"target": name(self.target), "history": self.history, "action": self.action}
+
+    def sort_key(self) -> tuple[str, str, str]:
+        return (self.target, self.history or "", self.action or "")
+
+
 @dataclass
 class Reaction:
     """One entry of a state's ``reactions`` list, in list order (``index``)."""
@@ -83,6 +104,8 @@ class Reaction:
     action: str | None = None  # qualified name of the transition or in-state action
     #: custom reactions: what react() may return (subset of RESULT_KINDS); empty if unknown.
     results: frozenset[str] = frozenset()
+    #: custom reactions: the transit<>() calls of react(), each once, sorted.
+    transits: tuple[Transit, ...] = ()
     #: Read from tokens where clang could not type-check the code (a partial build):
     #: a best reading, which rules do not rest a finding on alone.
     recovered: bool = False
@@ -350,6 +373,43 @@ class Handoff:
         }
 
 
+@dataclass(frozen=True)
+class Post:
+    """A call that sends an event, and when it runs: the code it is in."""
+
+    location: Location
+    event: str  # USR
+    call: str  # one of SENDING_CALLS (through a project function: the call that one makes)
+    context: str  # one of POST_CONTEXTS
+    state: str | None = None  # entry, exit, react: the state's USR
+    react_event: str | None = None  # react: the event that react() takes
+    function: str = ""  # the qualified name of the function the call is in
+    #: The call runs whenever that code does; False: only sometimes (a condition, a loop).
+    always: bool = True
+    recovered: bool = False  # read from tokens (see Reaction.recovered)
+    #: In a react(), a call that runs only sometimes: the results the returns that may
+    #: follow it give, and their transit<>s; empty: whatever react() returns.
+    results: frozenset[str] = frozenset()
+    transits: tuple[Transit, ...] = ()
+
+    def sort_key(self) -> tuple[Location, str, str]:
+        return (self.location, self.event, self.call)
+
+    def to_json(self, name) -> dict:
+        return {
+            "location": self.location.to_json(),
+            "call": self.call,
+            "context": self.context,
+            "state": self.state and name(self.state),
+            "react_event": self.react_event and name(self.react_event),
+            "function": self.function,
+            "always": self.always,
+            "recovered": self.recovered,
+            "results": sorted(self.results),
+            "transits": [t.to_json(name) for t in self.transits],
+        }
+
+
 @dataclass
 class Event:
     """An event class defined in a project file, and where it is posted."""
@@ -357,7 +417,12 @@ class Event:
     usr: str
     name: str
     location: Location
-    posted_at: list[Location] = field(default_factory=list)
+    posts: list[Post] = field(default_factory=list)  # sorted
+
+    @property
+    def posted_at(self) -> list[Location]:
+        """Where it is sent, each place once, in order."""
+        return sorted({post.location for post in self.posts})
 
 
 #: clang's words for an #include it could not find ("'x.hpp' file not found", also
@@ -519,6 +584,7 @@ class Model:
                             "history": r.history,
                             "action": r.action,
                             "results": sorted(r.results),
+                            "transits": [t.to_json(name) for t in r.transits],
                             "location": r.location.to_json(),
                             "recovered": r.recovered,
                         }
@@ -534,6 +600,7 @@ class Model:
                     "name": e.name,
                     "location": e.location.to_json(),
                     "posted_at": [loc.to_json() for loc in e.posted_at],
+                    "posts": [post.to_json(name) for post in e.posts],
                 }
                 for e in self.events.values()
             ],

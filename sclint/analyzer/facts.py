@@ -140,10 +140,27 @@ class ReactBody:
 
 @dataclass
 class PostFact:
-    """A class handed to a call that sends events (post_event(), a timer...), and where."""
+    """A class handed to a call that sends events (post_event(), a timer...), where, and
+    in which function: merge.py tells a state's entry, exit and react() from the rest."""
 
     event: str  # USR of a class handed to a call; merge keeps those that are events
     location: Location
+    #: The sending call (one of sclint.model.SENDING_CALLS); through a project function
+    #: that hands its argument on, the call that function makes.
+    call: str = "post_event"
+    #: What the call is in: "constructor", "destructor", "method" or "function".
+    function: str = "function"
+    owner: str | None = None  # a member's class (USR of its primary template)
+    name: str = ""  # the function's qualified name, as a reaction names its action
+    react_event: str | None = None  # in a react( const E & ): E's USR
+    #: The call runs whenever its function does: no condition, loop or lambda around
+    #: it, and no return before it.
+    always: bool = True
+    recovered: bool = False  # read from tokens: clang could not type-check the call
+    #: In a react(), a call that runs only sometimes: what the returns that may follow it
+    #: give (empty: any result).
+    results: set[str] = field(default_factory=set)
+    transits: list[Transit] = field(default_factory=list)
 
 
 @dataclass

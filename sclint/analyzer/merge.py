@@ -16,6 +16,7 @@ from sclint.analyzer.facts import (
     EventFact,
     HandoffFact,
     MachineFact,
+    PostFact,
     ReactBody,
     ReactionFact,
     ReactionsTypedef,
@@ -25,6 +26,7 @@ from sclint.analyzer.facts import (
     TUFacts,
     TypeArg,
 )
+from sclint.analyzer.facts import Transit as TransitFact
 from sclint.analyzer.instances import Instances, is_template_of_states
 from sclint.model import (
     Diagnostic,
@@ -35,17 +37,20 @@ from sclint.model import (
     Machine,
     MisnamedReactions,
     Model,
+    Post,
     Reaction,
     ReactMethod,
     State,
     Timer,
     TimerDelivery,
     TimerStop,
+    Transit,
     Unplaced,
     natural_key,
 )
 
-#: The code a timer is armed or stopped in, by the function's role (TimerFact.function).
+#: The code a timer is armed or stopped in, or an event posted in, by the function's role
+#: (TimerFact.function, PostFact.function).
 CONTEXTS = {"constructor": "entry", "destructor": "exit"}
 
 
@@ -57,7 +62,7 @@ class Merger:
         self.states: dict[str, StateFact] = {}
         self.events: dict[str, EventFact] = {}
         self.bodies: dict[tuple[str, str | None], list[ReactBody]] = {}
-        self.posts: dict[str, set[Location]] = {}
+        self.posts: dict[str, dict[Location, PostFact]] = {}  # by event, then where
         #: Timer facts, each once (a header that several TUs include gives it in each).
         self.timers: dict[tuple[Location, str], TimerFact] = {}
         self.timer_stops: dict[tuple[Location, str], TimerStopFact] = {}
@@ -89,7 +94,7 @@ class Merger:
             if all(b.location != body.location for b in same):
                 same.append(body)
         for post in facts.posts:
-            self.posts.setdefault(post.event, set()).add(post.location)
+            self.posts.setdefault(post.event, {}).setdefault(post.location, post)
         for timer in facts.timers:
             self.timers.setdefault((timer.location, timer.timer), timer)
         for stop in facts.timer_stops:
@@ -155,6 +160,7 @@ class Merger:
             "",
             states=list(self.states.values()),
             react_bodies=bodies,
+            posts=[p for same in self.posts.values() for p in same.values()],
             timers=list(self.timers.values()),
             timer_stops=list(self.timer_stops.values()),
         )
@@ -166,6 +172,9 @@ class Merger:
         for body in facts.react_bodies:
             self.bodies.setdefault((body.state, body.event), []).append(body)
         self._bodies_by_state = None
+        self.posts = {}
+        for post in facts.posts:
+            self.posts.setdefault(post.event, {}).setdefault(post.location, post)
 
     def instantiate_templates(self) -> None:
         """States that are class templates whose context names their parameters (Boost's
@@ -224,8 +233,8 @@ class Merger:
             if machine is not None:
                 model.machines[machine].states[state.usr] = self.state(state, machine)
         for usr, event in sorted(self.events.items(), key=lambda item: natural_key(item[1].name)):
-            posted = sorted(self.loc(loc) for loc in self.posts.get(usr, ()))
-            model.events[usr] = Event(usr, event.name, self.loc(event.location), posted)
+            posts = sorted((self.post(post) for post in self.posts.get(usr, {}).values()), key=Post.sort_key)
+            model.events[usr] = Event(usr, event.name, self.loc(event.location), posts)
         model.diagnostics = sorted(
             replace(d, file=self.display(d.file), instantiated_at=d.instantiated_at and self.loc(d.instantiated_at))
             for d in self.diagnostics
@@ -235,6 +244,27 @@ class Merger:
         model.unplaced = self.unplaced()
         self.add_timers(model)
         return model
+
+    def post(self, fact: PostFact) -> Post:
+        """A post of the model: in a state's entry (its constructor), exit (its destructor
+        or exit()) or react(), or in some other function, known by its name."""
+        state = self.placed(fact.owner)[0]
+        context = self.context(fact.function, fact.name, state)
+        if context == "function" and state is not None and fact.name.rpartition("::")[2] == "exit":
+            context = "exit"  # Boost calls a state's exit() as it exits it
+        return Post(
+            self.loc(fact.location),
+            fact.event,
+            fact.call,
+            context,
+            state=state if context != "function" else None,
+            react_event=fact.react_event if context == "react" else None,
+            function=fact.name,
+            always=fact.always,
+            recovered=fact.recovered,
+            results=frozenset(fact.results) if context == "react" else frozenset(),
+            transits=transits_of(fact.transits) if context == "react" else (),
+        )
 
     # -- timers -----------------------------------------------------------------------
 
@@ -411,6 +441,7 @@ class Merger:
         built.results = frozenset().union(*(b.results for b in bodies))
         built.recovered = built.recovered or any(b.recovered for b in bodies)
         built.targets = tuple(sorted({t.target for b in bodies for t in b.transits if t.target}))
+        built.transits = transits_of([t for b in bodies for t in b.transits])
         # transit< X >( &S::action, event ): the reaction's action when every transit<>
         # of its react() has that one (a reaction holds one action: with several, or some
         # transits without, none is shown rather than one for transits that lack it)
@@ -418,6 +449,11 @@ class Merger:
         built.action = actions.pop() if len(actions) == 1 else None
         unresolved += [b.unresolved for b in bodies if b.unresolved]
         return built
+
+
+def transits_of(transits: list[TransitFact]) -> tuple[Transit, ...]:
+    """The model's transit<>s of a react() (each once, sorted): those whose target is known."""
+    return tuple(sorted({Transit(t.target, t.history, t.action) for t in transits if t.target}, key=Transit.sort_key))
 
 
 def rename_usrs(facts: TUFacts, renamed: dict[str, str]) -> TUFacts:
@@ -466,7 +502,16 @@ def rename_usrs(facts: TUFacts, renamed: dict[str, str]) -> TUFacts:
             )
             for b in facts.react_bodies
         ],
-        posts=[replace(p, event=new(p.event)) for p in facts.posts],
+        posts=[
+            replace(
+                p,
+                event=new(p.event),
+                owner=new(p.owner),
+                react_event=new(p.react_event),
+                transits=[replace(t, target=new(t.target)) for t in p.transits],
+            )
+            for p in facts.posts
+        ],
         timers=[
             replace(
                 t,

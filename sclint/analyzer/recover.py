@@ -14,7 +14,7 @@ made here says ``recovered``.
 from __future__ import annotations
 
 from collections.abc import Callable
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from functools import partial
 
 from clang import cindex as ci
@@ -23,6 +23,7 @@ from sclint.analyzer import libclang
 from sclint.analyzer.facts import (
     RECOVERED_USR,
     MachineFact,
+    PostFact,
     ReactBody,
     ReactDecl,
     ReactionFact,
@@ -38,10 +39,12 @@ from sclint.analyzer.statechart import (
     BOOST_EVENT_CLASSES,
     HISTORY_TEMPLATES,
     MACHINE_BASES,
+    POSTING_CALLS,
     REACTION_TEMPLATES,
     RESULT_CALLS,
     SC,
     STATE_BASES,
+    TIMER_CALLS,
 )
 from sclint.analyzer.templates import CLASS_KINDS, Names, is_templated, primary, qualname
 from sclint.analyzer.tokens import (
@@ -173,6 +176,60 @@ def is_written_list(tokens: list[str]) -> bool:
     reaction), not one computed or named."""
     use, close = template_use(tokens), closing(tokens)
     return use is not None and close == len(tokens) - 1 and (is_list_name(use[0]) or use[0] in REACTION_NAMES)
+
+
+#: What, before a call in the same statement, makes it run only sometimes.
+BRANCHING_TOKENS = {"if", "else", "for", "while", "do", "switch", "case", "?", "&&", "||", "[", "catch"}
+
+
+def constructed(argument: list[str]) -> str | None:
+    """The class an argument constructs, as written: ``X()``, ``X{}``, ``new X``,
+    ``intrusive_ptr< X >( ... )``; None for anything else (a variable, a call)."""
+    words = argument[1:] if argument[:1] == ["new"] else argument
+    end = 0
+    while end < len(words) and (is_identifier(words[end]) or words[end] == "::"):
+        end += 1
+    if end == 0 or words[end - 1] == "::":
+        return None
+    rest = words[end:]
+    if rest[:1] == ["<"] and spelled_name(words[:end]).rpartition("::")[2] == "intrusive_ptr":
+        inner = split_template_args(rest[1:])
+        return constructed(inner[0] + ["("]) if len(inner) == 1 else None
+    if argument[:1] == ["new"] or rest[:1] in (["("], ["{"]):
+        return spelled_name(words[:end])
+    return None
+
+
+def call_arguments(tokens: list[str], open_at: int) -> list[list[str]]:
+    """The comma-separated arguments of the call whose ``(`` is at ``open_at``."""
+    args, current, depth = [], [], 0
+    for token in tokens[open_at + 1 :]:
+        if token in ("(", "[", "{"):
+            depth += 1
+        elif token in (")", "]", "}"):
+            if depth == 0:
+                break
+            depth -= 1
+        if token == "," and depth == 0:
+            args.append(current)
+            current = []
+        else:
+            current.append(token)
+    return args + [current] if current else args
+
+
+def runs_always(tokens: list[str], body_at: int, call_at: int) -> bool:
+    """Whether the call at ``call_at`` runs whenever the body opened at ``body_at``
+    does: directly in it, no branch before it in its statement, no return before it."""
+    depth, statement = 0, body_at + 1
+    for n in range(body_at + 1, call_at):
+        token = tokens[n]
+        depth += {"{": 1, "}": -1}.get(token, 0)
+        if token in ("return", "throw", "goto"):
+            return False
+        if token in ("{", "}", ";"):
+            statement = n + 1
+    return depth == 0 and not BRANCHING_TOKENS.intersection(tokens[statement:call_at])
 
 
 def tokens_of(cursor: ci.Cursor) -> list[str]:
@@ -857,6 +914,31 @@ class Recovery:
                 self.results(statements, body, scope, followed)
         if not definitions and name not in RESULT_CALLS:
             body.unresolved = f"react() returns the result of '{name}( ... )', which sclint cannot follow"
+
+    # -- posts ------------------------------------------------------------------------
+
+    def posts(self, function: ci.Cursor, site: PostFact, seen: set[int], scope: str) -> None:
+        """The sending calls of a function that clang did not type (on lines where it
+        saw none), read from its tokens: each class an argument constructs is sent."""
+        code = Code(function)
+        located, tokens = code.tokens, code.spellings
+        if "{" not in tokens:
+            return
+        body = tokens.index("{")
+        for n in range(body + 1, len(tokens) - 1):
+            if tokens[n] not in POSTING_CALLS | TIMER_CALLS or tokens[n + 1] != "(":
+                continue
+            where = location(located[n])
+            if where.line in seen:
+                continue
+            always = runs_always(tokens, body, n)
+            for argument in call_arguments(tokens, n + 1):
+                written = constructed(argument)
+                if written is None:
+                    continue
+                post = replace(site, location=where, call=tokens[n], always=always, recovered=True)
+                self.facts.posts.append(post)
+                self.pending.append(lambda p=post, w=written: setattr(p, "event", self.class_usr(w, scope)))
 
     def transit(self, transit: Transit, args: list[list[str]], scope: str) -> None:
         if not args:

@@ -36,6 +36,17 @@ def test_model_json_has_the_public_shape():
     assert set(reaction) >= {"state", "kind", "event", "targets", "history", "action", "location"}
     assert {e["name"] for e in model["events"]} == {"door::EvOpen", "door::EvClose", "door::EvKick"}
     assert all(e["posted_at"] for e in model["events"])
+    post = model["events"][0]["posts"][0]
+    assert set(post) == {"location", "call", "context", "state", "react_event", "function", "always", "recovered"} | {
+        "results",
+        "transits",
+    }
+    assert (post["call"], post["context"], post["function"], post["always"]) == (
+        "process_event",
+        "function",
+        "main",
+        True,
+    )
     assert model["diagnostics"] == []
 
 

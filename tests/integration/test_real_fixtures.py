@@ -17,7 +17,7 @@ from paths import FIXTURES
 REAL = FIXTURES / "real"
 #: Another way to state a fixture's model: the `sclint model` JSON of tests/expected/.
 EXPECTED_JSON = FIXTURES.parent / "tests" / "expected" / "real"
-TRUTH = re.compile(r"//\s*model:\s*(?P<kind>machine|state|reaction|event|unresolved)\s+(?P<rest>.*?)\s*$")
+TRUTH = re.compile(r"//\s*model:\s*(?P<kind>machine|state|reaction|event|unresolved|post)\s+(?P<rest>.*?)\s*$")
 KEYWORDS = ("parent", "region", "initial", "history", "action", "->", "recovered")
 
 
@@ -30,6 +30,7 @@ class Truth:
     hidden_events: set = field(default_factory=set)  # declared through include/
     unresolved: list = field(default_factory=list)  # (owner, text)
     recovered: set = field(default_factory=set)  # ("state", name) or ("reaction", index)
+    posts: list = field(default_factory=list)  # (event, context, state, always), sorted by the test
 
 
 def fields_of(words: list[str]) -> dict[str, str]:
@@ -72,6 +73,8 @@ def read_truth(case: Path) -> Truth:
                     truth.hidden_events.add(words[0])
             elif kind == "unresolved":
                 truth.unresolved.append((words[0], " ".join(words[1:])))
+            elif kind == "post":
+                truth.posts.append((words[0], words[1], words[2], "sometimes" not in words[3:]))
             elif kind == "machine":
                 truth.machines[words[0]] = names(fields_of(words[1:]).get("initial", ""))
             elif kind == "state":
@@ -148,6 +151,16 @@ def recovered_in(model_json: dict) -> set:
     return found | {("reaction", r["state"], r["event"]) for r in reactions if r.get("recovered")}
 
 
+def posts_in_states(model_json: dict) -> list[tuple[str, str, str, bool]]:
+    """(event, context, state, always) of each post in a state's entry, exit or react()."""
+    return sorted(
+        (e["name"], p["context"], p["state"], p["always"])
+        for e in model_json["events"]
+        for p in e["posts"]
+        if p["context"] != "function"
+    )
+
+
 def analysed(case: Path, partial: bool):
     flags_file = case / "flags"
     extra = flags_file.read_text(encoding="utf-8").split() if flags_file.exists() else []
@@ -178,6 +191,7 @@ def test_real_pattern_gives_its_truth(case, partial):
             unresolved[s["name"]] = s["unresolved"]
     for owner, text in truth.unresolved:
         assert any(text in entry for entry in unresolved.get(owner, [])), (owner, text, unresolved.get(owner))
+    assert posts_in_states(model_json) == sorted(truth.posts)
     if not partial:
         errors = [d for d in model.diagnostics if d.severity in ("error", "fatal")]
         assert not errors, errors

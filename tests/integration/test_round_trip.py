@@ -44,7 +44,9 @@ def differences(expected: dict, got: dict) -> list[str]:
             lines.append(f"{machine}: not extracted")
             continue
         lines += [
-            f"{machine}: {key}: {want[key]!r} != {have[key]!r}" for key in ("kind", "initial") if want[key] != have[key]
+            f"{machine}: {key}: {want[key]!r} != {have[key]!r}"
+            for key in ("kind", "initial", "posts")
+            if want[key] != have[key]
         ]
         for state in sorted(want["states"].keys() | have["states"].keys()):
             a, b = want["states"].get(state), have["states"].get(state)
@@ -60,7 +62,7 @@ def test_extracted_model_equals_generated_chart(tmp_path_factory):
     checked: list[int] = []  # charts per batch, to count and report
 
     @settings(max_examples=BATCHES, **SETTINGS)
-    @given(batch=batches(CHARTS_PER_BATCH), jobs=st.sampled_from([1, 2]))
+    @given(batch=batches(CHARTS_PER_BATCH, posting=True), jobs=st.sampled_from([1, 2]))
     def round_trip(batch: Batch, jobs: int):
         folder = tmp_path_factory.mktemp("charts")
         units = emit(batch, folder)
@@ -84,7 +86,7 @@ def test_generated_charts_are_valid_boost_statechart_code(tmp_path_factory):
     compiled: list[int] = []
 
     @settings(max_examples=COMPILED_BATCHES, **SETTINGS)
-    @given(batch=batches(CHARTS_PER_BATCH))
+    @given(batch=batches(CHARTS_PER_BATCH, posting=True))
     def compile_with_gxx(batch: Batch):
         folder = tmp_path_factory.mktemp("compiled")
         emit(batch, folder)

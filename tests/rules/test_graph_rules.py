@@ -11,7 +11,7 @@ import pytest
 
 from models import model_of
 from paths import FIXTURES
-from sclint.model import EVENT_BASE_USR, Event, Failure, Location, Machine, Model, Reaction, State, Unplaced
+from sclint.model import EVENT_BASE_USR, Event, Failure, Location, Machine, Model, Post, Reaction, State, Unplaced
 from sclint.rules import (
     dead_end_state,
     deferred_never_handled,
@@ -79,7 +79,8 @@ def build(*states, initial="A", events=("EvX", "EvY"), posted=True) -> Model:
         machine.states[current.usr] = current
     model = Model(machines={MACHINE: machine})
     for name in events:
-        model.events[name] = Event(name, name, at(next(lines)), [at(999)] if posted else [])
+        posts = [Post(at(999), name, "post_event", "function")] if posted else []
+        model.events[name] = Event(name, name, at(next(lines)), posts)
     model.names = {usr: usr for usr in [MACHINE, *machine.states, *model.events]}
     return model
 

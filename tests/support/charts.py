@@ -4,7 +4,9 @@ A ``Chart`` is one machine in a namespace of its own: states up to depth 4, orth
 regions, every history mode, every reaction kind (transitions with and without action
 and to history, custom reactions whose react() returns several conditional results,
 deferrals, in-state reactions, terminations), wrapper templates between some states
-and ``simple_state``, and the states spread over the files of a ``Batch``.  A batch
+and ``simple_state``, history as inner initial state, events posted (``posting``: in
+state constructors and destructors, actions and react() bodies, some under a
+condition), and the states spread over the files of a ``Batch``.  A batch
 puts many charts into one set of 1 to 3 files, so that one analysis run (which costs a
 parse per translation unit) checks them all:
 
@@ -20,16 +22,32 @@ every type a definition needs complete is defined in the header or in the same f
 
 ``expected_model`` gives the sclint model the analyzer must extract (USRs are the
 qualified names there; ``describe`` compares models by name).
+
+What the C++ branches on (a react()'s result, a conditional post) it asks
+``support::choose()``, and every post tells ``support::posted()``: by default a counter
+decides, and a harness (tests/support/boost_run.py) decides and records instead.
 """
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 
 from hypothesis import strategies as st
 
-from sclint.model import EVENT_BASE_NAME, EVENT_BASE_USR, Event, Location, Machine, Model, Reaction, ReactMethod, State
+from sclint.model import (
+    EVENT_BASE_NAME,
+    EVENT_BASE_USR,
+    Event,
+    Location,
+    Machine,
+    Model,
+    Post,
+    Reaction,
+    ReactMethod,
+    State,
+    Transit,
+)
 
 MAX_DEPTH = 4
 HISTORY_FLAGS = {
@@ -50,6 +68,18 @@ class Result:
     kind: str  # "transit", "discard", "forward", "defer", "terminate"
     target: str | None = None  # transit: state name
     with_action: bool = False  # transit< T >( &Machine::on_E, evt )
+    history: str | None = None  # transit< sc::shallow_history< T > >(): "shallow" / "deep"
+
+
+@dataclass(frozen=True)
+class PostSpec:
+    """A ``post_event( E() )`` in a state's constructor or destructor, an action or a react()."""
+
+    event: str  # event name in the chart's namespace
+    always: bool = True  # False: under ``if ( support::choose( 2, ... ) )``
+    #: react() only: posted (under a condition) just before the return of that
+    #: alternative of its results, when the react() chose it; None: before them all.
+    branch: int | None = None
 
 
 @dataclass(frozen=True)
@@ -63,6 +93,7 @@ class ReactionSpec:
     body_file: int = 0  # custom: the file holding react()'s body
     out_of_line: bool = False  # custom: react() declared in the class, defined after it
     via_helper: bool = False  # custom: react() returns what a member decide_<event>() returns
+    posts: tuple[PostSpec, ...] = ()  # custom: posted in react(), before it chooses a result
 
 
 @dataclass
@@ -74,10 +105,15 @@ class StateSpec:
     base: str = "simple_state"  # or "state" (constructor taking my_context)
     wrapper: str | None = None  # None, "timed" (simple_state's parameters) or "traced" (Ctx, Derived)
     initial: list[str] = field(default_factory=list)  # per region
+    #: Aligned with ``initial``: "shallow"/"deep" for sc::shallow_history< J > (its
+    #: history enabled in this state) as the region's inner initial state, else None.
+    initial_history: list[str | None] = field(default_factory=list)
     history: str = "none"
     orthogonal_context: bool = False  # context written Parent::orthogonal< N >
     reactions: list[ReactionSpec] = field(default_factory=list)
     typedef_form: str = "typedef"  # "typedef", "using", "list" (mpl::list of one), "vector"
+    entry_posts: tuple[PostSpec, ...] = ()  # in its constructor (base "state" only)
+    exit_posts: tuple[PostSpec, ...] = ()  # in its destructor
 
 
 @dataclass
@@ -87,6 +123,8 @@ class Chart:
     initial: str
     events: list[str]
     states: list[StateSpec]  # a parent before its inner states
+    #: (class, event) -> what its on_<event>() action posts (the class: a state or the machine)
+    action_posts: dict[tuple[str, str], tuple[PostSpec, ...]] = field(default_factory=dict)
 
     def state(self, name: str) -> StateSpec:
         return next(s for s in self.states if s.name == name)
@@ -138,7 +176,7 @@ def visible_in(file: int) -> set[int]:
 
 
 @st.composite
-def charts(draw, namespace: str, files: int) -> Chart:
+def charts(draw, namespace: str, files: int, posting: bool = False) -> Chart:
     count = draw(st.integers(1, 10))
     depth: dict[str, int] = {}
     states: list[StateSpec] = []
@@ -159,7 +197,53 @@ def charts(draw, namespace: str, files: int) -> Chart:
         _draw_class(draw, chart, state)
     for state in states:
         _draw_reactions(draw, chart, state, files)
+    if posting:
+        _draw_posts(draw, chart)
     return chart
+
+
+def _react_posts(draw, reaction: ReactionSpec, some) -> tuple[PostSpec, ...]:
+    """Posts before a react()'s returns, and some in the branch of one of its results:
+    only one the model tells from the others, so that the post goes with that result."""
+    posts = some()
+    if reaction.via_helper:  # the helper chooses after react()'s posts: only those that always run
+        return tuple(replace(post, always=True) for post in posts)
+    if len(reaction.results) < 2:
+        return posts  # one result: no branch of its own
+    distinct = [n for n in range(len(reaction.results)) if not _alike(reaction.results, n)]
+    for post in some():
+        if distinct:
+            posts += (replace(post, always=False, branch=draw(st.sampled_from(distinct))),)
+    return posts
+
+
+def _alike(results: tuple[Result, ...], n: int) -> bool:
+    """Whether result ``n`` is, to the model, the same result as another one (it tells
+    transits apart by target, history and whether they have an action, the rest by kind)."""
+    key = _result_key(results[n])
+    return any(_result_key(r) == key for m, r in enumerate(results) if m != n)
+
+
+def _result_key(result: Result) -> tuple:
+    return (result.kind, result.target, result.history, result.with_action)
+
+
+def _draw_posts(draw, chart: Chart) -> None:
+    """Posts, few enough that most steps end: each place posts with a chance of one in four."""
+    posts = st.lists(st.builds(PostSpec, st.sampled_from(chart.events), st.booleans()), max_size=2)
+
+    def some():
+        return tuple(draw(posts)) if draw(st.integers(0, 3)) == 0 else ()
+
+    for state in chart.states:
+        if state.base == "state":
+            state.entry_posts = some()
+        state.exit_posts = some()
+        state.reactions = [
+            replace(r, posts=_react_posts(draw, r, some)) if r.kind == "custom" else r for r in state.reactions
+        ]
+    for cls, event in _actions(chart):
+        chart.action_posts[(cls, event)] = some()
 
 
 def _draw_regions(draw, chart: Chart) -> None:
@@ -181,6 +265,9 @@ def _draw_regions(draw, chart: Chart) -> None:
         deep_allowed = all(len(s.initial) < 2 for s in below)
         modes = ["none", "shallow", "deep", "full"] if deep_allowed else ["none", "shallow"]
         state.history = draw(st.sampled_from(modes))
+        # a region entered through this state's history, when it keeps the one named
+        enabled = [mode for mode, enabling in ENABLES.items() if state.history in enabling]
+        state.initial_history = [draw(st.sampled_from([None, None, *enabled])) for _ in state.initial]
 
 
 def _draw_class(draw, chart: Chart, state: StateSpec) -> None:
@@ -218,11 +305,15 @@ def _targets(chart: Chart, source: StateSpec, file: int) -> list[str]:
     ]
 
 
+def _history_modes(chart: Chart, target: str) -> list[str]:
+    """The histories a transition may enter ``target`` through: those its outer state keeps."""
+    outer = chart.state(target).parent
+    return [mode for mode, enabling in ENABLES.items() if outer and chart.state(outer).history in enabling]
+
+
 def _draw_transition(draw, chart: Chart, state: StateSpec, event: str) -> ReactionSpec:
     target = draw(st.sampled_from(_targets(chart, state, state.file)))
-    outer = chart.state(target).parent
-    modes = [None] + [mode for mode, enabling in ENABLES.items() if outer and chart.state(outer).history in enabling]
-    history = draw(st.sampled_from(modes))
+    history = draw(st.sampled_from([None, *_history_modes(chart, target)]))
     action_class = None
     if draw(st.booleans()):
         # The action runs on the innermost common context (or an outer one): Boost calls
@@ -239,7 +330,11 @@ def _draw_custom(draw, chart: Chart, state: StateSpec, event: str, files: int) -
         body_file = draw(st.sampled_from([f for f in range(1, files) if state.file in visible_in(f)]))
     targets = _targets(chart, state, body_file)
     alternatives = st.one_of(
-        st.builds(Result, st.just("transit"), st.sampled_from(targets), st.booleans()),
+        st.builds(Result, st.just("transit"), st.sampled_from(targets), st.booleans()).flatmap(
+            lambda result: st.sampled_from([None, *_history_modes(chart, result.target)]).map(
+                lambda history: replace(result, history=history)
+            )
+        ),
         st.sampled_from([Result("discard"), Result("forward"), Result("defer"), Result("terminate")]),
     )
     results = tuple(draw(st.lists(alternatives, min_size=1, max_size=4)))
@@ -249,12 +344,13 @@ def _draw_custom(draw, chart: Chart, state: StateSpec, event: str, files: int) -
 
 
 @st.composite
-def batches(draw, size: int) -> Batch:
-    files = draw(st.integers(1, 3))
+def batches(draw, size: int, files: int | None = None, posting: bool = False) -> Batch:
+    """``size`` charts in 1 to 3 files (``files``: that many)."""
+    files = files or draw(st.integers(1, 3))
     charts_ = []
     for number in range(size):
         namespace = f"n{number}" + ("::detail" if draw(st.booleans()) else "")
-        charts_.append(draw(charts(namespace, files)))
+        charts_.append(draw(charts(namespace, files, posting)))
     return Batch(files, charts_)
 
 
@@ -282,11 +378,31 @@ namespace mpl = boost::mpl;
 
 namespace support
 {
-  // What a react() body branches on: the generated charts only need some condition.
-  inline int pick()
+  // What a react() body's result and a conditional post depend on, and what is told of
+  // every post: a harness decides and records them (tests/support/boost_run.py);
+  // without one, a counter decides.
+  struct Harness
+  {
+    virtual int choose( int alternatives, const char * what, int line ) = 0;
+    virtual void posted() = 0;
+    virtual ~Harness() {}
+  };
+
+  inline Harness *& harness()
+  {
+    static Harness * current = 0;
+    return current;
+  }
+
+  inline int choose( int alternatives, const char * what, int line )
   {
     static int calls = 0;
-    return calls++ % 5;
+    return harness() ? harness()->choose( alternatives, what, line ) : calls++ % alternatives;
+  }
+
+  inline void posted()
+  {
+    if ( harness() ) harness()->posted();
   }
 
   // Wrapper templates between states and simple_state, as the 2013 thesis's
@@ -314,12 +430,23 @@ def file_names(batch: Batch) -> list[str]:
     return [HEADER] + [f"chart_{n}.cpp" for n in range(1, batch.files)]
 
 
-def emit(batch: Batch, folder: Path) -> list[Path]:
-    """Write the batch's files into ``folder``; the translation units come back."""
+#: Where ``emit( ..., prelude_apart=True )`` writes PRELUDE, for a precompiled header.
+PRELUDE_HEADER = "prelude.hpp"
+
+
+def emit(batch: Batch, folder: Path, prelude_apart: bool = False) -> list[Path]:
+    """Write the batch's files into ``folder``; the translation units come back.
+    ``prelude_apart``: PRELUDE goes to PRELUDE_HEADER, which the files include."""
     names = file_names(batch)
     texts = []
+    if prelude_apart:
+        guarded = f"#ifndef GENERATED_PRELUDE_HPP\n#define GENERATED_PRELUDE_HPP\n{PRELUDE}#endif\n"
+        (folder / PRELUDE_HEADER).write_text(guarded)
     for number, name in enumerate(names):
-        parts = [_open_file(batch, number)]
+        opening = _open_file(batch, number)
+        if prelude_apart:
+            opening = opening.replace(PRELUDE, f'#include "{PRELUDE_HEADER}"\n')
+        parts = [opening]
         parts += [_chart_part(chart, number) for chart in batch.charts]
         parts.append("#endif\n" if name == HEADER else "")
         texts.append("\n".join(parts))
@@ -385,16 +512,39 @@ def _member_suffix(event: str) -> str:
     return event if event != CATCH_ALL else "event_base"
 
 
-def _actions_of(chart: Chart, cls: str) -> list[str]:
-    """on_<event>() members the reactions need in class ``cls`` (a state or the machine)."""
-    events = []
+def _actions(chart: Chart) -> list[tuple[str, str]]:
+    """(class, event) of each on_<event>() member the reactions need (the class: a
+    state or the machine), each once."""
+    found = []
     for state in chart.states:
         for reaction in state.reactions:
-            if reaction.action_class == cls:
-                events.append(reaction.event)
-            if cls == chart.machine and any(r.with_action for r in reaction.results):
-                events.append(reaction.event)
-    return [f"  void {_action_name(e)}( const {e} & ) {{}}" for e in dict.fromkeys(events)]
+            if reaction.action_class:
+                found.append((reaction.action_class, reaction.event))
+            if any(r.with_action for r in reaction.results):
+                found.append((chart.machine, reaction.event))
+    return list(dict.fromkeys(found))
+
+
+def _actions_of(chart: Chart, cls: str) -> list[str]:
+    """The on_<event>() members of class ``cls``, with what they post."""
+    return [
+        f"  void {_action_name(e)}( const {e} & ) {{{_posting(chart.action_posts.get((c, e), ()))} }}"
+        for c, e in _actions(chart)
+        if c == cls
+    ]
+
+
+def _posting(posts: tuple[PostSpec, ...]) -> str:
+    """The statements that post ``posts``, each call on a line of its own (``__LINE__``
+    is where the model locates the post)."""
+    lines = []
+    for post in posts:
+        sent = f"support::posted(); post_event( {post.event}() );"
+        if post.always:
+            lines.append(sent)
+        else:
+            lines.append(f'if ( support::choose( 2, "post", __LINE__ ) ) {{ {sent} }}')
+    return "".join(f"\n    {line}" for line in lines) + ("\n " if lines else "")
 
 
 def _machine(chart: Chart) -> str:
@@ -415,8 +565,12 @@ def _base(chart: Chart, state: StateSpec) -> str:
         return f"support::Traced< {context}, {state.name} >"
     args = [state.name, context]
     if state.initial:
-        inner = state.initial[0] if len(state.initial) == 1 and state.history == "none" else None
-        args.append(inner or f"mpl::list< {', '.join(state.initial)} >")
+        entries = [
+            f"sc::{history}_history< {inner} >" if history else inner
+            for inner, history in zip(state.initial, state.initial_history or [None] * len(state.initial), strict=True)
+        ]
+        inner = entries[0] if len(entries) == 1 and state.history == "none" else None
+        args.append(inner or f"mpl::list< {', '.join(entries)} >")
         if state.history != "none":
             args.append(HISTORY_FLAGS[state.history])
     template = "support::Timed" if state.wrapper == "timed" else f"sc::{state.base}"
@@ -458,7 +612,9 @@ def _reactions_typedef(chart: Chart, state: StateSpec) -> list[str]:
 def _state(chart: Chart, state: StateSpec) -> str:
     lines = [f"struct {state.name} : {_base(chart, state)}", "{"]
     if state.base == "state":
-        lines.append(f"  {state.name}( my_context context ) : my_base( context ) {{}}")
+        lines.append(f"  {state.name}( my_context context ) : my_base( context ) {{{_posting(state.entry_posts)} }}")
+    if state.exit_posts:
+        lines.append(f"  ~{state.name}() {{{_posting(state.exit_posts)} }}")
     lines += _actions_of(chart, state.name)
     lines += _reactions_typedef(chart, state)
     for reaction in state.reactions:
@@ -477,7 +633,8 @@ def _state(chart: Chart, state: StateSpec) -> str:
 def _result(chart: Chart, result: Result) -> str:
     if result.kind == "transit":
         action = f" &{chart.machine}::{{action}}, evt " if result.with_action else ""
-        return f"transit< {result.target} >({action})"
+        target = f"sc::{result.history}_history< {result.target} >" if result.history else result.target
+        return f"transit< {target} >({action})"
     return {
         "discard": "discard_event()",
         "forward": "forward_event()",
@@ -499,11 +656,25 @@ def _react_body(chart: Chart, state: StateSpec, reaction: ReactionSpec, qualifie
     else:
         functions.append(("react", returns))
     lines = []
+    what = f"{chart.qual(state.name)} {_member_suffix(reaction.event)}"  # the harness's name for the choice
     for name, returned in functions:
         lines += [f"{indent}sc::result {scope}{name}( const {reaction.event} & evt )", f"{indent}{{"]
-        lines += [f"{indent}  if ( support::pick() == {n} ) return {r};" for n, r in enumerate(returned[:-1])]
-        lines += [f"{indent}  (void) evt;", f"{indent}  return {returned[-1]};", f"{indent}}}"]
-    return "\n".join(lines)
+        # The posts that always run come first, then the choice, then the others: the
+        # simulator, which ties a post under a condition to the returns after it, takes
+        # them in that order, and so makes its choices and counts its posts as Boost does.
+        posts = reaction.posts if name == "react" else ()
+        lines += [f"{indent}{line}" for line in _posting(tuple(p for p in posts if p.always)).splitlines()]
+        if len(returned) > 1:
+            lines.append(f'{indent}  const int chosen = support::choose( {len(returned)}, "{what}", __LINE__ );')
+        top = tuple(p for p in posts if not p.always and p.branch is None)
+        lines += [f"{indent}{line}" for line in _posting(top).splitlines()]
+        for n, result in enumerate(returned):
+            branch = _posting(tuple(p for p in posts if p.branch == n and len(returned) > 1)).strip()
+            condition = f"if ( chosen == {n} ) " if n < len(returned) - 1 else ""
+            lines.append(f"{indent}  {condition}{{ {branch} return {result}; }}".replace("{  return", "{ return"))
+        lines.insert(-1, f"{indent}  (void) evt;")
+        lines.append(f"{indent}}}")
+    return "\n".join(line for line in lines if line.strip())
 
 
 # -- the expected model -----------------------------------------------------------------
@@ -543,6 +714,7 @@ def _add_chart(model: Model, chart: Chart) -> None:
             region=spec.region,
             declared_region=spec.region if spec.orthogonal_context else None,
             initial=[chart.qual(i) for i in spec.initial],
+            initial_history=list(spec.initial_history) or [None] * len(spec.initial),
             history=spec.history,
             has_reactions_typedef=bool(spec.reactions),
             base=spec.base,  # the wrappers derive from simple_state
@@ -552,6 +724,45 @@ def _add_chart(model: Model, chart: Chart) -> None:
             if reaction.kind == "custom":
                 state.react_methods.append(ReactMethod(_event_usr(chart, reaction.event), nowhere, True))
         machine.states[usr] = state
+    for post, context, state_name, react_event, function, reaction in _posts_of(chart):
+        event = chart.qual(post.event)
+        where = Location(chart.namespace, 0, 0)
+        state_usr = chart.qual(state_name) if state_name else None
+        followed = ()  # what a react()'s conditional post may precede: all its results, or its branch's
+        if reaction is not None and not post.always:
+            followed = reaction.results if post.branch is None else (reaction.results[post.branch],)
+        transits = _transits_of(chart, reaction.event, followed) if followed else ()
+        model.events[event].posts.append(
+            Post(
+                where,
+                event,
+                "post_event",
+                context,
+                state_usr,
+                react_event,
+                function,
+                post.always,
+                results=frozenset(r.kind for r in followed),
+                transits=transits,
+            )
+        )
+
+
+def _posts_of(chart: Chart):
+    """(post, context, state, react()'s event USR, function, the custom reaction of a
+    react()) of each post the chart's C++ makes."""
+    for spec in chart.states:
+        qual = chart.qual(spec.name)
+        for post in spec.entry_posts if spec.base == "state" else ():
+            yield post, "entry", spec.name, None, f"{qual}::{spec.name}", None
+        for post in spec.exit_posts:
+            yield post, "exit", spec.name, None, f"{qual}::~{spec.name}", None
+        for reaction in spec.reactions:
+            for post in reaction.posts:
+                yield post, "react", spec.name, _event_usr(chart, reaction.event), f"{qual}::react", reaction
+    for (cls, event), posts in chart.action_posts.items():
+        for post in posts:
+            yield post, "function", None, None, f"{chart.qual(cls)}::{_action_name(event)}", None
 
 
 def _expected_reaction(chart: Chart, state: str, reaction: ReactionSpec, index: int, where: Location) -> Reaction:
@@ -569,7 +780,15 @@ def _expected_reaction(chart: Chart, state: str, reaction: ReactionSpec, index: 
         with_action = {r.with_action for r in reaction.results if r.kind == "transit"}
         if with_action == {True}:
             built.action = f"{chart.qual(chart.machine)}::{_action_name(reaction.event)}"
+        built.transits = _transits_of(chart, reaction.event, reaction.results)
     return built
+
+
+def _transits_of(chart: Chart, event: str, results) -> tuple[Transit, ...]:
+    """The model's transit<>s of some results of a react( const event & ), each once, sorted."""
+    action = f"{chart.qual(chart.machine)}::{_action_name(event)}"
+    found = {Transit(chart.qual(r.target), r.history, action if r.with_action else None) for r in results if r.target}
+    return tuple(sorted(found, key=Transit.sort_key))
 
 
 def describe(model: Model, machines: list[str] | None = None) -> dict:
@@ -588,6 +807,7 @@ def describe(model: Model, machines: list[str] | None = None) -> dict:
                     "region": s.region,
                     "declared_region": s.declared_region,
                     "initial": [name(u) for u in s.initial],
+                    "initial_history": s.initial_history,
                     "history": s.history,
                     "base": s.base,
                     "crtp_argument": s.crtp_argument,
@@ -604,11 +824,25 @@ def describe(model: Model, machines: list[str] | None = None) -> dict:
                             "history": r.history,
                             "action": r.action,
                             "results": sorted(r.results),
+                            "transits": [(name(t.target), t.history, t.action) for t in r.transits],
                         }
                         for r in s.reactions
                     ],
                 }
                 for s in machine.states.values()
             },
+            "posts": _posts_in(model, machine),
         }
     return described
+
+
+def _posts_in(model: Model, machine: Machine) -> list[tuple]:
+    """The posts in a machine's code (its states' and its own), by name, sorted."""
+    name = model.name
+    classes = {machine.name} | {s.name for s in machine.states.values()}
+    return sorted(
+        (name(p.event), p.call, p.context, name(p.state or ""), name(p.react_event or ""), p.function, p.always)
+        for event in model.events.values()
+        for p in event.posts
+        if p.state in machine.states or p.function.rpartition("::")[0] in classes
+    )

@@ -1,13 +1,15 @@
-"""unreachable-state and dead-end-state against an independent simulation (tests/support/oracle.py).
+"""unreachable-state and dead-end-state against sclint's simulator (tests/support/oracle.py).
 
-For each generated chart the oracle explores every configuration twice:
+For each generated chart the machine is explored twice:
 
-- as Boost runs the machine (``explore(machine)``): a state the rules report must be
-  one Boost never enters (SC101), or one in which Boost is stuck for good (SC102);
+- as Boost runs it (``explore(model, machine)``, sclint.simulator, which
+  tests/integration/test_boost_differential.py proves against the real Boost): a state
+  the rules report must be one Boost never enters (SC101), or one in which Boost is
+  stuck for good (SC102);
 - with the two assumptions the rules document, that every reaction of an active state
   can fire (no inner state takes the event first) and that a history target may enter
-  its default (``every_reaction_fires=True``): then the findings must be exactly what
-  the simulation shows, no more and no less.
+  its default (``assumed=True``): then the findings must be exactly what the
+  simulation shows, no more and no less.
 
 The charts are the round trip's (tests/support/charts.py), whose model test_round_trip.py
 proves equal to what the analyzer extracts from their C++; no C++ is needed here.
@@ -16,14 +18,13 @@ proves equal to what the analyzer extracts from their C++; no C++ is needed here
 
 from __future__ import annotations
 
-from dataclasses import replace
-
 from hypothesis import HealthCheck, given, settings
 
 from charts import Chart, ReactionSpec, Result, StateSpec, charts, expected_model
-from oracle import Exploration, explore, initial_configuration, successors
-from sclint.model import Machine
+from oracle import Exploration, explore
+from sclint.model import Machine, Model
 from sclint.rules import find_rule
+from sclint.simulator import Simulator
 from soak import sized
 
 MIN_CHARTS = sized(500)
@@ -63,11 +64,11 @@ def test_rules_agree_with_the_simulation():
         unreachable = with_inner_states(machine, reported(model, "SC101"))
         dead_ends = reported(model, "SC102")
 
-        assumed = explore(machine, every_reaction_fires=True)
+        assumed = explore(model, machine, assumed=True)
         assert unreachable == never_entered(machine, assumed)
         assert dead_ends == stuck(machine, assumed)
 
-        boost = explore(machine)
+        boost = explore(model, machine)
         assert boost.reached <= assumed.reached, "the oracle's two modes contradict each other"
         assert unreachable <= never_entered(machine, boost)
         assert dead_ends <= stuck(machine, boost) | never_entered(machine, boost)
@@ -84,7 +85,7 @@ def test_rules_agree_with_the_simulation():
     assert min(counts["unreachable"], counts["dead end"], counts["fewer in Boost's order"]) > 0
 
 
-# -- the oracle itself, on small charts whose Boost behaviour is known -------------------
+# -- the simulator on small charts whose Boost behaviour is known ----------------------
 
 
 def chart_of(initial: str, *states: StateSpec, events=("Ev0", "Ev1")) -> Chart:
@@ -95,8 +96,10 @@ def state(name, parent=None, region=0, initial=(), history="none", reactions=())
     return StateSpec(name, parent, region, 0, initial=list(initial), history=history, reactions=list(reactions))
 
 
-def machine_of(chart: Chart) -> Machine:
-    return next(iter(expected_model([chart]).machines.values()))
+def simulated(chart: Chart) -> tuple[Model, Machine, Simulator]:
+    model = expected_model([chart])
+    machine = next(iter(model.machines.values()))
+    return model, machine, Simulator(model, machine)
 
 
 def names(usrs) -> set[str]:
@@ -104,7 +107,7 @@ def names(usrs) -> set[str]:
 
 
 def test_an_inner_catch_all_takes_the_event_before_the_outer_state():
-    machine = machine_of(
+    model, machine, _ = simulated(
         chart_of(
             "Outer",
             state("Outer", initial=["Inner"], reactions=[ReactionSpec("transition", "Ev0", target="Other")]),
@@ -112,12 +115,12 @@ def test_an_inner_catch_all_takes_the_event_before_the_outer_state():
             state("Other"),
         )
     )
-    assert "Other" not in names(explore(machine).reached)
-    assert "Other" in names(explore(machine, every_reaction_fires=True).reached)
+    assert "Other" not in names(explore(model, machine).reached)
+    assert "Other" in names(explore(model, machine, assumed=True).reached)
 
 
 def test_shallow_history_restores_the_last_active_state_not_the_default():
-    machine = machine_of(
+    model, machine, _ = simulated(
         chart_of(
             "Outer",
             state(
@@ -132,13 +135,13 @@ def test_shallow_history_restores_the_last_active_state_not_the_default():
             state("Away", reactions=[ReactionSpec("transition", "Ev0", target="Default", history="shallow")]),
         )
     )
-    run = explore(machine)
+    run = explore(model, machine)
     assert "Default" not in names(run.reached)  # Outer always stored First or Second
     assert {"First", "Second", "Away"} <= names(run.reached)
 
 
 def test_terminating_one_region_keeps_the_outer_state_and_the_other_region():
-    machine = machine_of(
+    _, _, simulator = simulated(
         chart_of(
             "Outer",
             state("Outer", initial=["Left", "Right"]),
@@ -146,13 +149,16 @@ def test_terminating_one_region_keeps_the_outer_state_and_the_other_region():
             state("Right", parent="Outer", region=1),
         )
     )
-    [(after, exited)] = successors(machine, initial_configuration(machine), "t::Ev0")
-    assert names(exited) == {"Left"}
-    assert names(after.active) == {"Outer", "Right"} and names(after.leaves) == {"Right"}
+    [start] = simulator.initiate()
+    [after] = simulator.step(start.configuration, "t::Ev0")
+    [dispatch] = after.dispatches
+    assert (dispatch.result, names(dispatch.exited)) == ("terminate", {"Left"})
+    assert names(simulator.active(after.configuration)) == {"Outer", "Right"}
+    assert names(after.configuration.leaves) == {"Right"}
 
 
 def test_the_region_entered_first_takes_an_event_both_regions_react_to():
-    machine = machine_of(
+    model, machine, _ = simulated(
         chart_of(
             "Outer",
             state("Outer", initial=["Left", "Right"]),
@@ -161,12 +167,12 @@ def test_the_region_entered_first_takes_an_event_both_regions_react_to():
             state("Right2", parent="Outer", region=1),
         )
     )
-    assert "Right2" not in names(explore(machine).reached)  # Boost's state list holds Left first
-    assert "Right2" in names(explore(machine, every_reaction_fires=True).reached)
+    assert "Right2" not in names(explore(model, machine).reached)  # Boost's state list holds Left first
+    assert "Right2" in names(explore(model, machine, assumed=True).reached)
 
 
 def test_a_deferred_event_is_processed_once_the_deferring_state_is_left():
-    machine = machine_of(
+    _, _, simulator = simulated(
         chart_of(
             "Waiting",
             state(
@@ -177,16 +183,19 @@ def test_a_deferred_event_is_processed_once_the_deferring_state_is_left():
             state("Done"),
         )
     )
-    start = initial_configuration(machine)
-    [(deferred, _)] = successors(machine, start, "t::Ev0")
-    [(released, exited)] = successors(machine, deferred, "t::Ev1")
-    assert names(released.active) == {"Ready"} and released.pending == ("t::Ev0",)
-    [(done, _)] = successors(machine, replace(released, pending=()), released.pending[0])
-    assert names(done.active) == {"Done"}
+    [start] = simulator.initiate()
+    [deferred] = simulator.step(start.configuration, "t::Ev0")
+    assert deferred.configuration.deferred == ("t::Ev0",)
+    [released] = simulator.step(deferred.configuration, "t::Ev1")
+    assert [(d.event, d.origin, d.result) for d in released.dispatches] == [
+        ("t::Ev1", "sent", "transit"),
+        ("t::Ev0", "released", "transit"),
+    ]
+    assert names(released.configuration.leaves) == {"Done"} and released.configuration.deferred == ()
 
 
 def test_a_custom_reaction_takes_every_result_its_react_may_return():
-    machine = machine_of(
+    _, _, simulator = simulated(
         chart_of(
             "Idle",
             state(
@@ -200,13 +209,15 @@ def test_a_custom_reaction_takes_every_result_its_react_may_return():
             state("Busy"),
         )
     )
-    outcomes = successors(machine, initial_configuration(machine), "t::Ev0")
-    assert sorted(sorted(names(c.active)) for c, _ in outcomes) == [[], ["Busy"], ["Idle"]]
+    [start] = simulator.initiate()
+    outcomes = simulator.step(start.configuration, "t::Ev0")
+    assert sorted(sorted(names(simulator.active(o.configuration))) for o in outcomes) == [[], ["Busy"], ["Idle"]]
+    assert sorted(c.result for o in outcomes for c in o.choices) == ["forward", "terminate", "transit"]
 
 
 def test_a_transition_inside_one_region_enters_no_other_region():
-    """Found by this oracle: unreachable-state took a transition inside region 1 of Outer
-    for one that enters Outer, and so Idle, region 0's initial state, for reachable."""
+    """Found by the first oracle: unreachable-state took a transition inside region 1 of
+    Outer for one that enters Outer, and so Idle, region 0's initial state, for reachable."""
     chart = chart_of(
         "Start",
         state("Start", reactions=[ReactionSpec("transition", "Ev0", target="Busy")]),
@@ -216,6 +227,6 @@ def test_a_transition_inside_one_region_enters_no_other_region():
         state("Watch", parent="Outer", region=1, reactions=[ReactionSpec("transition", "Ev1", target="Alert")]),
         state("Alert", parent="Outer", region=1),
     )
-    machine = machine_of(chart)
-    assert names(never_entered(machine, explore(machine))) == {"Idle"}
-    assert names(reported(expected_model([chart]), "SC101")) == {"Idle"}
+    model, machine, _ = simulated(chart)
+    assert names(never_entered(machine, explore(model, machine))) == {"Idle"}
+    assert names(reported(model, "SC101")) == {"Idle"}

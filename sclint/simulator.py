@@ -1,0 +1,670 @@
+"""What a machine does with an event: Boost.Statechart's semantics executed on the model.
+
+``Simulator(model, machine).step(configuration, event)`` gives every way Boost.Statechart
+1.74's ``state_machine::process_event`` can take the machine from ``configuration``
+through ``event`` and the events it posts, as far as the model can tell; ``explore``
+searches the configurations that sequences of events reach.  Every rule of it is read
+from Boost's sources (``state_machine.hpp``, ``simple_state.hpp``, ``state.hpp``,
+``detail/leaf_state.hpp``, ``detail/node_state.hpp``, ``detail/constructor.hpp``,
+``detail/reaction_dispatcher.hpp``) and proven against programs compiled with the real
+Boost (``tests/integration/test_boost_differential.py``):
+
+- **Dispatch.**  Boost keeps the active innermost states in a list (``currentStates_``):
+  a state entered is appended, an exited state's place is taken by the last one, so the
+  order depends on what happened before (``Configuration.leaves`` is that list).  An
+  event is offered to each of them in that order, each passing it outward: a state tries
+  its reactions in list order, and the first for the event's exact type, or a catch-all
+  for ``sc::event_base``, takes it; with none the outer state tries.  The first reaction
+  that does not forward ends the dispatch, so of two orthogonal regions that react to
+  one event only the one whose state comes first reacts.  An event nobody takes is
+  discarded (``unconsumed_event``).
+- **Transitions** exit the state below the innermost common context of the reacting
+  state and the target (inner states first, the last region first; each exiting state
+  stores itself as its outer state's shallow history, and each innermost one as the
+  deep history of every outer state with deep history), run the action, then enter
+  from the common context down to the target (each state on the way with the initial
+  states of its regions before the path's, then the path, then the later regions) and
+  the target's initial inner states.  A ``shallow_history< S >`` or ``deep_history< S >``
+  target, or inner initial state, restores what was stored for S's region, else enters S.
+- **In-state reactions** run their action; **terminations** exit the state, its inner
+  states, and each outer state left with no active inner state (the machine ends with
+  its last state); **deferrals** queue the event until the deferring state is exited,
+  when every deferred event goes before the events already posted.
+- **Posts.**  An event the code posts (``post_event`` in a state's constructor or
+  destructor, a transition's or in-state reaction's action, a ``react()``) is queued
+  and processed after the current one, in order (``Model`` posts with their context).
+- **What the model cannot decide** is a branch: every result a custom reaction's
+  ``react()`` may return, and a post that runs only sometimes, with and without it.
+  Each outcome lists the ``Choice``\\ s it assumed ("may"); an outcome without choices
+  is certain.  Where the model lacks a fact (a ``react()`` it did not read, a state it
+  could not resolve) the outcome stops there and says why (``Outcome.limit``).
+
+Bounds (each reached bound is said, never silent): one step processes at most
+``max_posts`` posted events and gives at most ``max_outcomes`` outcomes; ``explore``
+visits at most ``max_configurations`` configurations and expands none whose deferred
+queue holds more than ``max_deferred`` events (the configurations are the active
+states, the stored histories and the deferred events, so a machine that keeps
+deferring has no end of them).
+"""
+
+from __future__ import annotations
+
+from collections import deque
+from collections.abc import Callable, Iterable
+from dataclasses import dataclass, field, replace
+
+from sclint.model import EVENT_BASE_USR, Location, Machine, Model, Post, Reaction, Transit
+
+#: An event type that no reaction of the machine names: only its catch-alls take it.
+ANY_OTHER_EVENT = "sclint:any-other-event"
+
+MAX_POSTS = 1000
+MAX_OUTCOMES = 256
+MAX_CONFIGURATIONS = 100_000
+MAX_DEFERRED = 3
+
+#: The order a custom reaction's alternatives are tried in, after its transits.
+OTHER_RESULTS = ("discard", "defer", "terminate", "forward")
+
+
+@dataclass(frozen=True)
+class Configuration:
+    """A stable machine between two events: what decides what the next event does."""
+
+    leaves: tuple[str, ...]  # the active innermost states, in Boost's list order
+    #: (outer state, region, the inner state stored as its shallow history), sorted
+    shallow: tuple[tuple[str, int, str], ...] = ()
+    #: (outer state, region, the states from below it down to the innermost one), sorted
+    deep: tuple[tuple[str, int, tuple[str, ...]], ...] = ()
+    deferring: frozenset[str] = frozenset()  # active states that deferred an event
+    deferred: tuple[str, ...] = ()  # the deferred events, in order
+
+    @property
+    def terminated(self) -> bool:
+        """No state is active: not initiated yet, or terminated."""
+        return not self.leaves
+
+
+@dataclass(frozen=True)
+class Choice:
+    """What an outcome assumed where the model cannot decide."""
+
+    location: Location  # the custom reaction's, or the post's
+    result: str  # a react(): one of RESULT_KINDS; a post: "posted" or "not posted"
+    transit: Transit | None = None  # result "transit": which
+
+
+@dataclass(frozen=True)
+class Dispatch:
+    """One event processed: where it came from, what took it, what it exited and entered."""
+
+    event: str | None  # None: initiate(), which enters the initial states
+    origin: str  # "sent" (the step's event), "posted", "released" (deferred before), "initiate"
+    #: "transit", "discard" (an in-state reaction too), "defer", "terminate", "unconsumed"
+    #: (no state took it: Boost discards it), "initiate"
+    result: str
+    reaction: Reaction | None = field(default=None, compare=False)  # the reaction that took it
+    state: str | None = None  # the state whose reaction took it
+    post: Post | None = None  # origin "posted": the call that posted it
+    leaves: tuple[str, ...] = ()  # Boost's list of innermost states when it was offered
+    exited: tuple[str, ...] = ()  # in Boost's order
+    entered: tuple[str, ...] = ()  # in Boost's order
+
+
+@dataclass(frozen=True)
+class Outcome:
+    """One way a step can end."""
+
+    configuration: Configuration
+    dispatches: tuple[Dispatch, ...]
+    choices: tuple[Choice, ...] = ()  # empty: the model decides it; else what was assumed
+    #: Why the outcome stops short of what Boost would do (a bound, a fact the model
+    #: lacks); the configuration is where it stopped.  None: complete.
+    limit: str | None = None
+
+
+#: Whether to follow a way a step can go, told the choices it made so far.
+Keep = Callable[[tuple[Choice, ...]], bool]
+
+
+class _Run:
+    """A step under way: mutable copies of a configuration's parts and what happened."""
+
+    __slots__ = ("leaves", "shallow", "deep", "deferring", "deferred", "queue", "dispatches", "choices")
+    __slots__ += ("posts", "made", "limit", "offered", "exited", "entered")
+
+    def __init__(self, configuration: Configuration):
+        self.leaves = list(configuration.leaves)
+        self.shallow = {(outer, region): inner for outer, region, inner in configuration.shallow}
+        self.deep = {(outer, region): path for outer, region, path in configuration.deep}
+        self.deferring = set(configuration.deferring)
+        self.deferred = list(configuration.deferred)
+        self.queue: deque[tuple[str, str, Post | None]] = deque()  # (event, origin, post)
+        self.dispatches: list[Dispatch] = []
+        self.choices: list[Choice] = []
+        self.posts = 0  # events posted so far in this step
+        self.made: list[Post] = []  # posts made by the reaction being applied, in order
+        self.limit: str | None = None
+        self.offered: tuple[str, ...] = ()  # the list when the event being dispatched was offered
+        self.exited: list[str] = []
+        self.entered: list[str] = []
+
+    def copy(self) -> _Run:
+        other = _Run.__new__(_Run)
+        other.leaves, other.shallow, other.deep = list(self.leaves), dict(self.shallow), dict(self.deep)
+        other.deferring, other.deferred, other.queue = set(self.deferring), list(self.deferred), deque(self.queue)
+        other.dispatches, other.choices, other.made = list(self.dispatches), list(self.choices), list(self.made)
+        other.posts, other.limit, other.offered = self.posts, self.limit, self.offered
+        other.exited, other.entered = list(self.exited), list(self.entered)
+        return other
+
+    def configuration(self) -> Configuration:
+        return Configuration(
+            tuple(self.leaves),
+            tuple(sorted((o, r, i) for (o, r), i in self.shallow.items())),
+            tuple(sorted((o, r, p) for (o, r), p in self.deep.items())),
+            frozenset(self.deferring),
+            tuple(self.deferred),
+        )
+
+    def outcome(self) -> Outcome:
+        return Outcome(self.configuration(), tuple(self.dispatches), tuple(self.choices), self.limit)
+
+
+class Simulator:
+    """One machine of a model, run as Boost.Statechart runs it."""
+
+    def __init__(self, model: Model, machine: Machine, max_posts: int = MAX_POSTS, max_outcomes: int = MAX_OUTCOMES):
+        self.model = model
+        self.machine = machine
+        self.states = machine.states
+        self.max_posts = max_posts
+        self.max_outcomes = max_outcomes
+        self._reactions = {usr: sorted(s.reactions, key=lambda r: r.index) for usr, s in self.states.items()}
+        self._inner: dict[str, list[str]] = {}  # each state's inner states, by name
+        for usr, state in self.states.items():
+            self._inner.setdefault(state.parent, []).append(usr)
+        self._active: dict[tuple[str, ...], frozenset[str]] = {}
+        self._keep: Keep | None = None  # the step's, see step()
+        # the posts each piece of code makes, in source order
+        self._posts: dict[tuple, list[Post]] = {}
+        for event in model.events.values():
+            for post in event.posts:
+                if post.call != "post_event":
+                    continue  # process_event() and queue_event() come from outside a reaction
+                if post.context == "function":
+                    key = ("function", post.function)
+                else:
+                    key = (post.context, post.state, post.react_event if post.context == "react" else None)
+                self._posts.setdefault(key, []).append(post)
+        for posts in self._posts.values():
+            posts.sort(key=lambda p: p.location)
+
+    # -- what a configuration holds -----------------------------------------------------
+
+    def outer(self, usr: str) -> str | None:
+        """The state around ``usr``; None for an outermost state."""
+        parent = self.states[usr].parent
+        return parent if parent in self.states else None
+
+    def active(self, configuration: Configuration) -> frozenset[str]:
+        """Every active state: the innermost ones and their outer states."""
+        known = self._active.get(configuration.leaves)
+        if known is None:
+            found = set()
+            for leaf in configuration.leaves:
+                usr: str | None = leaf
+                while usr is not None and usr not in found:
+                    found.add(usr)
+                    usr = self.outer(usr)
+            known = self._active[configuration.leaves] = frozenset(found)
+        return known
+
+    def events(self) -> list[str]:
+        """The events the machine's reactions name, sorted, and ANY_OTHER_EVENT when a
+        catch-all reaction would take an event that no reaction names."""
+        named = {r.event for r in self.machine.reactions()}
+        listed = sorted(named - {EVENT_BASE_USR})
+        return listed + [ANY_OTHER_EVENT] if EVENT_BASE_USR in named else listed
+
+    # -- steps ----------------------------------------------------------------------------
+
+    def initiate(self, keep: Keep | None = None) -> list[Outcome]:
+        """What ``initiate()`` gives: the initial states entered, then the events their
+        constructors posted processed (``keep``: see step)."""
+        self._keep = keep
+        run = _Run(Configuration(()))
+        if not self.machine.initial or self.machine.initial[0] not in self.states:
+            run.limit = f"the initial state of '{self.machine.name}' is not a state sclint knows"
+            return [run.outcome()]
+        self._enter(run, self.machine.initial[0])
+        run.dispatches.append(Dispatch(None, "initiate", "initiate", entered=tuple(run.entered)))
+        return self._settle(self._with_posts([run]))
+
+    def step(self, configuration: Configuration, event: str, keep: Keep | None = None) -> list[Outcome]:
+        """Every way ``process_event( event )`` can end, from ``configuration``.
+
+        ``keep``: told the choices of a way each time it makes one, says whether to
+        follow it further (a replay of a run whose choices are known follows only it)."""
+        self._keep = keep
+        run = _Run(configuration)
+        run.queue.append((event, "sent", None))
+        return self._settle([run])
+
+    def fire(self, configuration: Configuration, state: str, reaction: Reaction, event: str) -> list[Outcome]:
+        """What ``reaction`` of ``state`` does with ``event`` when the dispatch reaches it,
+        then the events it posted: a forward result offers the event to no one else."""
+        self._keep = None
+        run = _Run(configuration)
+        run.offered = configuration.leaves
+        return self._settle(self._react(run, event, ("sent", None), 0, state, reaction, forwarding=False))
+
+    def _settle(self, runs: list[_Run]) -> list[Outcome]:
+        """Each run's queue processed to its end (Boost's process_queued_events)."""
+        done: list[_Run] = []
+        work = deque(runs)
+        while work:
+            run = work.popleft()
+            if run.limit is not None or not run.queue:
+                done.append(run)
+                continue
+            if len(done) + len(work) >= self.max_outcomes:
+                run.limit = f"more than {self.max_outcomes} outcomes of one step"
+                done.append(run)
+                continue
+            event, origin, post = run.queue.popleft()
+            work.extend(self._dispatch(run, event, (origin, post)))
+        return [run.outcome() for run in done]
+
+    # -- dispatch -----------------------------------------------------------------------
+
+    def _dispatch(self, run: _Run, event: str, origin: tuple[str, Post | None]) -> list[_Run]:
+        run.exited, run.entered, run.offered = [], [], tuple(run.leaves)
+        if not run.leaves:
+            return [self._done(run, event, origin, "unconsumed")]
+        return self._offer(run, event, origin, 0, run.leaves[0])
+
+    def _offer(self, run: _Run, event: str, origin, leaf: int, usr: str | None) -> list[_Run]:
+        """The event offered from ``usr`` outward, then to the next innermost states."""
+        while True:
+            if usr is None:  # past the outermost state: the next innermost state's turn
+                leaf += 1
+                if leaf == len(run.leaves):
+                    return [self._done(run, event, origin, "unconsumed")]
+                usr = run.leaves[leaf]
+            state = self.states[usr]
+            if state.unresolved:
+                run.limit = f"state '{state.name}': {state.unresolved[0]}"
+                return [run]
+            reaction = next((r for r in self._reactions[usr] if r.event in (event, EVENT_BASE_USR)), None)
+            if reaction is not None:
+                return self._react(run, event, origin, leaf, usr, reaction)
+            usr = self.outer(usr)
+
+    def _react(
+        self, run: _Run, event: str, origin, leaf: int, usr: str, reaction: Reaction, forwarding: bool = True
+    ) -> list[_Run]:
+        kind = reaction.kind
+        if kind == "transition":
+            if not reaction.targets:
+                run.limit = f"the target of a transition of '{self.states[usr].name}' is not a class sclint knows"
+                return [run]
+            self._transit(run, usr, Transit(reaction.targets[0], reaction.history, reaction.action))
+            return self._finished(run, event, origin, "transit", reaction, usr)
+        if kind == "in_state":
+            self._run_action(run, reaction.action)
+            return self._finished(run, event, origin, "discard", reaction, usr)
+        if kind == "termination":
+            self._terminate(run, usr)
+            return self._finished(run, event, origin, "terminate", reaction, usr)
+        if kind == "deferral":
+            return self._finished(run, event, origin, "defer", reaction, usr)
+        # a custom reaction: react() runs, posting what its body posts, and returns one
+        # of the results the model gives it
+        if not reaction.results:
+            run.limit = (
+                f"what react( const {self.model.name(reaction.event)} & ) of '{self.states[usr].name}' "
+                "returns is not known"
+            )
+            return [run]
+        alternatives: list[tuple[str, Transit | None]] = [("transit", t) for t in reaction.transits]
+        alternatives += [(result, None) for result in OTHER_RESULTS if result in reaction.results]
+        if "transit" in reaction.results and not reaction.transits:
+            run.limit = f"react() of '{self.states[usr].name}' calls transit<> to a state sclint does not know"
+            return [run]
+        # what runs whatever react() returns runs before it chooses (the posts that
+        # precede every return), then the posts that precede only some returns
+        posts = self._posts.get(("react", usr, reaction.event), [])
+        run.made += [post for post in posts if post.always]
+        [run] = self._with_posts([run])  # posts that always run make no choice: one run
+        if run.limit is not None:
+            return [run]
+        forked = []
+        for result, transit in alternatives:
+            chosen = run.copy() if len(alternatives) > 1 else run
+            if len(alternatives) > 1:
+                chosen.choices.append(Choice(reaction.location, result, transit))
+                if not self._kept(chosen):
+                    continue
+            chosen.made += [post for post in posts if not post.always and _may_precede(post, result, transit)]
+            for current in self._with_posts([chosen]):
+                if current.limit is not None:
+                    forked.append(current)
+                elif result == "transit":
+                    self._transit(current, usr, transit)
+                    forked += self._finished(current, event, origin, "transit", reaction, usr)
+                elif result == "terminate":
+                    self._terminate(current, usr)
+                    forked += self._finished(current, event, origin, "terminate", reaction, usr)
+                elif result == "forward":
+                    if forwarding:
+                        forked += self._offer(current, event, origin, leaf, self.outer(usr))
+                    else:
+                        forked.append(current)
+                else:
+                    forked += self._finished(current, event, origin, result, reaction, usr)
+        return forked
+
+    def _finished(self, run: _Run, event: str, origin, result: str, reaction: Reaction, usr: str) -> list[_Run]:
+        """A dispatch that a reaction ended: recorded, its posts queued."""
+        return self._with_posts([self._done(run, event, origin, result, reaction, usr)])
+
+    def _done(
+        self, run: _Run, event: str, origin, result: str, reaction: Reaction | None = None, usr: str | None = None
+    ) -> _Run:
+        source, post = origin
+        if result == "defer":  # after send_event() returns, as process_event() does
+            run.deferring.add(usr)
+            run.deferred.append(event)
+        run.dispatches.append(
+            Dispatch(event, source, result, reaction, usr, post, run.offered, tuple(run.exited), tuple(run.entered))
+        )
+        return run
+
+    def _with_posts(self, runs: list[_Run]) -> list[_Run]:
+        """Each run with the posts its last reaction made queued; a post that runs only
+        sometimes doubles the runs: with it and without it."""
+        done = []
+        for run in runs:
+            made, run.made = run.made, []
+            forks = [run]
+            for post in made:
+                following = []
+                for fork in forks:
+                    if fork.limit is not None:  # a stopped run posts no more
+                        following.append(fork)
+                        continue
+                    if not post.always:
+                        skipped = fork.copy()
+                        skipped.choices.append(Choice(post.location, "not posted"))
+                        fork.choices.append(Choice(post.location, "posted"))
+                        following += [skipped] if self._kept(skipped) else []
+                        if not self._kept(fork):
+                            continue
+                    fork.posts += 1
+                    if fork.posts > self.max_posts:
+                        fork.limit = f"more than {self.max_posts} events posted while processing one event"
+                    fork.queue.append((post.event, "posted", post))
+                    following.append(fork)
+                forks = following
+            done += forks
+        return done
+
+    def _kept(self, run: _Run) -> bool:
+        return self._keep is None or self._keep(tuple(run.choices))
+
+    # -- entering and leaving -----------------------------------------------------------
+
+    def _run_action(self, run: _Run, action: str | None) -> None:
+        if action is not None:
+            run.made += self._posts.get(("function", action), [])
+
+    def _transit(self, run: _Run, source: str, transit: Transit) -> None:
+        """transit<>: exit below the innermost common context, the action, then enter."""
+        target = transit.target
+        if target not in self.states:
+            name = self.model.name(target)
+            run.limit = f"a transition of '{self.states[source].name}' leaves the machine for '{name}'"
+            return
+        source_outers = self.machine.ancestors(source) + [None]
+        target_chain = [target, *self.machine.ancestors(target), None]
+        common = next(c for c in source_outers if c in target_chain[1:])
+        exiting = ([source] + source_outers)[source_outers.index(common)]
+        self._exit_tree(run, exiting)
+        self._run_action(run, transit.action)
+        path = list(reversed(target_chain[: target_chain.index(common)]))
+        self._enter_path(run, path, transit.history)
+
+    def _terminate(self, run: _Run, usr: str) -> None:
+        """terminate(): the state and its inner states, then each outer state that is
+        left without an active inner state."""
+        self._exit_tree(run, usr)
+        outer = self.outer(usr)
+        while outer is not None and not self._active_below(run, outer):
+            self._exit_one(run, outer)
+            outer = self.outer(outer)
+
+    def _exit_tree(self, run: _Run, usr: str) -> None:
+        """A state and its active inner states, innermost first, the last region first
+        (node_state::remove_from_state_list); an innermost state's place in the list
+        is taken by the last one (leaf_state::remove_from_state_list)."""
+        state = self.states[usr]
+        if not state.initial:
+            position = run.leaves.index(usr)
+            run.leaves[position] = run.leaves[-1]
+            run.leaves.pop()
+        else:
+            active = self._active_below(run, usr)
+            for region in reversed(range(len(state.initial))):
+                for inner in self._inner.get(usr, ()):
+                    if self.states[inner].region == region and inner in active:
+                        self._exit_tree(run, inner)
+        self._exit_one(run, usr)
+
+    def _active_below(self, run: _Run, usr: str) -> set[str]:
+        """The active states directly inside ``usr``."""
+        found = set()
+        for leaf in run.leaves:
+            inner: str | None = leaf
+            while inner is not None and self.states[inner].parent != usr:
+                inner = self.outer(inner)
+            if inner is not None:
+                found.add(inner)
+        return found
+
+    def _exit_one(self, run: _Run, usr: str) -> None:
+        """exit(), the histories it stores, then the destructor, which posts the
+        deferred events again when the state deferred one (~simple_state)."""
+        state = self.states[usr]
+        run.exited.append(usr)
+        run.made += self._posts.get(("exit", usr, None), [])
+        outer = self.outer(usr)
+        if outer is not None and self.states[outer].history in ("shallow", "full"):
+            run.shallow[(outer, state.region)] = usr
+        if not state.initial:
+            path = [usr]
+            while outer is not None:
+                if self.states[outer].history in ("deep", "full"):
+                    run.deep[(outer, self.states[path[0]].region)] = tuple(path)
+                path.insert(0, outer)
+                outer = self.outer(outer)
+        if usr in run.deferring:
+            run.deferring.discard(usr)
+            run.queue.extendleft((event, "released", None) for event in reversed(run.deferred))
+            run.deferred.clear()
+
+    def _enter(self, run: _Run, usr: str) -> None:
+        """deep_construct: the state, then its regions' initial states, in order."""
+        self._construct(run, usr)
+        for region in range(len(self.states[usr].initial)):
+            self._enter_initial(run, usr, region)
+
+    def _construct(self, run: _Run, usr: str) -> None:
+        """shallow_construct: the constructor, then the innermost state is appended to
+        the list (state_machine::add)."""
+        state = self.states[usr]
+        if state.unresolved and run.limit is None:
+            run.limit = f"state '{state.name}': {state.unresolved[0]}"
+        run.made += self._posts.get(("entry", usr, None), [])
+        run.entered.append(usr)
+        if not state.initial:
+            run.leaves.append(usr)
+
+    def _enter_initial(self, run: _Run, usr: str, region: int) -> None:
+        state = self.states[usr]
+        inner = state.initial[region]
+        if inner not in self.states:
+            if run.limit is None:
+                run.limit = f"an inner initial state of '{state.name}' is not a state sclint knows"
+            return
+        history = state.initial_history[region] if region < len(state.initial_history) else None
+        if history:
+            self._restore(run, inner, history)
+        else:
+            self._enter(run, inner)
+
+    def _enter_path(self, run: _Run, path: list[str], history: str | None) -> None:
+        """detail::constructor: each state of ``path`` (outermost first) with the initial
+        states of its other regions, the last one through its history when given."""
+        first = path[0]
+        if len(path) == 1:
+            if history:
+                self._restore(run, first, history)
+            else:
+                self._enter(run, first)
+            return
+        self._construct(run, first)
+        on_path = self.states[path[1]].region
+        for region in range(len(self.states[first].initial)):
+            if region == on_path:
+                self._enter_path(run, path[1:], history)
+            else:
+                self._enter_initial(run, first, region)
+
+    def _restore(self, run: _Run, default: str, history: str) -> None:
+        """construct_with_shallow_history / _deep_history: what was stored, else ``default``."""
+        key = (self.outer(default), self.states[default].region)
+        if history == "shallow" and key in run.shallow:
+            self._enter(run, run.shallow[key])
+        elif history == "deep" and key in run.deep:
+            self._enter_path(run, list(run.deep[key]), None)
+        else:
+            self._enter(run, default)
+
+
+def _may_precede(post: Post, result: str, transit: Transit | None) -> bool:
+    """Whether a post in a react() may run before it returns ``result`` (a post under a
+    condition runs only before the returns that follow it)."""
+    if post.always or not post.results:
+        return True
+    if result not in post.results:
+        return False
+    return result != "transit" or not post.transits or transit in post.transits
+
+
+# -- exploration ----------------------------------------------------------------------
+
+
+@dataclass(frozen=True)
+class Edge:
+    """One step of an exploration: from a configuration, an event, one of its outcomes."""
+
+    source: Configuration | None  # None: initiate()
+    event: str | None
+    outcome: Outcome
+
+
+@dataclass
+class Exploration:
+    """The configurations a machine reaches from initiate(), breadth first."""
+
+    simulator: Simulator
+    #: Each configuration reached, with the edge that first reached it (shortest).
+    first: dict[Configuration, Edge] = field(default_factory=dict)
+    edges: list[Edge] = field(default_factory=list)
+    #: Outcomes that stopped short (Outcome.limit), with the edge that gave them.
+    stopped: list[Edge] = field(default_factory=list)
+    #: The exploration's bounds that were reached, each as a sentence; empty: complete.
+    bounds: list[str] = field(default_factory=list)
+    found: Configuration | None = None  # the first configuration ``until`` accepted
+
+    def reached(self) -> set[str]:
+        """The states active in some configuration reached, or entered on the way to
+        one (a state whose constructor posts the event that leaves it)."""
+        entered = {usr for edge in self.edges for dispatch in edge.outcome.dispatches for usr in dispatch.entered}
+        return entered.union(*(self.simulator.active(c) for c in self.first))
+
+    def path(self, configuration: Configuration) -> list[Edge]:
+        """The edges of a shortest way from initiate() to ``configuration``."""
+        edges = []
+        edge = self.first[configuration]
+        while True:
+            edges.append(edge)
+            if edge.source is None:
+                return edges[::-1]
+            edge = self.first[edge.source]
+
+
+def explore(
+    simulator: Simulator,
+    events: Iterable[str] | Callable[[Configuration], Iterable[str]] | None = None,
+    until: Callable[[Configuration], bool] | None = None,
+    max_configurations: int = MAX_CONFIGURATIONS,
+    max_deferred: int = MAX_DEFERRED,
+) -> Exploration:
+    """Every configuration that sequences of ``events`` reach from initiate(), breadth
+    first (default: ``simulator.events()``; a function of the configuration gives the
+    events possible there, such as a timer's expiry only while its state is active).
+    Stops at the first configuration ``until`` accepts, when given."""
+    offered = simulator.events() if events is None else events
+    events_in = offered if callable(offered) else (lambda _configuration, listed=list(offered): listed)
+    found = Exploration(simulator)
+    queue: deque[Configuration] = deque()
+
+    def add(edge: Edge) -> bool:
+        """Records an edge; True when the exploration is over."""
+        found.edges.append(edge)
+        outcome = edge.outcome
+        if outcome.limit is not None:
+            found.stopped.append(edge)
+            return False
+        configuration = outcome.configuration
+        if configuration in found.first:
+            return False
+        if len(found.first) == max_configurations:
+            found.bounds.append(f"more than {max_configurations:,} configurations")
+            return True
+        found.first[configuration] = edge
+        if until is not None and until(configuration):
+            found.found = configuration
+            return True
+        if len(configuration.deferred) > max_deferred:
+            found.bounds.append(f"a configuration with more than {max_deferred} deferred events is not explored")
+        else:
+            queue.append(configuration)
+        return False
+
+    if any(add(Edge(None, None, outcome)) for outcome in simulator.initiate()):
+        return _bounds_once(found)
+    while queue:
+        configuration = queue.popleft()
+        for event in events_in(configuration):
+            for outcome in simulator.step(configuration, event):
+                if add(Edge(configuration, event, outcome)):
+                    return _bounds_once(found)
+    return _bounds_once(found)
+
+
+def _bounds_once(found: Exploration) -> Exploration:
+    found.bounds = list(dict.fromkeys(found.bounds))
+    return found
+
+
+def holding(simulator: Simulator, state: str) -> Callable[[Configuration], bool]:
+    """A test of configurations: ``state`` is active in it."""
+    return lambda configuration: state in simulator.active(configuration)
+
+
+def without_history(configuration: Configuration) -> Configuration:
+    """The configuration as if no history were stored yet."""
+    return replace(configuration, shallow=(), deep=())

@@ -86,7 +86,7 @@ def test_errors_in_a_file_name_the_file_and_the_table(tmp_path):
 
 
 def test_selectors_are_prefixes_or_names_and_ignore_wins():
-    assert ids(Config(select=["SC1"])) == {"SC101", "SC102", "SC103"}
+    assert ids(Config(select=["SC1"])) == {"SC101", "SC102", "SC103", "SC104", "SC105"}
     assert ids(Config(select=["sc20"], ignore=["SC202", "misnamed-reactions-typedef"])) == {"SC201", "SC204", "SC205"}
     assert "SC901" in ids(Config())
     with pytest.raises(ConfigError, match="--select: unknown rule selector 'SC7'"):

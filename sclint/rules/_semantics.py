@@ -82,15 +82,56 @@ def entry_graph(machine: Machine) -> nx.DiGraph:
             graph.add_edges_from((machine.usr, usr, {"reactions": []}) for usr in entered)
     for state in machine.states.values():
         for reaction in state.effective_reactions():
-            for target in reaction.targets:
+            for target, histories in _histories_by_target(reaction).items():
                 if target not in machine.states:
                     continue  # another machine's state or no state: transition-to-foreign-state
-                for usr in entered_by(machine, target, initials, state.usr):
+                entered = entered_by(machine, target, initials, state.usr)
+                if all(_history_is_stored(machine, state.usr, target, history) for history in histories):
+                    entered -= {target} | _initial_closure(initials, target)  # restored: _add_restores
+                for usr in entered:
                     if not graph.has_edge(state.usr, usr):
                         graph.add_edge(state.usr, usr, reactions=[])
                     graph.edges[state.usr, usr]["reactions"].append(reaction)
     _add_restores(machine, graph, initials)
     return graph
+
+
+def _histories_by_target(reaction: Reaction) -> dict[str, set[str | None]]:
+    """Each target of the reaction with the histories it is entered through (None: the
+    target itself): a custom reaction's react() may transit to one target both ways."""
+    by_target: dict[str, set[str | None]] = {target: set() for target in reaction.targets}
+    if reaction.kind != "custom":
+        return {target: {reaction.history} for target in by_target}
+    for transit in reaction.transits:
+        by_target.setdefault(transit.target, set()).add(transit.history)
+    return {target: histories or {None} for target, histories in by_target.items()}
+
+
+def _history_is_stored(machine: Machine, source: str, default: str, history: str | None) -> bool:
+    """Whether a transition of ``source`` to ``history`` of ``default`` always finds that
+    history stored, so that Boost never enters the default: the default's outer state
+    keeps that history and is active whenever ``source`` is, and the transition's exit
+    leaves the default's region, which stores what it held (Boost stores a state's
+    history as its inner states exit, before the entry restores it).  That is so when
+    ``source`` is that outer state, lies in the default's region of it, or is an outer
+    state of it with nothing else in the regions between."""
+    outer = machine.states[default].parent
+    if history is None or outer not in machine.states or machine.states[outer].history not in (history, "full"):
+        return False
+    if source == outer:
+        return True
+    chain = [source, *machine.ancestors(source)]
+    if outer in chain:
+        return machine.states[chain[chain.index(outer) - 1]].region == machine.states[default].region
+    inner = outer
+    for usr in machine.ancestors(outer):
+        alone = [s for s in machine.states.values() if s.parent == usr and s.region == machine.states[inner].region]
+        if len(alone) != 1:
+            return False
+        if usr == source:
+            return True
+        inner = usr
+    return False
 
 
 def _add_restores(machine: Machine, graph: nx.DiGraph, initials: nx.DiGraph) -> None:
@@ -110,9 +151,8 @@ def _add_restores(machine: Machine, graph: nx.DiGraph, initials: nx.DiGraph) -> 
         (state.usr, reaction, machine.states[target])
         for state in machine.states.values()
         for reaction in state.effective_reactions()
-        if reaction.history == "shallow"
-        for target in reaction.targets
-        if target in machine.states
+        for target, histories in _histories_by_target(reaction).items()
+        if "shallow" in histories and target in machine.states
     ] + [
         (state.usr, None, machine.states[initial])
         for state in machine.states.values()

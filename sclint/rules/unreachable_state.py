@@ -17,7 +17,9 @@ def check(model):
     its regions; a reaction of a state can fire from any of its inner states; a history
     target, or a history as inner initial state, enters its default or restores an inner
     state its region held before, whose own initial inner states shallow history enters
-    anew; only the first reaction a state lists for an event counts. Inner states of an
+    anew (a history target never enters its default when the transition's own exit
+    stores that history first: from the history's state, or from inside it); only the
+    first reaction a state lists for an event counts. Inner states of an
     unreachable state are covered by its finding.
 
     The search assumes every reaction can fire, so a state reported here is one Boost

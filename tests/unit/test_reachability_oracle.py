@@ -230,3 +230,30 @@ def test_a_transition_inside_one_region_enters_no_other_region():
     model, machine, _ = simulated(chart)
     assert names(never_entered(machine, explore(model, machine))) == {"Idle"}
     assert names(reported(model, "SC101")) == {"Idle"}
+
+
+def test_a_history_target_whose_own_exit_stores_the_history_never_enters_its_default():
+    """Found by the oracle: a react() of Outer returning transit< shallow_history< Later > >()
+    exits Outer, which stores First before the entry restores it: Boost never enters
+    Later, though unreachable-state took the default for a way in (a program on Boost 1.74
+    agreed).  From outside Outer the same target may find nothing stored."""
+    restoring = ReactionSpec("custom", "Ev0", results=(Result("transit", "Later", history="shallow"),))
+    inside = chart_of(
+        "Outer",
+        state("Outer", initial=["First"], history="shallow", reactions=[restoring]),
+        state("First", parent="Outer"),
+        state("Later", parent="Outer"),
+    )
+    model, machine, _ = simulated(inside)
+    assert names(never_entered(machine, explore(model, machine))) == {"Later"}
+    assert names(reported(model, "SC101")) == {"Later"}
+    outside = chart_of(
+        "Away",
+        state("Away", reactions=[restoring]),
+        state("Outer", initial=["First"], history="shallow"),
+        state("First", parent="Outer"),
+        state("Later", parent="Outer"),
+    )
+    model, machine, _ = simulated(outside)
+    assert "Later" in names(explore(model, machine).reached)
+    assert names(reported(model, "SC101")) == {"First"}

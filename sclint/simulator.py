@@ -130,8 +130,10 @@ Keep = Callable[[tuple[Choice, ...]], bool]
 class _Run:
     """A step under way: mutable copies of a configuration's parts and what happened."""
 
-    __slots__ = ("leaves", "shallow", "deep", "deferring", "deferred", "queue", "dispatches", "choices")
-    __slots__ += ("posts", "made", "limit", "offered", "exited", "entered")
+    __slots__ = (
+        *("leaves", "shallow", "deep", "deferring", "deferred", "queue", "dispatches", "choices"),
+        *("posts", "made", "limit", "offered", "exited", "entered"),
+    )
 
     def __init__(self, configuration: Configuration):
         self.leaves = list(configuration.leaves)
@@ -187,11 +189,12 @@ class Simulator:
         self._active: dict[tuple[str, ...], frozenset[str]] = {}
         self._keep: Keep | None = None  # the step's, see step()
         # the posts each piece of code makes, in source order
-        self._posts: dict[tuple, list[Post]] = {}
+        self._posts: dict[tuple[str | None, ...], list[Post]] = {}
         for event in model.events.values():
             for post in event.posts:
                 if post.call != "post_event":
                     continue  # process_event() and queue_event() come from outside a reaction
+                key: tuple[str | None, ...]
                 if post.context == "function":
                     key = ("function", post.function)
                 else:
@@ -351,6 +354,7 @@ class Simulator:
                 if current.limit is not None:
                     forked.append(current)
                 elif result == "transit":
+                    assert transit is not None  # a transit result comes with its transit<>
                     self._transit(current, usr, transit)
                     forked += self._finished(current, event, origin, "transit", reaction, usr)
                 elif result == "terminate":
@@ -374,6 +378,7 @@ class Simulator:
     ) -> _Run:
         source, post = origin
         if result == "defer":  # after send_event() returns, as process_event() does
+            assert usr is not None  # a state's reaction deferred it
             run.deferring.add(usr)
             run.deferred.append(event)
         run.dispatches.append(
@@ -430,9 +435,10 @@ class Simulator:
         target_chain = [target, *self.machine.ancestors(target), None]
         common = next(c for c in source_outers if c in target_chain[1:])
         exiting = ([source] + source_outers)[source_outers.index(common)]
+        assert exiting is not None  # the source or an outer state of it, never the machine
         self._exit_tree(run, exiting)
         self._run_action(run, transit.action)
-        path = list(reversed(target_chain[: target_chain.index(common)]))
+        path = [usr for usr in reversed(target_chain[: target_chain.index(common)]) if usr is not None]
         self._enter_path(run, path, transit.history)
 
     def _terminate(self, run: _Run, usr: str) -> None:

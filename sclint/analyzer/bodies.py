@@ -214,7 +214,7 @@ class BodyVisitor:
     def following_returns(self) -> list[ci.Cursor]:
         """The return statements that may run after the call being visited: those later
         in its block and in each enclosing block, up to one that returns for sure."""
-        found = []
+        found: list[ci.Cursor] = []
         for parent, siblings, index in reversed(self.stack):
             kind = libclang.kind_of(parent)
             if kind == K.RETURN_STMT:  # the call is in what it returns

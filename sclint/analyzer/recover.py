@@ -202,7 +202,9 @@ def constructed(argument: list[str]) -> str | None:
 
 def call_arguments(tokens: list[str], open_at: int) -> list[list[str]]:
     """The comma-separated arguments of the call whose ``(`` is at ``open_at``."""
-    args, current, depth = [], [], 0
+    args: list[list[str]] = []
+    current: list[str] = []
+    depth = 0
     for token in tokens[open_at + 1 :]:
         if token in ("(", "[", "{"):
             depth += 1
@@ -458,6 +460,10 @@ class Recovery:
             if prefix in self.namespaces:
                 return f"{prefix}::{written}"
         return written
+
+    def name_posted(self, post: PostFact, written: str, scope: str) -> None:
+        """A recovered post's event, once every class is known."""
+        post.event = self.class_usr(written, scope)
 
     def class_usr(self, written: str, scope: str) -> str:
         """A class's USR, declared or not (events): see ``qualify``."""
@@ -938,7 +944,7 @@ class Recovery:
                     continue
                 post = replace(site, location=where, call=tokens[n], always=always, recovered=True)
                 self.facts.posts.append(post)
-                self.pending.append(lambda p=post, w=written: setattr(p, "event", self.class_usr(w, scope)))
+                self.pending.append(partial(self.name_posted, post, written, scope))
 
     def transit(self, transit: Transit, args: list[list[str]], scope: str) -> None:
         if not args:

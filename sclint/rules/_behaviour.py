@@ -45,7 +45,7 @@ def explored_machines(model: Model) -> Iterator[Exploration]:
 
 def how_to_get_there(model: Model, exploration: Exploration, configuration: Configuration) -> str:
     """``initiate(), then EvA, EvB``: the shortest event sequence to a configuration."""
-    events = [model.name(edge.event) for edge in exploration.path(configuration)[1:]]
+    events = [model.name(edge.event) for edge in exploration.path(configuration)[1:] if edge.event is not None]
     return "initiate()" + (f", then {', '.join(events)}" if events else "")
 
 
@@ -56,7 +56,7 @@ def states_of(model: Model, leaves: tuple[str, ...]) -> str:
 
 def how_edge_gets_there(model: Model, exploration: Exploration, edge: Edge) -> str:
     """The shortest event sequence to the source of an edge, then the edge's event."""
-    if edge.source is None:
+    if edge.source is None or edge.event is None:
         return "initiate()"
     path = how_to_get_there(model, exploration, edge.source)
     return f"{path}{', ' if ', then ' in path else ', then '}{model.name(edge.event)}"

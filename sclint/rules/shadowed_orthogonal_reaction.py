@@ -59,7 +59,7 @@ def check(model):
         if not contested:
             continue
         # (reaction taking it, reaction shadowed) -> the first configuration that shows it
-        shown: dict[tuple[Reaction, Reaction], Configuration] = {}
+        shown: dict[tuple[int, int], Configuration] = {}  # by the reactions' ids
         pairs: list[tuple[Reaction, Reaction]] = []  # as first shown
         for configuration in exploration.first:
             if len(configuration.leaves) < 2:

@@ -617,11 +617,13 @@ def explore(
     until: Callable[[Configuration], bool] | None = None,
     max_configurations: int = MAX_CONFIGURATIONS,
     max_deferred: int = MAX_DEFERRED,
+    start: Configuration | None = None,
 ) -> Exploration:
-    """Every configuration that sequences of ``events`` reach from initiate(), breadth
-    first (default: ``simulator.events()``; a function of the configuration gives the
-    events possible there, such as a timer's expiry only while its state is active).
-    Stops at the first configuration ``until`` accepts, when given."""
+    """Every configuration that sequences of ``events`` reach from initiate() (or from
+    ``start``, reached by an edge with no event and no dispatch), breadth first
+    (default: ``simulator.events()``; a function of the configuration gives the events
+    possible there, such as a timer's expiry only while its state is active).  Stops at
+    the first configuration ``until`` accepts, when given."""
     offered = simulator.events() if events is None else events
     events_in = offered if callable(offered) else (lambda _configuration, listed=list(offered): listed)
     found = Exploration(simulator)
@@ -650,7 +652,8 @@ def explore(
             queue.append(configuration)
         return False
 
-    if any(add(Edge(None, None, outcome)) for outcome in simulator.initiate()):
+    starts = simulator.initiate() if start is None else [Outcome(start, ())]
+    if any(add(Edge(None, None, outcome)) for outcome in starts):
         return _bounds_once(found)
     while queue:
         configuration = queue.popleft()
@@ -664,6 +667,70 @@ def explore(
 def _bounds_once(found: Exploration) -> Exploration:
     found.bounds = list(dict.fromkeys(found.bounds))
     return found
+
+
+@dataclass
+class Route:
+    """The shortest event sequence to a configuration that holds a state (``route()``)."""
+
+    #: From initiate() to the first configuration that holds the ``via`` state (empty
+    #: without one): its first edge is initiate()'s.
+    lead: list[Edge]
+    #: On from there (from initiate() without ``via``: its first edge is initiate()'s)
+    #: to the first configuration that holds the state; None: none was found.
+    edges: list[Edge] | None
+    #: The searches' bounds that were reached and the outcomes the model could not
+    #: follow (``Outcome.limit``): where they are, "none was found" is not "none exists".
+    bounds: list[str]
+    stopped: list[Edge]
+    searched: int  # configurations visited
+
+    @property
+    def complete(self) -> bool:
+        return not self.bounds and not self.stopped
+
+
+def route(
+    simulator: Simulator, state: str, via: str | None = None, max_configurations: int = MAX_CONFIGURATIONS
+) -> Route:
+    """The shortest event sequence from initiate() to a configuration where ``state`` is
+    active; with ``via``, from the first configuration (the shortest way there) where
+    ``via`` is."""
+    lead: list[Edge] = []
+    start = None
+    bounds: list[str] = []
+    stopped: list[Edge] = []
+    searched = 0
+    if via is not None:
+        first = explore(simulator, until=holding(simulator, via), max_configurations=max_configurations)
+        searched, bounds, stopped = len(first.first), list(first.bounds), list(first.stopped)
+        if first.found is None:
+            return Route([], None, bounds, stopped, searched)
+        lead, start = first.path(first.found), first.found
+    found = explore(simulator, until=holding(simulator, state), max_configurations=max_configurations, start=start)
+    edges = found.path(found.found) if found.found is not None else None
+    bounds += [bound for bound in found.bounds if bound not in bounds]
+    return Route(lead, edges, bounds, stopped + found.stopped, searched + len(found.first))
+
+
+RESULT_CALLS = {"discard": "discard_event()", "forward": "forward_event()", "defer": "defer_event()"}
+RESULT_CALLS["terminate"] = "terminate()"
+
+
+def assumed(model: Model, choices: Iterable[Choice]) -> list[str]:
+    """What each choice assumed where the model cannot decide, in words."""
+    said = []
+    for choice in choices:
+        line = f"{choice.location.file}:{choice.location.line}"
+        if choice.transit is not None:
+            history = f"sc::{choice.transit.history}_history< " if choice.transit.history else ""
+            target = f"{history}{model.name(choice.transit.target)}{' >' if history else ''}"
+            said.append(f"the react() of the reaction at {line} returns transit< {target} >()")
+        elif choice.result in ("posted", "not posted"):
+            said.append(f"the post at {line} is {'made' if choice.result == 'posted' else 'skipped'}")
+        else:
+            said.append(f"the react() of the reaction at {line} returns {RESULT_CALLS[choice.result]}")
+    return said
 
 
 def holding(simulator: Simulator, state: str) -> Callable[[Configuration], bool]:

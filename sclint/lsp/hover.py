@@ -13,6 +13,10 @@ from sclint.lsp.positions import word_at
 from sclint.model import Event, Machine, State
 from sclint.reporters import table
 from sclint.reporters.names import Namer
+from sclint.reporters.path import how_to_get_here
+
+#: How far a hover searches for the way to a state (configurations): it answers at once.
+HOVER_CONFIGURATIONS = 10_000
 
 
 def short_name(name: str) -> str:
@@ -59,6 +63,7 @@ def hover_markdown(snapshot: Snapshot, thing: Machine | State | Event) -> str:
         parts = [f"**state** `{Namer(model, machine).path(thing.usr)}` of `{machine.name}`"]
         rows = [row for row in table.machine_rows(model, machine) if row.reaction.state == thing.usr]
         parts.append(reactions_markdown(rows, ("event", "kind", "targets", "action")) or "No reactions.")
+        parts.append(f"**How to get here:** {how_to_get_here(model, machine, way_to(model, machine, thing))}")
     elif isinstance(thing, Event):
         parts = [f"**event** `{thing.name}`"]
         rows = [row for row in table.rows(model) if row.reaction.event == thing.usr]
@@ -70,6 +75,13 @@ def hover_markdown(snapshot: Snapshot, thing: Machine | State | Event) -> str:
     if about:
         parts.append("**Findings**\n\n" + "\n".join(f"- {f.label}: {f.message}" for f in about))
     return "\n\n".join(parts)
+
+
+def way_to(model, machine: Machine, state: State):
+    """The shortest event sequence to ``state``, as ``sclint path`` finds it."""
+    from sclint.simulator import Simulator, route
+
+    return route(Simulator(model, machine), state.usr, max_configurations=HOVER_CONFIGURATIONS)
 
 
 def hover(snapshot: Snapshot, path: str, text: str, position: types.Position) -> types.Hover | None:

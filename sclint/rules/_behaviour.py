@@ -11,6 +11,7 @@ from __future__ import annotations
 
 from collections.abc import Iterator
 
+from sclint import simulator
 from sclint.model import Machine, Model
 from sclint.simulator import Configuration, Edge, Exploration, Simulator, explore
 
@@ -62,19 +63,7 @@ def how_edge_gets_there(model: Model, exploration: Exploration, edge: Edge) -> s
     return f"{path}{', ' if ', then ' in path else ', then '}{model.name(edge.event)}"
 
 
-RESULT_CALLS = {"discard": "discard_event()", "forward": "forward_event()", "defer": "defer_event()"}
-RESULT_CALLS["terminate"] = "terminate()"
-
-
 def assumed(model: Model, edge: Edge) -> str:
     """What an outcome assumed where the model cannot decide, for a note ("" if nothing)."""
-    said = []
-    for choice in edge.outcome.choices:
-        line = choice.location.line
-        if choice.transit is not None:
-            said.append(f"the react() listed at line {line} returns transit< {model.name(choice.transit.target)} >()")
-        elif choice.result in ("posted", "not posted"):
-            said.append(f"the post at line {line} is {'made' if choice.result == 'posted' else 'skipped'}")
-        else:
-            said.append(f"the react() listed at line {line} returns {RESULT_CALLS[choice.result]}")
+    said = simulator.assumed(model, edge.outcome.choices)
     return f", if {' and '.join(said)}" if said else ""

@@ -205,6 +205,7 @@ async def test_hover_on_a_state_shows_its_place_reactions_and_findings(client: L
     assert "**state** `On` of `no_react::Lamp`" in markdown  # named as `sclint table` names it
     assert "| EvFlip | transition | Off |  |\n| EvCheck | custom |  |  |" in markdown
     assert "SC204 custom-reaction-without-react" in markdown
+    assert "**How to get here:** initiate(), then EvFlip" in markdown  # as `sclint path --to On` says it
     event = await client.text_document_hover_async(
         types.HoverParams(types.TextDocumentIdentifier(uri), position_of(text, "EvFlip", skip=3))
     )

@@ -63,12 +63,15 @@ def handoff_line(model: Model, handoff: Handoff) -> str:
 
 def summary(model: Model, findings: list[Finding]) -> str:
     """One line for stderr: "2 warnings, 1 note in 12 files" (most severe first), and
-    the translation units the pre-filter skipped, which were not analysed: ", 11 skipped"."""
+    the translation units the pre-filter skipped, which were not analysed (", 11 skipped"),
+    and those that gave no facts (", 1 failed")."""
     counts = Counter(f.severity for f in findings)
     parts = [plural(counts[s], s) for s in reversed(SEVERITIES) if counts[s]]
     analysed = len(model.files) - len(model.skipped)
     skipped = f", {len(model.skipped)} skipped" if model.skipped else ""
-    return f"{', '.join(parts) or 'no findings'} in {plural(analysed, 'file')}{skipped}"
+    # with the units that gave no facts, the counts add up to the progress bar's total
+    failed = f", {len(model.failures)} failed" if model.failures else ""
+    return f"{', '.join(parts) or 'no findings'} in {plural(analysed, 'file')}{skipped}{failed}"
 
 
 def outside_database_notes(model: Model) -> list[str]:

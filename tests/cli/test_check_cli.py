@@ -152,7 +152,8 @@ def test_failed_translation_units_exit_2_and_the_rest_is_still_reported(in_root,
     code, out, err = run(capsys, "check", "--no-cache", DUPLICATE)
     assert code == cli.EXIT_FAILURE
     assert out.count("[SC201 duplicate-reaction]") == 2
-    assert err.splitlines() == ["sclint: error: broken.cpp: cannot read: Permission denied", "2 warnings in 1 file"]
+    denied = "sclint: error: broken.cpp: cannot read: Permission denied"
+    assert err.splitlines() == [denied, "2 warnings in 1 file, 1 failed"]
 
 
 def test_verbose_lists_what_was_unresolved(in_root, monkeypatch, capsys):

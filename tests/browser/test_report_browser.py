@@ -113,13 +113,13 @@ def machine_section(page, name: str):
 
 
 def expected_rows(model, machine_name: str, state_path: str):
-    """The transition table's rows (cells without machine and state/target) out of and into a state."""
+    """The transition table's rows (cells by column name) out of and into a state."""
     [machine] = [m for m in model.machines.values() if m.name == machine_name]
     rows = table.machine_rows(model, machine)
     namer = Namer(model, machine)
     [usr] = [u for u in machine.states if namer.path(u) == state_path]
-    out = [row.cells()[1:] for row in rows if row.reaction.state == usr]
-    into = [row.cells()[1:] for row in rows if usr in row.reaction.targets]
+    out = [dict(zip(table.COLUMNS, row.cells(), strict=True)) for row in rows if row.reaction.state == usr]
+    into = [dict(zip(table.COLUMNS, row.cells(), strict=True)) for row in rows if usr in row.reaction.targets]
     return machine.states[usr], out, into
 
 
@@ -141,11 +141,11 @@ def test_clicking_a_state_shows_its_reactions_in_and_out_and_its_source(chromium
         assert details.locator("h3.state-name").inner_text() == "running/green"
         # the table's rows: out, event and targets; in, source and event; then kind, location
         # (no action here)
-        assert all(not c[4] for c in out + into)
+        assert all(not c["action"] for c in out + into)
         shown_out = details.locator(".reactions-out li").all_inner_texts()
-        assert shown_out == [f"{c[1]} \u2192 {c[3]}\n{c[2]} \u00b7 {c[5]}" for c in out]
+        assert shown_out == [f"{c['event']} \u2192 {c['targets']}\n{c['kind']} \u00b7 {c['location']}" for c in out]
         shown_in = details.locator(".reactions-in li").all_inner_texts()
-        assert shown_in == [f"{c[0]} \u2014{c[1]}\u2192\n{c[2]} \u00b7 {c[5]}" for c in into]
+        assert shown_in == [f"{c['state']} \u2014{c['event']}\u2192\n{c['kind']} \u00b7 {c['location']}" for c in into]
         link = details.locator(".source a")
         assert link.inner_text() == f"fixtures/document/traffic_light.cpp:{green.location.line}"
         assert link.get_attribute("href").endswith(f"/fixtures/document/traffic_light.cpp#L{green.location.line}")

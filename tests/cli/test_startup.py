@@ -123,9 +123,13 @@ def test_the_parser_of_no_command_lists_every_command_and_adds_no_command_option
 
 @pytest.mark.parametrize("command", sorted(cli.COMMANDS))
 def test_a_command_line_is_read_with_the_options_of_the_command_it_names(command, capsys):
-    argv = {"rule": ["rule", "SC101"], "diff": ["diff", "--base", "HEAD"], "report": ["report", "-o", "r.html"]}.get(
-        command, [command]
-    )
+    required = {
+        "rule": ["rule", "SC101"],
+        "diff": ["diff", "--base", "HEAD"],
+        "report": ["report", "-o", "r.html"],
+        "path": ["path", "--to", "Idle"],
+    }
+    argv = required.get(command, [command])
     args = cli.parse_arguments(argv)
     assert args.command == command
     parser = cli.build_parser(command)

@@ -340,7 +340,8 @@
       const into = state.in.map((index) => element("li", {}, this.stateButton(data.rows[index].state), arrow(index)));
       const out = state.out.map((index) => {
         const row = data.rows[index];
-        const targets = row.targets.length ? this.stateButtons(row.targets, ", ") : [row.cells[3] || row.cells[2]];
+        const [, , , kind, written] = row.cells; // state, event, timer, kind, targets, ...
+        const targets = row.targets.length ? this.stateButtons(row.targets, ", ") : [written || kind];
         return element("li", {}, arrow(index), ...targets);
       });
       const parents = [...state.parents].reverse();
@@ -367,19 +368,19 @@
     }
 
     /** Reactions as the transition table has them, one a line: out of the state, its event
-     * and targets; into it, the source and event; then kind, action and location. */
+     * and targets; into it, the source and event; then kind, timer, action and location. */
     reactionList(indexes, direction) {
       if (!indexes.length) {
         return element("p", { class: "empty" }, `no reactions ${direction}`);
       }
       const items = indexes.map((index) => {
-        const [, event, kind, targets, action, location] = data.rows[index].cells;
+        const [, event, timer, kind, targets, action, location] = data.rows[index].cells;
         const row = data.rows[index];
         const ends =
           direction === "in"
             ? [this.stateButton(row.state), ` \u2014${event}\u2192`]
             : [`${event} \u2192 `, ...(row.targets.length ? this.stateButtons(row.targets, ", ") : [targets])];
-        const meta = [kind, action, location].filter(Boolean).join(" \u00b7 ");
+        const meta = [kind, timer, action, location].filter(Boolean).join(" \u00b7 ");
         return element("li", { "data-row": index }, ...ends, element("span", { class: "meta" }, meta));
       });
       return element("ul", { class: `reactions-${direction}` }, ...items);

@@ -24,7 +24,7 @@ def listed_files(folder: str, tracked_only: bool) -> set[str] | None:
     ``tracked_only`` the untracked ones no ignore rule matches; a submodule is listed as
     its folder.  None when the folder is in no git work tree (or git is missing or
     fails): then every file of it counts."""
-    if not in_work_tree(folder):  # no git to start, nor subprocess to import (a warm check's start)
+    if work_tree_of(folder) is None:  # no git to start, nor subprocess to import (a warm check's start)
         return None
     import subprocess
 
@@ -41,15 +41,16 @@ def listed_files(folder: str, tracked_only: bool) -> set[str] | None:
     return {os.path.join(base, os.fsdecode(name)) for name in done.stdout.split(b"\0") if name}
 
 
-def in_work_tree(folder: str) -> bool:
-    """Whether a folder at or above ``folder`` holds ``.git`` (a folder, or a worktree's file)."""
+def work_tree_of(folder: str) -> str | None:
+    """The folder at or above ``folder`` that holds ``.git`` (a folder, or a worktree's
+    file); None outside any work tree."""
     candidate = os.path.abspath(folder)
     while not os.path.exists(os.path.join(candidate, ".git")):
         parent = os.path.dirname(candidate)
         if parent == candidate:
-            return False
+            return None
         candidate = parent
-    return True
+    return candidate
 
 
 def shown(path: str, listed: set[str]) -> bool:

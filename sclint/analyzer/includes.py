@@ -215,15 +215,10 @@ def project_sources(
 
 def tree_of(header: str) -> str:
     """The git work tree holding ``header`` (a folder with ``.git``), else its folder."""
+    from sclint.analyzer.gitfiles import work_tree_of
+
     folder = os.path.dirname(header)
-    candidate = folder
-    while True:
-        if os.path.exists(os.path.join(candidate, ".git")):
-            return candidate
-        parent = os.path.dirname(candidate)
-        if parent == candidate:
-            return folder
-        candidate = parent
+    return work_tree_of(folder) or folder
 
 
 def code_files(root: str, suffixes: tuple[str, ...]) -> list[str]:

@@ -85,12 +85,16 @@ def outside_database_notes(model: Model) -> list[str]:
     return notes
 
 
+def first_five(paths: list[str]) -> str:
+    """Paths for a one-line note: the first five, then how many more."""
+    return ", ".join(paths[:5]) + (f" and {len(paths) - 5} more" if len(paths) > 5 else "")
+
+
 def included_headers_note(headers: list[str]) -> list[str]:
     """The note that a check reports on the project headers its named sources include."""
     if not headers:
         return []
-    shown = ", ".join(headers[:5]) + (f" and {len(headers) - 5} more" if len(headers) > 5 else "")
-    return [f"sclint: note: also reporting on the project headers the named sources include: {shown}"]
+    return [f"sclint: note: also reporting on the project headers the named sources include: {first_five(headers)}"]
 
 
 def verbose_lines(model: Model, in_scope: Callable[[str], bool]) -> list[str]:
@@ -120,12 +124,8 @@ def verbose_lines(model: Model, in_scope: Callable[[str], bool]) -> list[str]:
             "no file they include names Boost.Statechart or a class of the others' machines"
         )
     if model.left_out:
-        shown = ", ".join(model.left_out[:5]) + (
-            f" and {len(model.left_out) - 5} more" if len(model.left_out) > 5 else ""
-        )
-        lines.append(
-            f"sclint: left out {plural(len(model.left_out), 'source')} that git ignores or does not track: {shown}"
-        )
+        left = plural(len(model.left_out), "source")
+        lines.append(f"sclint: left out {left} that git ignores or does not track: {first_five(model.left_out)}")
     for file, why in model.in_doubt:
         lines.append(f"sclint: parsed {file}, though it may not use Boost.Statechart: {why}")
     notes: dict[str, list[str]] = {}

@@ -20,7 +20,7 @@ DIAGRAM_COMMAND = "sclint.diagram"
 
 
 def code_lenses(snapshot: Snapshot, uri: str, path: str) -> list[types.CodeLens]:
-    """A "Show diagram" lens on each machine defined in the document."""
+    """A "Show diagram" lens on each machine defined in the open file."""
     lenses = []
     for machine in snapshot.model.machines.values():
         if os.path.abspath(machine.location.file) == path:

@@ -85,7 +85,7 @@ def way_to(model, machine: Machine, state: State):
 
 
 def hover(snapshot: Snapshot, path: str, text: str, position: types.Position) -> types.Hover | None:
-    """What the editor shows over the name at ``position`` of ``text`` (the document's)."""
+    """What the editor shows over the name at ``position`` of ``text`` (the open file's)."""
     thing = thing_at(snapshot, path, text, position)
     if thing is None:
         return None

@@ -14,10 +14,11 @@ INSTALLED := $(VENV)/.installed
 # through node (tools/package.json); Java runs PlantUML's jar, which Maven fetches, and
 # doxygen builds the project of docs/documentation-tools.md.  The recorder (sclint/include)
 # is built with g++ and clang++ under the sanitizers (clang's runtimes are
-# libclang-rt-14-dev), its asynchronous machines with Boost.Thread's library.
+# libclang-rt-14-dev), its asynchronous machines with Boost.Thread's library; the tests
+# that `sclint tests` writes are built with GoogleTest (libgtest-dev).
 DEMO_PACKAGES := libboost-dev graphviz
 TEST_PACKAGES := $(DEMO_PACKAGES) libboost1.74-doc cmake gcc g++ chromium nodejs default-jre-headless maven doxygen \
-  clang libclang-rt-14-dev libboost-thread-dev
+  clang libclang-rt-14-dev libboost-thread-dev libgtest-dev
 JOBS ?= 2
 # The real Mermaid (mermaid-cli and puppeteer), SCXML interpreter (SCION) and XState,
 # pinned by tools/package-lock.json.

@@ -55,6 +55,7 @@ COMMANDS = {
     "rules": CommandInfo("sclint.cli.rules", "list the rules"),
     "rule": CommandInfo("sclint.cli.rule", "print a rule's documentation"),
     "path": CommandInfo("sclint.cli.path", "the shortest event sequence that makes a state active"),
+    "tests": CommandInfo("sclint.cli.tests", "write a C++ test that takes every reaction the machines can take"),
     "diagram": CommandInfo("sclint.cli.diagram", "draw the machines: dot, SVG, PNG, PDF or Mermaid"),
     "export": CommandInfo("sclint.cli.export", "write each machine as PlantUML, SCXML or an XState config"),
     "diff": CommandInfo("sclint.cli.diff", "what changed in the machines since a git revision"),

@@ -66,16 +66,7 @@ class Answer:
         return [self.namer.path(usr) for usr in configuration.leaves]
 
     def reaction(self, reaction: Reaction | None) -> str:
-        """``transition< EvGo, Moving >``, as the reactions list spells it."""
-        if reaction is None:
-            return ""
-        event = self.namer.name(reaction.event)
-        if reaction.kind == "transition":
-            targets = ", ".join(self.namer.name(t) for t in reaction.targets)
-            history = f"sc::{reaction.history}_history< {targets} >" if reaction.history else targets
-            return f"sc::transition< {event}, {history} >"
-        kind = {"custom": "custom_reaction", "in_state": "in_state_reaction"}.get(reaction.kind, reaction.kind)
-        return f"sc::{kind}< {event} >"
+        return "" if reaction is None else spelled(self.namer, reaction)
 
     def where(self, location: Location) -> str:
         return f"{location.file}:{location.line}"
@@ -174,6 +165,17 @@ class Answer:
         if dispatch.origin == "posted" and dispatch.post is not None:
             return f"posted at {self.where(dispatch.post.location)}"
         return "deferred before, released" if dispatch.origin == "released" else dispatch.origin
+
+
+def spelled(namer: Namer, reaction: Reaction) -> str:
+    """``sc::transition< EvGo, Moving >``, as the reactions list spells it."""
+    event = namer.name(reaction.event)
+    if reaction.kind == "transition":
+        targets = ", ".join(namer.name(t) for t in reaction.targets)
+        history = f"sc::{reaction.history}_history< {targets} >" if reaction.history else targets
+        return f"sc::transition< {event}, {history} >"
+    kind = {"custom": "custom_reaction", "in_state": "in_state_reaction"}.get(reaction.kind, reaction.kind)
+    return f"sc::{kind}< {event} >"
 
 
 def how_to_get_here(model: Model, machine: Machine, found: Route) -> str:

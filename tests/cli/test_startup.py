@@ -128,6 +128,7 @@ def test_a_command_line_is_read_with_the_options_of_the_command_it_names(command
         "diff": ["diff", "--base", "HEAD"],
         "report": ["report", "-o", "r.html"],
         "path": ["path", "--to", "Idle"],
+        "tests": ["tests", "--framework", "gtest", "-o", "t.cpp"],
     }
     argv = required.get(command, [command])
     args = cli.parse_arguments(argv)

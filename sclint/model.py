@@ -305,6 +305,17 @@ class Timer:
     recovered: bool = False  # read from tokens (see Reaction.recovered)
 
     @property
+    def ends_with_state(self) -> bool:
+        """Whether its event can arrive only while the state that armed it is active: it is
+        stopped when that state is exited (stopTimer or cancel in the state's destructor,
+        or the thesis' wrappers, which stop the state's own runTimer timers), or it is the
+        state's member, destroyed with it, and its asio handler checks for
+        ``operation_aborted`` (with which asio calls the handler of a cancelled wait)."""
+        if self.on_exit in ("stopped", "wrapper"):
+            return self.api == "runTimer" or self.checks_error
+        return self.on_exit == "destroyed" and self.checks_error
+
+    @property
     def events(self) -> list[str]:
         """The events it delivers, each once, in order."""
         return list(dict.fromkeys(d.event for d in self.deliveries))
@@ -314,6 +325,12 @@ class Timer:
         """How diagrams label its event: ``after`` and its duration, or ``after timeout`` when the
         code gives no constant duration."""
         return f"after {shown_duration(self.duration_ns)}" if self.duration_ns is not None else "after timeout"
+
+    @property
+    def wait(self) -> str:
+        """How a step that waits for its expiry is said: ``wait`` and its duration, or
+        ``wait for timeout`` when the code gives no constant duration."""
+        return f"wait {shown_duration(self.duration_ns)}" if self.duration_ns is not None else "wait for timeout"
 
     def to_json(self, name) -> dict:
         return {

@@ -33,6 +33,18 @@ Boost (``tests/integration/test_boost_differential.py``):
 - **Posts.**  An event the code posts (``post_event`` in a state's constructor or
   destructor, a transition's or in-state reaction's action, a ``react()``) is queued
   and processed after the current one, in order (``Model`` posts with their context).
+- **Timers** (``Model`` timers, ``Timer``): Boost.Statechart has none; a timer's event
+  arrives when the code that waits for it (the thesis' scheduler, an asio ``io_context``)
+  runs it, between two events, never inside ``process_event``.  A timer armed in a
+  state's constructor or in its ``react()`` is running from then on
+  (``Configuration.timers``) until it expires (``expire()``, a step of its own that
+  processes the events it delivers to this machine), or until its state is exited when
+  that stops it (``Timer.ends_with_state``; a timer that outlives its state keeps
+  running, as a thesis ``runTimer`` with a target machine does).  Armed again while
+  running, it starts over (the thesis' ``TimerList`` and asio's ``expires_after`` replace
+  the pending expiry).  Durations are not compared: any running timer may expire next.
+  An event only such timers send to the machine is no event ``explore`` sends from
+  outside (``external_events()``): it happens only as their expiry.
 - **What the model cannot decide** is a branch: every result a custom reaction's
   ``react()`` may return, and a post that runs only sometimes, with and without it.
   Each outcome lists the ``Choice``\\ s it assumed ("may"); an outcome without choices
@@ -53,7 +65,7 @@ from collections import deque
 from collections.abc import Callable, Iterable
 from dataclasses import dataclass, field, replace
 
-from sclint.model import EVENT_BASE_USR, Location, Machine, Model, Post, Reaction, Transit
+from sclint.model import EVENT_BASE_USR, Location, Machine, Model, Post, Reaction, Timer, Transit
 
 #: An event type that no reaction of the machine names: only its catch-alls take it.
 ANY_OTHER_EVENT = "sclint:any-other-event"
@@ -78,6 +90,9 @@ class Configuration:
     deep: tuple[tuple[str, int, tuple[str, ...]], ...] = ()
     deferring: frozenset[str] = frozenset()  # active states that deferred an event
     deferred: tuple[str, ...] = ()  # the deferred events, in order
+    #: The timers running (indices into the machine's ``timers``, sorted): those whose
+    #: expiry ``Simulator.expire`` can process next.
+    timers: tuple[int, ...] = ()
 
     @property
     def terminated(self) -> bool:
@@ -99,7 +114,9 @@ class Dispatch:
     """One event processed: where it came from, what took it, what it exited and entered."""
 
     event: str | None  # None: initiate(), which enters the initial states
-    origin: str  # "sent" (the step's event), "posted", "released" (deferred before), "initiate"
+    #: "sent" (the step's event), "posted", "released" (deferred before), "initiate",
+    #: "timer" (delivered by the expiry of ``timer``)
+    origin: str
     #: "transit", "discard" (an in-state reaction too), "defer", "terminate", "unconsumed"
     #: (no state took it: Boost discards it), "initiate"
     result: str
@@ -109,6 +126,7 @@ class Dispatch:
     leaves: tuple[str, ...] = ()  # Boost's list of innermost states when it was offered
     exited: tuple[str, ...] = ()  # in Boost's order
     entered: tuple[str, ...] = ()  # in Boost's order
+    timer: Timer | None = field(default=None, compare=False)  # origin "timer": the one that expired
 
 
 @dataclass(frozen=True)
@@ -132,7 +150,7 @@ class _Run:
 
     __slots__ = (
         *("leaves", "shallow", "deep", "deferring", "deferred", "queue", "dispatches", "choices"),
-        *("posts", "made", "limit", "offered", "exited", "entered"),
+        *("posts", "made", "limit", "offered", "exited", "entered", "timers", "expired"),
     )
 
     def __init__(self, configuration: Configuration):
@@ -150,6 +168,8 @@ class _Run:
         self.offered: tuple[str, ...] = ()  # the list when the event being dispatched was offered
         self.exited: list[str] = []
         self.entered: list[str] = []
+        self.timers = set(configuration.timers)
+        self.expired: Timer | None = None  # the timer whose events are being delivered
 
     def copy(self) -> _Run:
         other = _Run.__new__(_Run)
@@ -158,6 +178,7 @@ class _Run:
         other.dispatches, other.choices, other.made = list(self.dispatches), list(self.choices), list(self.made)
         other.posts, other.limit, other.offered = self.posts, self.limit, self.offered
         other.exited, other.entered = list(self.exited), list(self.entered)
+        other.timers, other.expired = set(self.timers), self.expired
         return other
 
     def configuration(self) -> Configuration:
@@ -167,6 +188,7 @@ class _Run:
             tuple(sorted((o, r, p) for (o, r), p in self.deep.items())),
             frozenset(self.deferring),
             tuple(self.deferred),
+            tuple(sorted(self.timers)),
         )
 
     def outcome(self) -> Outcome:
@@ -188,12 +210,23 @@ class Simulator:
             self._inner.setdefault(state.parent, []).append(usr)
         self._active: dict[tuple[str, ...], frozenset[str]] = {}
         self._keep: Keep | None = None  # the step's, see step()
+        self.timers = machine.timers
+        #: The timers it follows, by the code that arms them: (context, state, react event).
+        self._arming: dict[tuple[str, str, str | None], list[int]] = {}
+        for index, timer in enumerate(self.timers):
+            if _followed(machine, timer):
+                assert timer.state is not None  # _followed: armed in a state's code
+                self._arming.setdefault((timer.context, timer.state, timer.react_event), []).append(index)
+        self._timer_only = _timer_only_events(model, machine, [self.timers[i] for i in self._followed()])
+        handlers = {d.location for m in model.machines.values() for t in m.timers for d in t.deliveries}
         # the posts each piece of code makes, in source order
         self._posts: dict[tuple[str | None, ...], list[Post]] = {}
         for event in model.events.values():
             for post in event.posts:
                 if post.call != "post_event":
                     continue  # process_event() and queue_event() come from outside a reaction
+                if post.location in handlers:
+                    continue  # a timer's handler: it runs when the timer expires, not in that code
                 key: tuple[str | None, ...]
                 if post.context == "function":
                     key = ("function", post.function)
@@ -230,6 +263,18 @@ class Simulator:
         listed = sorted(named - {EVENT_BASE_USR})
         return listed + [ANY_OTHER_EVENT] if EVENT_BASE_USR in named else listed
 
+    def external_events(self) -> list[str]:
+        """``events()`` but those only the timers it follows send to the machine: what
+        may come from outside in any configuration."""
+        return [event for event in self.events() if event not in self._timer_only]
+
+    def running(self, configuration: Configuration) -> list[Timer]:
+        """The timers running in ``configuration``, whose expiry ``expire`` processes."""
+        return [self.timers[index] for index in configuration.timers]
+
+    def _followed(self) -> list[int]:
+        return sorted(index for indices in self._arming.values() for index in indices)
+
     # -- steps ----------------------------------------------------------------------------
 
     def initiate(self, keep: Keep | None = None) -> list[Outcome]:
@@ -252,6 +297,20 @@ class Simulator:
         self._keep = keep
         run = _Run(configuration)
         run.queue.append((event, "sent", None))
+        return self._settle([run])
+
+    def expire(self, configuration: Configuration, timer: Timer, keep: Keep | None = None) -> list[Outcome]:
+        """Every way the expiry of a running ``timer`` can end: it stops running, and
+        the events it delivers to this machine are processed in order, as events sent
+        from outside are (``keep``: see step)."""
+        index = next(i for i in configuration.timers if self.timers[i] is timer)
+        self._keep = keep
+        run = _Run(configuration)
+        run.timers.discard(index)
+        run.expired = timer
+        for delivery in timer.deliveries:
+            if delivery.machine == self.machine.usr:
+                run.queue.append((delivery.event, "timer", None))
         return self._settle([run])
 
     def fire(self, configuration: Configuration, state: str, reaction: Reaction, event: str) -> list[Outcome]:
@@ -335,6 +394,7 @@ class Simulator:
         if "transit" in reaction.results and not reaction.transits:
             run.limit = f"react() of '{self.states[usr].name}' calls transit<> to a state sclint does not know"
             return [run]
+        self._arm(run, ("react", usr, reaction.event))
         # what runs whatever react() returns runs before it chooses (the posts that
         # precede every return), then the posts that precede only some returns
         posts = self._posts.get(("react", usr, reaction.event), [])
@@ -381,9 +441,9 @@ class Simulator:
             assert usr is not None  # a state's reaction deferred it
             run.deferring.add(usr)
             run.deferred.append(event)
-        run.dispatches.append(
-            Dispatch(event, source, result, reaction, usr, post, run.offered, tuple(run.exited), tuple(run.entered))
-        )
+        timer = run.expired if source == "timer" else None
+        exited, entered = tuple(run.exited), tuple(run.entered)
+        run.dispatches.append(Dispatch(event, source, result, reaction, usr, post, run.offered, exited, entered, timer))
         return run
 
     def _with_posts(self, runs: list[_Run]) -> list[_Run]:
@@ -419,6 +479,14 @@ class Simulator:
         return self._keep is None or self._keep(tuple(run.choices))
 
     # -- entering and leaving -----------------------------------------------------------
+
+    def _arm(self, run: _Run, code: tuple[str, str, str | None]) -> None:
+        """The timers that code arms start running, each replacing the same timer's
+        pending expiry."""
+        for index in self._arming.get(code, ()):
+            same = self.timers[index].timer
+            run.timers = {i for i in run.timers if self.timers[i].timer != same}
+            run.timers.add(index)
 
     def _run_action(self, run: _Run, action: str | None) -> None:
         if action is not None:
@@ -484,6 +552,8 @@ class Simulator:
         state = self.states[usr]
         run.exited.append(usr)
         run.made += self._posts.get(("exit", usr, None), [])
+        if run.timers:
+            run.timers = {i for i in run.timers if not (self.timers[i].state == usr and self.timers[i].ends_with_state)}
         outer = self.outer(usr)
         if outer is not None and self.states[outer].history in ("shallow", "full"):
             run.shallow[(outer, state.region)] = usr
@@ -512,6 +582,7 @@ class Simulator:
         if state.unresolved and run.limit is None:
             run.limit = f"state '{state.name}': {state.unresolved[0]}"
         run.made += self._posts.get(("entry", usr, None), [])
+        self._arm(run, ("entry", usr, None))
         run.entered.append(usr)
         if not state.initial:
             run.leaves.append(usr)
@@ -558,6 +629,51 @@ class Simulator:
             self._enter(run, default)
 
 
+def _followed(machine: Machine, timer: Timer) -> bool:
+    """Whether the simulator knows when the timer runs: armed in a state's constructor or
+    react() (not in a handler there), delivering to this machine, its facts complete."""
+    return (
+        timer.state in machine.states
+        and timer.context in ("entry", "react")
+        and not timer.in_handler  # armed when another wait ends: sclint does not follow which
+        and not timer.recovered
+        and timer.unresolved is None
+        and any(d.machine == machine.usr for d in timer.deliveries)
+    )
+
+
+def _timer_only_events(model: Model, machine: Machine, followed: list[Timer]) -> frozenset[str]:
+    """The events that reach the machine only from the expiry of ``followed`` timers:
+    every call that sends one is such a timer's delivery to this machine, written in the
+    state's own code (a project function that sends it may be called from anywhere),
+    and nothing else may send it (no timer of unknown deliveries, no hand-off to code
+    sclint cannot see into)."""
+    timers = [t for m in model.machines.values() for t in m.timers]
+    if any(t.unresolved is not None for t in timers):
+        return frozenset()
+    delivering: dict[str, set[Location]] = {}
+    for timer in followed:
+        for delivery in timer.deliveries:
+            if delivery.machine == machine.usr:
+                delivering.setdefault(delivery.event, set()).add(delivery.location)
+    others = {
+        d.location
+        for t in timers
+        if all(t is not f for f in followed)
+        for d in t.deliveries
+        if d.machine in (machine.usr, None)
+    }
+    handed = {event for handoff in model.handoffs for event in handoff.events}
+    only = set()
+    for usr, locations in delivering.items():
+        event = model.events.get(usr)
+        if event is None or usr in handed or not event.posts:
+            continue
+        if all(p.location in locations and p.location not in others and p.context != "function" for p in event.posts):
+            only.add(usr)
+    return frozenset(only)
+
+
 def _may_precede(post: Post, result: str, transit: Transit | None) -> bool:
     """Whether a post in a react() may run before it returns ``result`` (a post under a
     condition runs only before the returns that follow it)."""
@@ -576,8 +692,9 @@ class Edge:
     """One step of an exploration: from a configuration, an event, one of its outcomes."""
 
     source: Configuration | None  # None: initiate()
-    event: str | None
+    event: str | None  # a timer's expiry: the first event it delivers
     outcome: Outcome
+    timer: Timer | None = field(default=None, compare=False)  # the step is this timer's expiry
 
 
 @dataclass
@@ -618,13 +735,19 @@ def explore(
     max_configurations: int = MAX_CONFIGURATIONS,
     max_deferred: int = MAX_DEFERRED,
     start: Configuration | None = None,
+    timers: bool = True,
 ) -> Exploration:
-    """Every configuration that sequences of ``events`` reach from initiate() (or from
-    ``start``, reached by an edge with no event and no dispatch), breadth first
-    (default: ``simulator.events()``; a function of the configuration gives the events
-    possible there, such as a timer's expiry only while its state is active).  Stops at
-    the first configuration ``until`` accepts, when given."""
-    offered = simulator.events() if events is None else events
+    """Every configuration that sequences of ``events`` and, with ``timers``, the expiry
+    of the timers running reach from initiate() (or from ``start``, reached by an edge
+    with no event and no dispatch), breadth first (default: ``simulator.external_events()``
+    with timers, else ``simulator.events()``; a function of the configuration gives the
+    events possible there).  Stops at the first configuration ``until`` accepts, when
+    given."""
+    if events is None:
+        offered: Iterable[str] | Callable[[Configuration], Iterable[str]]
+        offered = simulator.external_events() if timers else simulator.events()
+    else:
+        offered = events
     events_in = offered if callable(offered) else (lambda _configuration, listed=list(offered): listed)
     found = Exploration(simulator)
     queue: deque[Configuration] = deque()
@@ -660,6 +783,10 @@ def explore(
         for event in events_in(configuration):
             for outcome in simulator.step(configuration, event):
                 if add(Edge(configuration, event, outcome)):
+                    return _bounds_once(found)
+        for timer in simulator.running(configuration) if timers else ():
+            for outcome in simulator.expire(configuration, timer):
+                if add(Edge(configuration, outcome.dispatches[0].event, outcome, timer)):
                     return _bounds_once(found)
     return _bounds_once(found)
 

@@ -1,10 +1,12 @@
 """``sclint path``'s answer as text or JSON (schema ``sclint-path/1``).
 
-Each step is one event sent to the machine: the reaction that took it (with where it
-is written), the events that reaction made Boost process next (posted ones, deferred
-ones released), Boost's list of active innermost states after it (each as its path
-from the machine, ``Shooting/Focusing``), and, when the model cannot decide what the
-code does there, what the step assumed ("may").
+Each step is one event sent to the machine, or a wait for a running timer's expiry
+("wait" and the timer's duration, "wait for timeout" when the code gives no constant
+one), which delivers the timer's event: the reaction that took it (with where it is written), the
+events that reaction made Boost process next (posted ones, deferred ones released),
+Boost's list of active innermost states after it (each as its path from the machine,
+``Shooting/Focusing``), and, when the model cannot decide what the code does there,
+what the step assumed ("may").
 """
 
 from __future__ import annotations
@@ -55,6 +57,22 @@ class Answer:
     def lead_events(self, name=None) -> list[str]:
         return [(name or self.model.name)(edge.event) for edge in self.found.lead[1:]]
 
+    def said(self, edge: Edge) -> str:
+        """A step as the text says it: its event, or the wait for its timer."""
+        return edge.timer.wait if edge.timer is not None else self.namer.name(edge.event or "")
+
+    def wait_json(self, edge: Edge) -> dict | None:
+        timer = edge.timer
+        if timer is None:
+            return None
+        return {
+            "shown": timer.wait,
+            "timer": timer.name,
+            "state": None if timer.state is None else self.model.name(timer.state),
+            "duration_ns": timer.duration_ns,
+            "armed_at": {"file": timer.location.file, "line": timer.location.line},
+        }
+
     def steps(self) -> list[Edge]:
         return (self.found.edges or [])[1:]
 
@@ -96,6 +114,7 @@ class Answer:
 
         return {
             "event": self.model.name(edge.event),
+            "wait": self.wait_json(edge),
             "dispatches": [self.dispatch_json(d) for d in edge.outcome.dispatches],
             "configuration": self.leaves(edge.outcome.configuration),
             "may": assumed(self.model, edge.outcome.choices),
@@ -129,13 +148,14 @@ class Answer:
         name = self.namer.path(self.target.usr)
         if self.found.edges is None:
             return f"{self.machine.name}: no path to '{name}': {self.reason}\n"
-        events = [self.namer.name(edge.event or "") for edge in self.steps()]
+        events = [self.said(edge) for edge in self.steps()]
         origin = "initiate()"
         if self.start is not None:
-            lead = self.lead_events(self.namer.name)
+            lead = [self.said(edge) for edge in self.found.lead[1:]]
             origin = f"'{self.namer.path(self.start.usr)}' (first active after initiate()"
             origin += f", then {', '.join(lead)})" if lead else ")"
-        count = f"{len(events)} event" + ("" if len(events) == 1 else "s")
+        waits = any(edge.timer is not None for edge in self.steps())
+        count = f"{len(events)} {'step' if waits else 'event'}" + ("" if len(events) == 1 else "s")
         lines = [
             f"{self.machine.name}: {count} from {origin} to '{name}'" + (f": {', '.join(events)}" if events else "")
         ]
@@ -144,7 +164,7 @@ class Answer:
         lines.append(f"  start: {', '.join(self.leaves(start))}")
         for number, edge in enumerate(self.steps(), 1):
             first, *then = edge.outcome.dispatches
-            lines.append(f"  {number}. {self.namer.name(edge.event or '')}: {self.dispatch_text(first)}")
+            lines.append(f"  {number}. {self.step_text(edge)}: {self.dispatch_text(first)}")
             lines += [
                 f"     then {self.namer.name(d.event or '')} ({self.origin_text(d)}): {self.dispatch_text(d)}"
                 for d in then
@@ -152,6 +172,15 @@ class Answer:
             lines += [f"     may: {said}" for said in assumed(self.model, edge.outcome.choices)]
             lines.append(f"     now: {', '.join(self.leaves(edge.outcome.configuration)) or 'terminated'}")
         return "\n".join(lines) + "\n"
+
+    def step_text(self, edge: Edge) -> str:
+        """``EvGo``, or the wait: ``wait`` and the duration, then ``(the timer 'T' armed in
+        'S' delivers EvTimeout)``."""
+        timer = edge.timer
+        if timer is None:
+            return self.namer.name(edge.event or "")
+        armed = f" armed in '{self.namer.path(timer.state)}'" if timer.state else ""
+        return f"{timer.wait} (the timer '{timer.name}'{armed} delivers {self.namer.name(edge.event or '')})"
 
     def dispatch_text(self, dispatch: Dispatch) -> str:
         said = RESULTS.get(dispatch.result, dispatch.result)
@@ -164,6 +193,8 @@ class Answer:
     def origin_text(self, dispatch: Dispatch) -> str:
         if dispatch.origin == "posted" and dispatch.post is not None:
             return f"posted at {self.where(dispatch.post.location)}"
+        if dispatch.origin == "timer":
+            return "delivered by the same timer"
         return "deferred before, released" if dispatch.origin == "released" else dispatch.origin
 
 
@@ -189,7 +220,7 @@ def how_to_get_here(model: Model, machine: Machine, found: Route) -> str:
             return f"no sequence of events makes it active ({searched}, all there are)"
         return f"no sequence found within the search ({searched}; {'; '.join(found.bounds) or 'stopped short'})"
     namer = Namer(model, machine)
-    events = [namer.name(edge.event or "") for edge in found.edges[1:]]
+    events = [edge.timer.wait if edge.timer else namer.name(edge.event or "") for edge in found.edges[1:]]
     said = [text for edge in found.edges for text in assumed(model, edge.outcome.choices)]
     way = "initiate()" + (f", then {', '.join(events)}" if events else "")
     return way + (f", if {' and '.join(said)}" if said else "")

@@ -46,8 +46,14 @@ def explored_machines(model: Model) -> Iterator[Exploration]:
 
 def how_to_get_there(model: Model, exploration: Exploration, configuration: Configuration) -> str:
     """``initiate(), then EvA, EvB``: the shortest event sequence to a configuration."""
-    events = [model.name(edge.event) for edge in exploration.path(configuration)[1:] if edge.event is not None]
+    events = [said(model, edge) for edge in exploration.path(configuration)[1:] if edge.event is not None]
     return "initiate()" + (f", then {', '.join(events)}" if events else "")
+
+
+def said(model: Model, edge: Edge) -> str:
+    """An edge's event, or the wait for the timer whose expiry delivers it."""
+    event = model.name(edge.event or "")
+    return f"{edge.timer.wait} ({event})" if edge.timer is not None else event
 
 
 def states_of(model: Model, leaves: tuple[str, ...]) -> str:
@@ -60,7 +66,7 @@ def how_edge_gets_there(model: Model, exploration: Exploration, edge: Edge) -> s
     if edge.source is None or edge.event is None:
         return "initiate()"
     path = how_to_get_there(model, exploration, edge.source)
-    return f"{path}{', ' if ', then ' in path else ', then '}{model.name(edge.event)}"
+    return f"{path}{', ' if ', then ' in path else ', then '}{said(model, edge)}"
 
 
 def assumed(model: Model, edge: Edge) -> str:

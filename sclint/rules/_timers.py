@@ -18,13 +18,6 @@ from sclint.rules._semantics import handler, known_machines, may_be_active_toget
 STOPPED_ON_EXIT = ("stopped", "wrapper")
 
 
-def delivers_only_while_active(timer: Timer) -> bool:
-    """Whether the timer's event can arrive only while the state that armed it is active."""
-    if timer.on_exit in STOPPED_ON_EXIT:
-        return timer.api == "runTimer" or timer.checks_error
-    return timer.on_exit == "destroyed" and timer.checks_error
-
-
 def timers_in_known_machines(model: Model) -> Iterator[tuple[Machine, set[str], Timer, State]]:
     """(machine, its reachable states, timer, the state that armed it) for every timer
     armed in a reachable state of a machine whose reachability is known, and whose facts

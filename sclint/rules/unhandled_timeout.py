@@ -4,7 +4,6 @@ from sclint.findings import Subject
 from sclint.rules import rule
 from sclint.rules._timers import (
     active_with,
-    delivers_only_while_active,
     own_deliveries,
     reacting,
     timers_in_known_machines,
@@ -61,7 +60,7 @@ def check(model):
     ```
     """
     for machine, reachable, timer, state in timers_in_known_machines(model):
-        if not delivers_only_while_active(timer):
+        if not timer.ends_with_state:
             continue  # it may arrive in any state of its machine
         active = active_with(machine, state.usr, reachable)
         for event in dict.fromkeys(d.event for d in own_deliveries(machine, timer)):

@@ -84,11 +84,52 @@ struct Right2 : sc::simple_state< Right2, Outer::orthogonal< 1 > > {};
 """
 
 
+#: A steady_timer whose duration is the machine's setting, no constant: Brewing's timer
+#: sends EvBrewed, which nothing else sends, so Done is reached only by waiting.
+BREWER = """\
+#include <boost/asio/io_context.hpp>
+#include <boost/asio/steady_timer.hpp>
+#include <boost/statechart/event.hpp>
+#include <boost/statechart/state.hpp>
+#include <boost/statechart/simple_state.hpp>
+#include <boost/statechart/state_machine.hpp>
+#include <boost/statechart/transition.hpp>
+#include <chrono>
+namespace sc = boost::statechart;
+namespace brew {
+struct EvStart : sc::event< EvStart > {};
+struct EvBrewed : sc::event< EvBrewed > {};
+struct Idle; struct Brewing; struct Done;
+struct Brewer : sc::state_machine< Brewer, Idle > {
+  explicit Brewer( boost::asio::io_context & io ) : timer( io ) {}
+  boost::asio::steady_timer timer;
+  std::chrono::milliseconds strength{ 3000 };
+};
+struct Idle : sc::simple_state< Idle, Brewer > {
+  typedef sc::transition< EvStart, Brewing > reactions;
+};
+struct Brewing : sc::state< Brewing, Brewer > {
+  typedef sc::transition< EvBrewed, Done > reactions;
+  Brewing( my_context ctx ) : my_base( ctx ) {
+    Brewer & brewer = outermost_context();
+    brewer.timer.expires_after( brewer.strength );
+    brewer.timer.async_wait( [ &brewer ]( const boost::system::error_code & ec ) {
+      if ( !ec ) brewer.process_event( EvBrewed() );
+    } );
+  }
+  ~Brewing() { outermost_context().timer.cancel(); }
+};
+struct Done : sc::simple_state< Done, Brewer > {};
+}
+"""
+
+
 @pytest.fixture(scope="module")
 def sources(tmp_path_factory):
     folder = tmp_path_factory.mktemp("path")
     (folder / "door.cpp").write_text(DOOR)
     (folder / "pair.cpp").write_text(SHADOWED)
+    (folder / "brewer.cpp").write_text(BREWER)
     return folder
 
 
@@ -181,3 +222,54 @@ def test_the_readme_example_runs_as_written(capsys, monkeypatch):
     code, out, _ = run(capsys, *command.split()[1:], "--no-cache")
     assert code == EXIT_CLEAN
     assert out == expected
+
+
+def test_a_timer_step_waits_for_its_expiry(capsys):
+    """The clean dial's EvTimeout comes only from its states' timers: Idle after Online
+    is a wait for Online's idle limit, said with its duration."""
+    code, out, _ = path_of(
+        capsys,
+        ROOT / "fixtures/rules/stale-timeout/clean.cpp",
+        "--machine",
+        "dial::Modem",
+        "--from",
+        "Online",
+        "--to",
+        "Idle",
+    )
+    assert code == EXIT_CLEAN
+    lines = out.splitlines()
+    assert lines[0] == (
+        "dial::Modem: 1 step from 'Online' (first active after initiate(), then EvDial, EvConnected) "
+        "to 'Idle': wait 1 s"
+    )
+    assert lines[2].startswith(
+        "  1. wait 1 s (the timer 'dial::Modem::idle' armed in 'Online' delivers EvTimeout): "
+        "sc::transition< EvTimeout, Idle > of 'Online' ("
+    ), lines[2]
+    assert lines[3] == "     now: Idle"
+
+
+def test_a_timer_without_a_constant_duration_is_a_wait_for_timeout(sources, capsys):
+    code, out, _ = path_of(capsys, sources / "brewer.cpp", "--to", "Done", "--format", "json")
+    assert code == EXIT_CLEAN
+    answer = json.loads(out)
+    assert answer["events"] == ["brew::EvStart", "brew::EvBrewed"]
+    start, wait = answer["steps"]
+    assert start["wait"] is None
+    assert {k: v for k, v in wait["wait"].items() if k != "armed_at"} == {
+        "shown": "wait for timeout",
+        "timer": "brew::Brewer::timer",
+        "state": "brew::Brewing",
+        "duration_ns": None,
+    }
+    assert (
+        wait["wait"]["armed_at"]["line"]
+        == BREWER.splitlines().index(
+            "    brewer.timer.async_wait( [ &brewer ]( const boost::system::error_code & ec ) {"
+        )
+        + 1
+    )
+    assert [(d["event"], d["origin"], d["state"]) for d in wait["dispatches"]] == [
+        ("brew::EvBrewed", "timer", "brew::Brewing")
+    ]

@@ -16,6 +16,7 @@ import pytest
 from models import model_of
 from paths import FIXTURES
 from sclint.rules import stale_timeout, timer_restarted_without_stop
+from sclint.simulator import Configuration, Simulator
 
 RULES = FIXTURES / "rules"
 PROGRAMS = {
@@ -87,3 +88,29 @@ def test_the_settle_timer_armed_again_rings_at_the_first_bounce(runs):
     # the first bounce re-arms the settle timer: its cancelled wait settles at once
     assert runs["bell"] == ["Released", "Pressed", "Ringing", "at the report: not Pressed"]
     assert runs["restart_clean"] == ["at the report: Pressed"]
+
+
+def online_of(program: str) -> tuple[Simulator, Configuration]:
+    """The simulated dial after main()'s EvDial and EvConnected."""
+    model = model_of(PROGRAMS[program])
+    simulator = Simulator(model, next(m for m in model.machines.values() if m.name == "dial::Modem"))
+    [outcome] = simulator.initiate()
+    for event in ("dial::EvDial", "dial::EvConnected"):
+        [outcome] = simulator.step(outcome.configuration, next(u for u in model.events if model.name(u) == event))
+    assert [model.name(u) for u in outcome.configuration.leaves] == ["dial::Online"]
+    return simulator, outcome.configuration
+
+
+def test_the_simulator_expires_in_online_what_the_compiled_dial_expires_there(runs):
+    """The broken dial's limit still runs in Online, and its expiry takes Online to Idle,
+    as the program prints; the clean dial cancelled it with Dialing, so only Online's own
+    idle limit, which expires after the report, can expire there."""
+    simulator, online = online_of("dial")
+    limit, idle = simulator.running(online)
+    assert (limit.name, idle.name) == ("dial::Modem::limit", "dial::Modem::idle")
+    [hung_up] = simulator.expire(online, limit)
+    assert [simulator.model.name(u) for u in hung_up.configuration.leaves] == ["dial::Idle"]
+    assert runs["dial"][2:4] == ["Online", "Idle"]
+    simulator, online = online_of("stale_clean")
+    assert [t.name for t in simulator.running(online)] == ["dial::Modem::idle"]
+    assert runs["stale_clean"][-1].startswith("at the report: Online,")

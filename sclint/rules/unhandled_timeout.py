@@ -1,7 +1,11 @@
 from __future__ import annotations
 
+from collections.abc import Iterator
+
 from sclint.findings import Subject
+from sclint.model import Machine, Timer
 from sclint.rules import rule
+from sclint.rules._semantics import known_machines
 from sclint.rules._timers import (
     active_with,
     own_deliveries,
@@ -25,6 +29,11 @@ def check(model):
     the same machine. Timers that may outlive their state, timers whose facts sclint read
     from tokens or could not resolve, and machines whose reachability is unknown are left
     alone.
+
+    A timer that delivers its event to another machine (the thesis' `runTimer( timer, ms,
+    event, machine )`, a handler that posts to another machine) is checked against that
+    machine's states: its expiry may come whichever of them is active, so it is reported
+    when none of that machine's reachable states reacts to the event.
 
     ## Why is this bad?
     The timeout arrives only while its state is active, and Boost.Statechart discards an
@@ -59,7 +68,15 @@ def check(model):
     };
     ```
     """
+    receivers = {machine.usr: (machine, reachable) for machine, _, reachable in known_machines(model)}
     for machine, reachable, timer, state in timers_in_known_machines(model):
+        for event, other in other_machines(machine, timer, receivers):
+            yield check.RULE.finding(
+                f"the timer '{timer.name}' armed in '{state.name}' delivers '{model.name(event)}' to "
+                f"'{other.name}', none of whose states reacts to it: Boost discards it",
+                timer.location,
+                subject=Subject.of(state),
+            )
         if not timer.ends_with_state:
             continue  # it may arrive in any state of its machine
         active = active_with(machine, state.usr, reachable)
@@ -72,3 +89,17 @@ def check(model):
                 timer.location,
                 subject=Subject.of(state),
             )
+
+
+def other_machines(
+    machine: Machine, timer: Timer, receivers: dict[str, tuple[Machine, set[str]]]
+) -> Iterator[tuple[str, Machine]]:
+    """(event, machine) for each event the timer delivers to another machine whose
+    reachability is known and none of whose reachable states reacts to it: whenever it
+    arrives there, which the arming state does not decide, Boost discards it."""
+    for delivery in timer.deliveries:
+        if delivery.machine in (machine.usr, None) or delivery.machine not in receivers:
+            continue
+        other, reachable = receivers[delivery.machine]
+        if not reacting([other.states[usr] for usr in sorted(reachable)], delivery.event):
+            yield delivery.event, other

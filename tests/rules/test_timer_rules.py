@@ -15,6 +15,7 @@ from sclint.rules import find_rule, stale_timeout, timer_restarted_without_stop,
 RULES = FIXTURES / "rules"
 BROKEN = [
     (unhandled_timeout, RULES / "unhandled-timeout/unhandled.cpp"),
+    (unhandled_timeout, RULES / "unhandled-timeout/other_machine.cpp"),
     (stale_timeout, RULES / "stale-timeout/machine_timer.cpp"),
     (timer_restarted_without_stop, RULES / "timer-restarted-without-stop/restarted.cpp"),
 ]
@@ -38,7 +39,7 @@ def with_timers(model, **changed):
     return model
 
 
-@pytest.mark.parametrize("rule, path", BROKEN, ids=["SC501", "SC502", "SC503"])
+@pytest.mark.parametrize("rule, path", BROKEN, ids=["SC501", "SC501-other-machine", "SC502", "SC503"])
 def test_no_finding_rests_on_timers_read_from_tokens_or_unresolved(rule, path):
     model = model_of(path)
     assert list(rule.check(model))  # the fixture triggers it
@@ -54,3 +55,22 @@ def test_a_timer_that_delivers_to_another_machine_is_no_stale_timeout():
     assert [t.name for t in running] == ["TIMER_PEER", "TIMER_PEER"]
     assert list(stale_timeout.check(model)) == []
     assert list(unhandled_timeout.check(model)) == []
+
+
+def test_a_timeout_for_another_machine_is_checked_against_that_machines_states():
+    """The kiln's deadline reaches the panel whichever of its states is active: reported
+    while none of them reacts to it, silent once one does, or when the panel's states
+    are not all known."""
+    model = model_of(RULES / "unhandled-timeout/other_machine.cpp")
+    [finding] = unhandled_timeout.check(model)
+    assert "delivers 'kiln::EvDeadline' to 'kiln::Panel'" in finding.message
+    reacting = copy.deepcopy(model)
+    panel = next(m for m in reacting.machines.values() if m.name == "kiln::Panel")
+    ringing = next(s for s in panel.states.values() if s.name == "kiln::Ringing")
+    deadline = next(u for u in reacting.events if reacting.name(u) == "kiln::EvDeadline")
+    ringing.reactions.append(replace(ringing.reactions[0], event=deadline, index=1))
+    assert list(unhandled_timeout.check(reacting)) == []
+    unknown = copy.deepcopy(model)
+    panel = next(m for m in unknown.machines.values() if m.name == "kiln::Panel")
+    next(iter(panel.states.values())).unresolved.append("a base class sclint could not read")
+    assert list(unhandled_timeout.check(unknown)) == []

@@ -224,3 +224,22 @@ def how_to_get_here(model: Model, machine: Machine, found: Route) -> str:
     said = [text for edge in found.edges for text in assumed(model, edge.outcome.choices)]
     way = "initiate()" + (f", then {', '.join(events)}" if events else "")
     return way + (f", if {' and '.join(said)}" if said else "")
+
+
+def ways_to_states(model: Model, machine: Machine, max_configurations: int) -> dict[str, str]:
+    """``how_to_get_here`` for every state of ``machine``, from one search (breadth
+    first, so each way is the shortest, the one ``sclint path`` finds), by USR."""
+    from sclint.simulator import Route, Simulator, explore
+
+    simulator = Simulator(model, machine)
+    found = explore(simulator, max_configurations=max_configurations)
+    first: dict[str, Configuration] = {}
+    for configuration in found.first:  # in the order the search reached them
+        for usr in simulator.active(configuration):
+            first.setdefault(usr, configuration)
+    searched = len(found.first)
+    ways = {}
+    for usr in machine.states:
+        edges = found.path(first[usr]) if usr in first else None
+        ways[usr] = how_to_get_here(model, machine, Route([], edges, found.bounds, found.stopped, searched))
+    return ways

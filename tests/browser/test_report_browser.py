@@ -155,6 +155,21 @@ def test_clicking_a_state_shows_its_reactions_in_and_out_and_its_source(chromium
         quiet(seen)
 
 
+def test_a_state_shows_how_to_get_here(chromium, examples):
+    """The shortest event sequence to the state, as ``sclint path`` gives it, or why
+    there is none."""
+    with visit(chromium, examples) as seen:
+        part = machine_section(seen.page, "synchronous")
+        state_node(part, "running/orange").click()
+        assert part.locator(".details p.way").inner_text() == "initiate(), then evStartStop, evTimeout, evTimeout"
+        part = machine_section(seen.page, "Camera")
+        state_node(part, "Shooting/Focused").click()
+        way = part.locator(".details p.way").inner_text()
+        assert way.startswith("initiate(), then EvShutterHalf, if the react() of the reaction at ")
+        assert way.endswith("returns transit< Shooting >()")
+        quiet(seen)
+
+
 def test_a_state_shows_its_findings(chromium, examples):
     with visit(chromium, examples) as seen:
         part = machine_section(seen.page, "Camera")

@@ -398,6 +398,7 @@
         element("p", { class: "kind" }, (state.kind === "composite" ? "composite state" : "state") + initial),
         element("p", { class: "source" }, "Source: ", element("a", { href: state.href }, state.location)),
       ];
+      parts.push(element("h3", {}, "How to get here"), element("p", { class: "way" }, state.way));
       const parents = [...state.parents].reverse();
       parts.push(element("h3", {}, "Inside"));
       parts.push(

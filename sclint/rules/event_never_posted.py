@@ -1,7 +1,7 @@
 from __future__ import annotations
 
 from sclint.findings import Related
-from sclint.model import Reaction
+from sclint.model import Handoff, Reaction
 from sclint.rules import rule
 
 
@@ -20,8 +20,11 @@ def check(model):
     point at the reactions waiting for it.
 
     It is a note: the event may come from code that was not analysed (another library,
-    a test), or be constructed where sclint cannot see which event it is. When some
-    file gave no facts, the rule says nothing.
+    a test), or be constructed where sclint cannot see which event it is. An event the
+    analysed code hands only to a function sclint cannot see into (declared, defined in
+    no analysed file: perhaps a timer library's) is not said to be never posted: the
+    note names that function and where the event is handed to it. When some file gave
+    no facts, the rule says nothing.
 
     ## Why is this bad?
     The reactions to it never fire, so the transitions they describe never happen. Often
@@ -47,15 +50,28 @@ def check(model):
     reactions_by_event: dict[str, list[Reaction]] = {}
     for reaction in model.reactions():
         reactions_by_event.setdefault(reaction.event, []).append(reaction)
+    handed: dict[str, list[Handoff]] = {}
+    for handoff in model.handoffs:
+        for usr in handoff.events:
+            handed.setdefault(usr, []).append(handoff)
     for event in model.events.values():
         reactions = reactions_by_event.get(event.usr)
         if not reactions or event.posted_at:
             continue
+        reacting = tuple(
+            Related(reaction.location, f"'{model.name(reaction.state)}' reacts to it here")
+            for reaction in sorted(reactions, key=lambda r: r.location)
+        )
+        handoffs = handed.get(event.usr)
+        if handoffs:
+            callees = " and ".join(dict.fromkeys(f"'{h.callee}'" for h in handoffs))
+            yield check.RULE.about(
+                event,
+                f"event '{event.name}' is reacted to, but the analysed code only hands it to {callees}, "
+                "which sclint cannot see into: that may post it, or not",
+                related=tuple(Related(h.location, f"handed to '{h.callee}' here") for h in handoffs) + reacting,
+            )
+            continue
         yield check.RULE.about(
-            event,
-            f"event '{event.name}' is reacted to but never posted, processed or queued",
-            related=tuple(
-                Related(reaction.location, f"'{model.name(reaction.state)}' reacts to it here")
-                for reaction in sorted(reactions, key=lambda r: r.location)
-            ),
+            event, f"event '{event.name}' is reacted to but never posted, processed or queued", related=reacting
         )

@@ -323,6 +323,19 @@ def test_an_event_reacted_to_but_never_sent(in_root):
     assert [(r.location.line, r.message) for r in found[0].related] == [(30, "'unsent::Waiting' reacts to it here")]
 
 
+def test_an_event_only_handed_to_code_sclint_cannot_see_into_is_not_said_never_posted(in_root):
+    """audio::after() has no body sclint reads: it may post the event, so the note names
+    it and where the event is handed to it, after which come the reactions."""
+    found = findings(event_never_posted, model_of(RULES / "event-never-posted/handed_off.cpp"))
+    quiet = next(f for f in found if f.subject.name == "doorbell::EvQuiet")
+    assert "never posted" not in quiet.message and "'audio::after'" in quiet.message
+    assert [(r.location.line, r.message) for r in quiet.related] == [
+        (39, "handed to 'audio::after' here"),
+        (37, "'doorbell::Chiming' reacts to it here"),
+    ]
+    assert quiet.severity == "note"
+
+
 def test_events_sent_by_main_entry_actions_and_react(in_root):
     assert findings(event_never_posted, model_of(RULES / "event-never-posted/clean.cpp")) == []
 

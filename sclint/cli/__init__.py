@@ -56,6 +56,7 @@ COMMANDS = {
     "rule": CommandInfo("sclint.cli.rule", "print a rule's documentation"),
     "path": CommandInfo("sclint.cli.path", "the shortest event sequence that makes a state active"),
     "tests": CommandInfo("sclint.cli.tests", "write a C++ test that takes every reaction the machines can take"),
+    "trace": CommandInfo("sclint.cli.trace", "check recordings of running machines against the model; coverage"),
     "diagram": CommandInfo("sclint.cli.diagram", "draw the machines: dot, SVG, PNG, PDF or Mermaid"),
     "export": CommandInfo("sclint.cli.export", "write each machine as PlantUML, SCXML or an XState config"),
     "diff": CommandInfo("sclint.cli.diff", "what changed in the machines since a git revision"),

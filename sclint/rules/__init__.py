@@ -8,10 +8,13 @@ never prints.  Another module that needs one rule imports its module and uses it
 ``check.RULE``, never its id.  The registry imports every module here and sorts the
 rules by id.
 
-Rules run in one of two phases.  ``model`` rules read the model.  ``suppressions``
+Rules run in one of three phases.  ``model`` rules read the model.  ``suppressions``
 rules (only SC901) read the suppression comments after every finding was matched
 against them: whether a comment suppressed something is known only then, so the
 pipeline (``sclint.lint``) runs them last, on what ``sclint.suppress`` matched.
+``recording`` rules (only SC601) read what replaying a run's recording through the
+model found (``sclint.replay``): ``sclint trace check`` runs them, ``check`` never
+does, since a model alone holds no recording.
 """
 
 from __future__ import annotations
@@ -26,7 +29,7 @@ from sclint.findings import SEVERITIES, Finding, Related, Subject
 from sclint.model import Event, Location, Machine, Model, State
 
 DOC_SECTIONS = ("What it does", "Why is this bad?", "Example", "Use instead")
-PHASES = ("model", "suppressions")
+PHASES = ("model", "suppressions", "recording")
 
 
 @dataclass(frozen=True)
@@ -37,7 +40,8 @@ class Rule:
     name: str  # kebab-case, names the bad pattern
     severity: str  # default severity
     doc: str  # markdown with the DOC_SECTIONS as "## " headings
-    #: ``check(model)``; for the ``suppressions`` phase ``check(suppressions)``.
+    #: ``check(model)``; for the ``suppressions`` phase ``check(suppressions)``, for the
+    #: ``recording`` phase ``check(unexplained steps)``.
     check: Callable[..., Iterator[Finding]] = field(compare=False)
     tags: tuple[str, ...] = ()
     phase: str = "model"  # one of PHASES

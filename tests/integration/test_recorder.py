@@ -218,19 +218,22 @@ struct Running : sc::simple_state< Running, Machine > { typedef sc::transition< 
 
 
 @needs_compilers
-def test_the_readme_lines_record_a_run(tmp_path):
+def test_the_readme_lines_record_a_run_and_check_it(tmp_path):
     """The README's C++ lines (its #include at the top, the others in main()) compiled by
-    the README's command line, which finds the header through the installed package."""
+    the README's command line, which finds the header through the installed package; then
+    its `sclint trace` lines on the recording, and its example of an unexplained step:
+    the source changed after the run."""
     [cpp] = re.findall(r"^```cpp\n(.*?)^```", README_SECTION, re.M | re.S)
-    [command] = re.findall(r"^```sh\n(.*?)\n```", README_SECTION, re.M | re.S)
+    [compile_line, trace_lines] = re.findall(r"^```sh\n(.*?)\n```", README_SECTION, re.M | re.S)
+    [example] = re.findall(r"^```text\n(.*?)\n```", README_SECTION, re.M | re.S)
     lines = cpp.splitlines()
     top = [line for line in lines if line.startswith("#")]
     body = [line for line in lines if not line.startswith("#")]
     program = "\n".join([README_MACHINE, *top, "int main()", "{", "  Machine machine;", *body, "}", ""])
     (tmp_path / "record.cpp").write_text(program)
     env = {**os.environ, "PATH": f"{Path(sys.executable).parent}{os.pathsep}{os.environ['PATH']}"}
-    done = subprocess.run(command, shell=True, cwd=tmp_path, env=env, capture_output=True, text=True)
-    assert done.returncode == 0, f"{command}:\n{done.stderr}"
+    done = subprocess.run(compile_line, shell=True, cwd=tmp_path, env=env, capture_output=True, text=True)
+    assert done.returncode == 0, f"{compile_line}:\n{done.stderr}"
     subprocess.run(["g++", "record.o", "-o", "record"], cwd=tmp_path, check=True)
     subprocess.run(["./record"], cwd=tmp_path, check=True)
     assert steps(list(read_records(tmp_path / "run.sctrace"))) == [
@@ -238,6 +241,15 @@ def test_the_readme_lines_record_a_run(tmp_path):
         ("initiate", None, None, False, (("Stopped",),)),
         ("event", "EvStartStop", None, False, (("Running",),)),
     ]
+    env["SCLINT_CACHE_DIR"] = str(tmp_path / "cache")
+    for command in trace_lines.splitlines():
+        done = subprocess.run(command, shell=True, cwd=tmp_path, env=env, capture_output=True, text=True)
+        assert done.returncode == 0, f"{command}:\n{done.stderr}"
+    changed = program.replace("sc::transition< EvStartStop, Running >", "sc::transition< EvStartStop, Stopped >")
+    (tmp_path / "record.cpp").write_text(changed)
+    check = trace_lines.splitlines()[0]
+    done = subprocess.run(check, shell=True, cwd=tmp_path, env=env, capture_output=True, text=True)
+    assert (done.returncode, done.stdout) == (1, example + "\n"), done.stderr
 
 
 @needs_compilers

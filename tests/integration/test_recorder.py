@@ -2,7 +2,8 @@
 synchronous and asynchronous machines through it; each build (g++ and clang++, every
 C++ standard from 11 to 20, -Wall -Wextra -Werror, under AddressSanitizer and
 UndefinedBehaviorSanitizer) must write exactly the records below, which the reader
-(sclint.recording) reads back.  The same program switched off (SCLINT_TRACE_OFF, built
+(sclint.recording) reads back; ``make test`` runs two of those builds and compiles the
+others for their warnings, ``make soak`` runs them all.  The same program switched off (SCLINT_TRACE_OFF, built
 with -O2 for the optimizer's warnings) records nothing; under ThreadSanitizer, two
 machines on two threads share one stream.  One program a build, each a test of its
 own, so that pytest-xdist builds them side by side; bench/RESULTS.md gives what they
@@ -23,6 +24,7 @@ import pytest
 from models import model_of
 from paths import ROOT
 from sclint.recording import INCLUDE_FOLDER, Record, read_records
+from soak import SOAK
 
 SCENARIOS = Path(__file__).parent / "recorder" / "scenarios.cpp"
 COMPILERS = ("g++", "clang++")
@@ -139,11 +141,16 @@ def by_instance(records: list[Record]) -> list[list[Record]]:
     return sorted(([r for r in records if r.instance == i] for i in instances), key=len, reverse=True)
 
 
-BUILDS = list(itertools.product(COMPILERS, STANDARDS))
+EVERY_BUILD = list(itertools.product(COMPILERS, STANDARDS))
+#: Built and run under the sanitizers in ``make test``: each compiler once, the oldest and
+#: the newest standard; the other builds are compiled there for their warnings only
+#: (-fsyntax-only, a fraction of a build), and ``make soak`` builds and runs them all.
+RUN_BUILDS = EVERY_BUILD if SOAK else [("g++", "c++11"), ("clang++", "c++20")]
+CHECKED_BUILDS = [build for build in EVERY_BUILD if build not in RUN_BUILDS]
 
 
 @needs_compilers
-@pytest.mark.parametrize("compiler, standard", BUILDS, ids=[f"{c}-{s}" for c, s in BUILDS])
+@pytest.mark.parametrize("compiler, standard", RUN_BUILDS, ids=[f"{c}-{s}" for c, s in RUN_BUILDS])
 def test_each_build_records_every_scenario_under_the_sanitizers(tmp_path, compiler, standard):
     program = built(compiler, tmp_path, f"-std={standard}", *WARNINGS, *SANITIZERS)
     recordings = run(program, tmp_path)
@@ -161,7 +168,16 @@ def test_each_build_records_every_scenario_under_the_sanitizers(tmp_path, compil
 
 
 @needs_compilers
-@pytest.mark.parametrize("compiler, standard", [("g++", "c++11"), ("clang++", "c++20")])
+@pytest.mark.skipif(not CHECKED_BUILDS, reason="make soak builds and runs every standard")
+@pytest.mark.parametrize("compiler, standard", CHECKED_BUILDS, ids=[f"{c}-{s}" for c, s in CHECKED_BUILDS])
+def test_every_other_standard_compiles_warning_free(compiler, standard):
+    command = [compiler, f"-std={standard}", *WARNINGS, "-fsyntax-only", *BUILD, str(SCENARIOS)]
+    done = subprocess.run(command, capture_output=True, text=True)
+    assert done.returncode == 0 and done.stderr == "", f"{' '.join(command)}:\n{done.stderr[-4000:]}"
+
+
+@needs_compilers
+@pytest.mark.parametrize("compiler, standard", [("g++", "c++11"), ("clang++", "c++20")] if SOAK else [("g++", "c++11")])
 def test_switched_off_it_records_nothing_and_the_machines_run_as_before(tmp_path, compiler, standard):
     program = built(compiler, tmp_path, f"-std={standard}", "-DSCLINT_TRACE_OFF", "-O2", *WARNINGS)
     recordings = run(program, tmp_path)

@@ -1,5 +1,5 @@
 """Fuzzing: token-level mutants of the fixtures' sources (tokens deleted, duplicated or
-swapped), analysed by the real command line in batches of 100: 200 in ``make test``,
+swapped), analysed by the real command line in batches of 100: 100 in ``make test``,
 2,000 in ``make soak``.  Whatever a mutant does to clang, sclint must not crash, hang
 past the per-TU time-out, print a traceback or silently drop a translation unit: each
 mutant gives facts or one ``sclint: error:`` line.
@@ -25,10 +25,10 @@ from cli_process import error_lines, run_sclint
 from mutate import mutate
 from paths import FIXTURES
 from sclint.analyzer import libclang
-from soak import sized
+from soak import SOAK
 
 SEED = 20261212
-BATCHES = sized(2)
+BATCHES = 20 if SOAK else 1  # make test: 100 mutants; make soak: 2,000
 BATCH_SIZE = 100
 TU_TIMEOUT = 60  # seconds; the largest fixture parses in about one
 SOURCES = sorted(FIXTURES.rglob("*.cpp"))

@@ -55,11 +55,12 @@ demo: debian-packages $(INSTALLED)
 # lint and typecheck first ([tool.ruff], [tool.mypy] in pyproject.toml): an error there fails in
 # seconds, not after the suite.
 # --durations: the 15 slowest tests close the output (bench/RESULTS.md, "Test suite time").
+# --dist worksteal: a worker out of tests takes some of the other's, which may be in a long one.
 # The tests also pip-install sclint into a venv of the oldest and of the newest Python
 # they find (pyenv's, else python3.X on PATH; tests/integration/test_python_versions.py).
 test: PACKAGES = $(TEST_PACKAGES)
 test: debian-packages $(INSTALLED) lint typecheck $(RENDERERS) $(PLANTUML)
-	$(BIN)/pytest -n $(JOBS) -q --durations=15
+	$(BIN)/pytest -n $(JOBS) --dist worksteal -q --durations=15
 
 # tests/unit: pure Python, no parse, renderer or browser (the pre-filter's tests read the
 # C++ standard library's headers, which libboost-dev brings).

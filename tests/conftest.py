@@ -11,6 +11,14 @@ import pytest
 pytest.register_assert_rewrite(*sorted(path.stem for path in (Path(__file__).parent / "support").glob("*.py")))
 
 
+def pytest_collection_modifyitems(items: list[pytest.Item]) -> None:
+    """Tests marked ``slow`` (a minute or so each: compilers, installs, whole runs) go
+    first, so that neither of the workers is still in one when the other has run out
+    of tests; the Makefile's ``--dist worksteal`` then moves the rest to whichever is
+    free."""
+    items.sort(key=lambda item: item.get_closest_marker("slow") is None)
+
+
 @pytest.fixture
 def in_root(monkeypatch):
     """Run with the repository as the current directory (model paths are relative to it)."""

@@ -80,6 +80,7 @@ def test_mutants_are_reproducible_and_differ_from_their_sources():
     assert sum(text not in originals for text in first.values()) >= BATCH_SIZE * 0.95
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("batch", range(BATCHES))
 def test_mutated_fixtures_never_crash_hang_or_drop_a_unit(tmp_path, batch, precompiled):
     for name, text in mutants(batch).items():

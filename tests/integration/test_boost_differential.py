@@ -124,6 +124,7 @@ class Cost:
         return time.perf_counter() - self.start
 
 
+@pytest.mark.slow
 @pytest.mark.skipif(shutil.which("g++") is None, reason="g++ runs the generated machines on the real Boost")
 def test_the_simulator_does_what_boost_does(tmp_path, monkeypatch):
     root = tmp_path / "programs"

@@ -41,6 +41,7 @@ struct Idea : sc::simple_state< Idea, Sketch > {};
 """
 
 
+@pytest.mark.slow
 def test_a_commit_adding_an_unreachable_state_is_refused(tmp_path):
     STORE.mkdir(parents=True, exist_ok=True)
     env = {**os.environ, **GIT_IDENTITY, "PRE_COMMIT_HOME": str(STORE / "home")}
@@ -110,6 +111,7 @@ def test_a_commit_adding_an_unreachable_state_is_refused(tmp_path):
     assert "    rev: v0.1.0  " in (project / ".pre-commit-config.yaml").read_text()
 
 
+@pytest.mark.slow
 def test_the_repository_s_own_hooks_pass_on_a_clean_clone(tmp_path):
     """.pre-commit-config.yaml's ruff and mypy, each in the environment pre-commit makes
     of PyPI's packages (no venv of make's), pass on the working tree's tracked files, and

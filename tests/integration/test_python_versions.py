@@ -75,6 +75,7 @@ def case_id(value) -> str:
     return ".".join(map(str, value)) if isinstance(value, tuple) else value
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("version, way", sorted({(OLDEST, "commit"), (NEWEST, "clone")}), ids=case_id)
 def test_installs_as_the_readme_says_and_runs_the_demo_check(tmp_path, version, way):
     if version not in FOUND:

@@ -58,6 +58,7 @@ def differences(expected: dict, got: dict) -> list[str]:
     return lines
 
 
+@pytest.mark.slow
 def test_extracted_model_equals_generated_chart(tmp_path_factory):
     checked: list[int] = []  # charts per batch, to count and report
 

@@ -145,13 +145,18 @@ def nearest(
     through_may: bool,
 ) -> list[Edge] | None:
     """The shortest way from ``start`` (None: before initiate()) whose last edge takes
-    an uncovered reaction; a step that does not tell its outcomes apart only as the
-    last, and a "may" step (more than one outcome) too unless ``through_may``."""
+    an uncovered reaction, with no "may" step (more than one outcome) unless
+    ``through_may``; a step that does not tell its outcomes apart only as the last.
+    Certain ways first: a check after a may step holds only if the machine took the
+    outcome the tour assumed."""
     came: dict[Configuration | None, Edge | None] = {start: None}
     queue: deque[Configuration | None] = deque([start])
     while queue:
         node = queue.popleft()
         for edge in followed.get(node, ()):
+            outcomes = groups[(edge.source, edge.event)]
+            if not through_may and len(outcomes) > 1:
+                continue
             if takes[id(edge)] & uncovered:
                 way = [edge]
                 back = came[node]
@@ -160,10 +165,7 @@ def nearest(
                     back = came[back.source]
                 return way[::-1]
             target = edge.outcome.configuration
-            outcomes = groups[(edge.source, edge.event)]
             if target in came or not telling(outcomes, edge.outcome):
-                continue
-            if not through_may and len(outcomes) > 1:
                 continue
             came[target] = edge
             queue.append(target)

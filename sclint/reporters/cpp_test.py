@@ -150,6 +150,20 @@ namespace sclint_tour
   template< class Made >
   Made made( std::false_type );
 
+  // A machine is terminate()d before it is destroyed, also when a check ends its test
+  // early: a state's destructor may use outermost_context(), which ~state_machine()
+  // no longer has (the machine's own part is destroyed by then).
+  template< class Machine >
+  struct Terminated
+  {
+    Machine & machine;
+
+    ~Terminated()
+    {
+      machine.terminate();
+    }
+  };
+
   // An event no reaction of the machine names: only its catch-alls take it.
   struct OtherEvent : boost::statechart::event< OtherEvent > {};
 }
@@ -372,6 +386,7 @@ class Writer:
         }[self.framework]
         lines = [opening, "{"]
         lines.append(f"  {cpp_name(t.machine.name)} machine = sclint_tour::machine_{machine_id}();")
+        lines.append(f"  const sclint_tour::Terminated< {cpp_name(t.machine.name)} > terminated{{ machine }};")
         lines.append("  sclint_tour::set_up( machine );")
         for at, step in enumerate(sequence):
             event = step.edge.event
@@ -397,7 +412,8 @@ class Writer:
         if event is None:
             return "initiate()"
         first = step.edge.outcome.dispatches[0]
-        return f"{self.event_name(event)} ({self.dispatch_text(namer, first)})"
+        shown = self.event_name(event) if event == ANY_OTHER_EVENT else namer.name(event)
+        return f"{shown} ({self.dispatch_text(namer, first)})"
 
     def dispatch_text(self, namer: Namer, dispatch: Dispatch) -> str:
         if dispatch.reaction is None or dispatch.state is None:

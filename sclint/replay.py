@@ -29,7 +29,7 @@ from dataclasses import dataclass, field
 
 from sclint.model import EVENT_BASE_USR, Machine, Model, Reaction
 from sclint.recording import Record, RecordingError
-from sclint.simulator import ANY_OTHER_EVENT, Configuration, Outcome, Simulator
+from sclint.simulator import ANY_OTHER_EVENT, Configuration, Dispatch, Outcome, Simulator
 
 #: The most configurations a replay keeps for one instance as explaining the run so far:
 #: beyond it the replay goes on from the states recorded, and says so.
@@ -73,6 +73,9 @@ class Coverage:
     entered: Counter[str] = field(default_factory=Counter)  # state USR: times entered
     visited: set[str] = field(default_factory=set)  # states active in some record
     taken: Counter[ReactionKey] = field(default_factory=Counter)  # reaction: times taken
+    #: (reaction, where it went): the target state of a transit, "terminate", or for a
+    #: transit<> into a history the history's default (the reaction's target as listed)
+    ends: Counter[tuple[ReactionKey, str]] = field(default_factory=Counter)
     steps: int = 0  # records replayed
     recordings: set[str] = field(default_factory=set)
 
@@ -368,15 +371,19 @@ class Replayer:
         the outcomes that explain a step: what every one of them did."""
         coverage = self._coverage(machine)
         taken: Counter[ReactionKey] | None = None
+        ends: Counter[tuple[ReactionKey, str]] | None = None
         entered: Counter[str] | None = None
         for outcome, start, end in shown:
             assert outcome is not None
             dispatches = outcome.dispatches[start:end]
             these = Counter(reaction_key(d.reaction) for d in dispatches if d.reaction is not None)
+            went = Counter((reaction_key(d.reaction), _end(d)) for d in dispatches if d.reaction is not None)
             into = Counter(usr for d in dispatches for usr in d.entered)
             taken = these if taken is None else taken & these
+            ends = went if ends is None else ends & went
             entered = into if entered is None else entered & into
         coverage.taken.update(taken or Counter())
+        coverage.ends.update(ends or Counter())
         coverage.entered.update(entered or Counter())
 
     # -- what is said ---------------------------------------------------------------------
@@ -454,6 +461,15 @@ class Replayer:
         candidates: list[tuple[Reaction, str]] | None = None,
     ) -> None:
         self.result.unexplained.append(Unexplained(path, record.line, instance.machine, message, candidates or []))
+
+
+def _end(dispatch: Dispatch) -> str:
+    """Where a dispatch's reaction went: the target it entered (of those it lists), else
+    what it did ("terminate", "discard", "defer", "transit" into a history)."""
+    assert dispatch.reaction is not None
+    if dispatch.result == "transit":
+        return next((t for t in dispatch.reaction.targets if t in dispatch.entered), "transit")
+    return dispatch.result
 
 
 def described(model: Model, reaction: Reaction) -> str:

@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import argparse
 import sys
+from typing import TYPE_CHECKING
 
 from sclint.cli import EXIT_CLEAN, EXIT_FAILURE, EXIT_FINDINGS, ArgumentParser, UsageError
 from sclint.cli.inputs import (
@@ -23,6 +24,10 @@ from sclint.cli.inputs import (
 )
 from sclint.cli.output import write_output
 from sclint.recording import INCLUDE_FOLDER
+
+if TYPE_CHECKING:
+    from sclint.model import Model
+    from sclint.replay import Replay
 
 #: A recording's name ends so (docs/trace-format.md's examples); any file whose first
 #: character is a JSON object's is taken for one too, since no C++ source starts so.
@@ -98,11 +103,8 @@ def is_recording(path: str) -> bool:
 
 
 def replayed(args: argparse.Namespace, extra: list[str]):
-    """(model, replay) of the recordings on the command line, against the model of its
-    other paths; every error sentence printed on stderr."""
-    from sclint.recording import read_records
-    from sclint.replay import replay
-
+    """(session, model, replay) of the recordings on the command line, against the model
+    of its other paths."""
     recordings = [path for path in args.paths if is_recording(path)]
     if not recordings:
         raise UsageError(f"no recording given: name one or more files (*{RECORDING_SUFFIX}) a recorder wrote")
@@ -110,12 +112,27 @@ def replayed(args: argparse.Namespace, extra: list[str]):
     session = session_of(args, extra, paths=sources)
     model = analyze_showing_progress(session)
     print_failures(model)
+    return session, model, replay_recordings(model, recordings)
+
+
+def replay_recordings(model: Model, recordings: list[str]) -> Replay:
+    """The recordings replayed through the model; each error and note said on stderr."""
+    from sclint.recording import read_records
+    from sclint.replay import replay
+
     done = replay(model, ((path, read_records(path)) for path in recordings))
     for error in done.errors:
         print(f"sclint: error: {error}", file=sys.stderr)
     for note in done.notes:
         print(f"sclint: note: {note}", file=sys.stderr)
-    return session, model, done
+    if done.unexplained:
+        print(
+            f"sclint: note: {len(done.unexplained):,} step{'s' if len(done.unexplained) != 1 else ''} of the"
+            " recordings the model cannot explain (sclint trace check says which): coverage counts the steps"
+            " it explains",
+            file=sys.stderr,
+        )
+    return done
 
 
 def check(args: argparse.Namespace, extra: list[str]) -> int:
@@ -141,12 +158,6 @@ def coverage(args: argparse.Namespace, extra: list[str]) -> int:
     session, model, done = replayed(args, extra)
     machines = chosen_machines(model, session, args.machine)
     write_output(args.output, trace.render_coverage(model, machines, done, args.format))
-    if done.unexplained:
-        print(
-            f"sclint: note: {trace.plural(len(done.unexplained), 'step')} of the recordings the model cannot"
-            " explain (sclint trace check says which): coverage counts the steps it explains",
-            file=sys.stderr,
-        )
     if model.failures or done.errors:
         return EXIT_FAILURE
     if args.fail_under is not None:

@@ -3,6 +3,7 @@
 
 from __future__ import annotations
 
+import glob
 import os
 from dataclasses import dataclass, field
 
@@ -12,12 +13,14 @@ from sclint.analyzer.runner import default_jobs
 from sclint.findings import Finding
 from sclint.lint import lint
 from sclint.model import Model
+from sclint.recording import read_records
+from sclint.replay import Replay, replay
 from sclint.session import prepare
 
 #: After an edit, the analysis waits this long for the next keystroke (initializationOptions' debounceMs).
 DEBOUNCE_MS = 300
 #: The keys of ``initializationOptions`` the server reads (docs/editors.md says what each is).
-OPTIONS = ("compileCommandsDir", "flags", "debounceMs")
+OPTIONS = ("compileCommandsDir", "flags", "debounceMs", "traces")
 
 
 @dataclass
@@ -27,6 +30,9 @@ class Settings:
     compile_commands_dir: str | None = None  # as -p
     flags: list[str] = field(default_factory=list)  # as after --
     debounce: float = DEBOUNCE_MS / 1000
+    #: Recordings of runs (files or glob patterns, relative to the server's folder): a
+    #: state's hover says how often they entered it.  None: no recordings configured.
+    traces: list[str] | None = None
 
     @classmethod
     def from_options(cls, options) -> Settings:
@@ -34,10 +40,12 @@ class Settings:
         flags = options.get("flags") or []
         directory = options.get("compileCommandsDir")
         debounce = options.get("debounceMs", DEBOUNCE_MS)
+        traces = options.get("traces")
         return cls(
             compile_commands_dir=directory if isinstance(directory, str) and directory else None,
             flags=[str(flag) for flag in flags] if isinstance(flags, list) else [],
             debounce=max(float(debounce), 0.0) / 1000 if isinstance(debounce, (int, float)) else DEBOUNCE_MS / 1000,
+            traces=[str(trace) for trace in traces if trace] if isinstance(traces, list) else None,
         )
 
 
@@ -50,6 +58,8 @@ class Snapshot:
     findings: list[Finding]
     texts: dict[str, str]  # absolute path -> the text analyzed (open documents)
     problem: str = ""  # why there is no model (a bad configuration or database), else ""
+    #: The configured recordings replayed through the model (None: none configured).
+    replay: Replay | None = None
 
     def text_of(self, path: str) -> str:
         return text_of(self.texts, path)
@@ -79,4 +89,21 @@ def run_analysis(texts: dict[str, str], settings: Settings) -> Snapshot:
         findings = lint(model, session.config, read_source=lambda path: text_of(texts, path))
     except UserError as err:  # a configuration, database or input sclint cannot use
         return Snapshot(Model(), [], texts, problem=str(err))
-    return Snapshot(model, findings, texts)
+    return Snapshot(
+        model, findings, texts, replay=None if settings.traces is None else replayed(model, settings.traces)
+    )
+
+
+def replayed(model: Model, traces: list[str]) -> Replay:
+    """The recordings ``traces`` names (files, or glob patterns) replayed through the
+    model; one that matches nothing is an error of the replay, as a file that is not a
+    recording is."""
+    paths: list[str] = []
+    missing = []
+    for trace in traces:
+        found = sorted(glob.glob(trace)) if glob.has_magic(trace) else [trace]
+        paths += found
+        missing += [] if found else [f"no recording matches '{trace}'"]
+    done = replay(model, ((path, read_records(path)) for path in paths))
+    done.errors[:0] = missing
+    return done

@@ -11,6 +11,7 @@ from lsprotocol import types
 from sclint.lsp.analysis import Snapshot
 from sclint.lsp.positions import word_at
 from sclint.model import Event, Machine, State
+from sclint.replay import Replay
 from sclint.reporters import table
 from sclint.reporters.names import Namer
 from sclint.reporters.path import how_to_get_here
@@ -64,6 +65,8 @@ def hover_markdown(snapshot: Snapshot, thing: Machine | State | Event) -> str:
         rows = [row for row in table.machine_rows(model, machine) if row.reaction.state == thing.usr]
         parts.append(reactions_markdown(rows, ("event", "kind", "targets", "action")) or "No reactions.")
         parts.append(f"**How to get here:** {how_to_get_here(model, machine, way_to(model, machine, thing))}")
+        if snapshot.replay is not None:
+            parts.append(f"**In the recorded runs:** {entered_in_runs(snapshot.replay, machine, thing)}")
     elif isinstance(thing, Event):
         parts = [f"**event** `{thing.name}`"]
         rows = [row for row in table.rows(model) if row.reaction.event == thing.usr]
@@ -75,6 +78,26 @@ def hover_markdown(snapshot: Snapshot, thing: Machine | State | Event) -> str:
     if about:
         parts.append("**Findings**\n\n" + "\n".join(f"- {f.label}: {f.message}" for f in about))
     return "\n\n".join(parts)
+
+
+def entered_in_runs(replay: Replay, machine: Machine, state: State) -> str:
+    """How often the configured recordings entered the state, and what kept some of
+    them from counting."""
+    coverage = replay.coverage.get(machine.usr)
+    recordings = len(coverage.recordings) if coverage else 0
+    entered = coverage.entered[state.usr] if coverage else 0
+    if entered:
+        said = f"entered {'once' if entered == 1 else f'{entered} times'}"
+    elif coverage and state.usr in coverage.states_covered():
+        said = "active when a recording began, never entered"
+    else:
+        said = "never entered"
+    said += f" in {recordings} recording{'' if recordings == 1 else 's'} of `{machine.name}`"
+    if replay.unexplained:
+        said += f"; {len(replay.unexplained)} of their steps the model cannot explain (`sclint trace check`)"
+    if replay.errors:
+        said += f"; {replay.errors[0]}" + (f" (and {len(replay.errors) - 1} more)" if len(replay.errors) > 1 else "")
+    return said
 
 
 def way_to(model, machine: Machine, state: State):

@@ -26,6 +26,7 @@ from typing import Any
 from sclint import __version__
 from sclint.findings import SEVERITIES, Finding
 from sclint.model import Location, Model, natural_key
+from sclint.replay import Coverage, Replay
 from sclint.reporters import table
 from sclint.reporters.diagram import MachineDiagram, diagram
 from sclint.reporters.dot import MachineDrawing, dot_id, source_href
@@ -34,6 +35,7 @@ from sclint.reporters.path import ways_to_states
 from sclint.reporters.plantuml import plantuml_name, to_plantuml
 from sclint.reporters.scxml import to_scxml
 from sclint.reporters.text import plural
+from sclint.reporters.trace import edge_taken, never_lines
 from sclint.reporters.xstate import to_xstate
 
 SVG_NS = "http://www.w3.org/2000/svg"
@@ -65,9 +67,10 @@ def where(location: Location) -> str:
 class Page:
     """The keys of machines and states in the page, and the data its script reads."""
 
-    def __init__(self, model: Model, findings: list[Finding], link_from: str):
+    def __init__(self, model: Model, findings: list[Finding], link_from: str, replay: Replay | None = None):
         self.model = model
         self.link_from = link_from
+        self.replay = replay  # recordings replayed (report --trace): the diagrams show what they took
         #: machines in the table reporter's order, so that statistics columns line up
         self.machines = sorted(model.machines.values(), key=lambda m: natural_key(m.name))
         self.diagrams = {d.usr: d for d in diagram(model, findings)}
@@ -110,6 +113,9 @@ class Page:
                     "in": [],
                     "findings": [],
                 }
+                if self.replay is not None:
+                    coverage = self.replay.coverage.get(machine.usr)
+                    states[self.state_key[usr]]["entered"] = coverage.entered[usr] if coverage else 0
             for row in self.rows[machine.usr]:
                 source = self.state_key[row.reaction.state]
                 targets = [self.state_key[t] for t in row.reaction.targets if t in machine.states]
@@ -141,13 +147,19 @@ def interactive_svg(svg: str, page: Page, drawing: MachineDiagram) -> str:
     for usr, node in drawing.states.items():
         titles[f"cluster.{dot_id(usr)}" if node.kind == "composite" else dot_id(usr)] = usr
     edges = edge_ends(drawing)
+    coverage = None
+    if page.replay is not None:
+        coverage = page.replay.coverage.get(drawing.usr) or Coverage(page.model.machines[drawing.usr])
+        covered = coverage.states_covered()
+        taken = arrows_taken(drawing, coverage)
     for group in root.iter(f"{{{SVG_NS}}}g"):
         kind = group.get("class")
         title = group.find(f"{{{SVG_NS}}}title")
         name = title.text if title is not None else None
         if kind in ("node", "cluster") and name in titles:
             key = page.state_key[titles[name]]
-            group.set("class", f"{kind} state")
+            run = "" if coverage is None else " entered" if titles[name] in covered else " never-entered"
+            group.set("class", f"{kind} state{run}")
             group.set("data-state", key)
             group.set("tabindex", "0")
             group.set("role", "button")
@@ -156,7 +168,9 @@ def interactive_svg(svg: str, page: Page, drawing: MachineDiagram) -> str:
             source, targets = edges[group.get("id", "")]
             group.set("data-from", page.state_key[source])
             group.set("data-to", " ".join(page.state_key[t] for t in targets))
-    root.set("class", "diagram")
+            if coverage is not None:
+                group.set("class", f"{kind} {'taken' if taken[group.get('id', '')] else 'never-taken'}")
+    root.set("class", "diagram" if coverage is None else "diagram traced")
     return without_links(root)
 
 
@@ -172,6 +186,17 @@ def edge_ends(drawing: MachineDiagram) -> dict[str, tuple[str, list[str]]]:
     return found
 
 
+def arrows_taken(drawing: MachineDiagram, coverage: Coverage) -> dict[str, int]:
+    """How often the run took each arrow's reactions, by the dot ids of its parts."""
+    dot = MachineDrawing(drawing, ".")
+    found = {}
+    for arrow in dot.arrows:
+        ident = dot.arrow_id(arrow)
+        count = sum(edge_taken(coverage, edge) for edge in arrow.edges)
+        found[ident] = found[f"{ident}.out"] = found[f"{ident}.label"] = count
+    return found
+
+
 def render(
     model: Model,
     findings: list[Finding],
@@ -179,10 +204,13 @@ def render(
     *,
     legend: str | None = None,
     link_from: str = ".",
+    replay: Replay | None = None,
 ) -> str:
     """The page: ``svgs`` holds each machine's SVG (by USR), ``legend`` dot's legend,
-    ``link_from`` the folder the page is written to (source links are relative to it)."""
-    page = Page(model, findings, link_from)
+    ``link_from`` the folder the page is written to (source links are relative to it);
+    ``replay``: recordings replayed, whose runs the diagrams and each machine's section
+    show (the SVGs drawn ``with_counts``)."""
+    page = Page(model, findings, link_from, replay)
     stats_heading, stats_lines = table.statistic_rows(table.statistics(model, findings))
     parts = [
         "<!DOCTYPE html>",
@@ -390,9 +418,29 @@ def machine_section(page: Page, machine, svg: str, statistics: list[tuple[str, s
         f"<h2>{esc(machine.name)} <small>{esc(title)}</small></h2>"
         f"{downloads(page, machine)}"
         f'<div class="explorer">{viewer}{details}</div>'
+        f"{run_section(page, machine)}"
         f"<details open><summary>Transition table ({plural(len(row_html), 'reaction')})</summary>"
         f'<div class="table-scroll"><table class="transitions"><thead><tr>{head}</tr></thead>'
         f"<tbody>{''.join(row_html)}</tbody></table></div></details>"
         f'<details><summary>Statistics</summary><table class="statistics">{stats}</table></details>'
         "</section>"
     )
+
+
+def run_section(page: Page, machine) -> str:
+    """What the recorded runs did of the machine (report --trace): its figures, and what
+    they never entered or took."""
+    if page.replay is None:
+        return ""
+    said, never_entered, never_taken = never_lines(page.model, machine, page.replay.coverage.get(machine.usr))
+    lists = [
+        f'<h3>{esc(heading)} ({len(lines)})</h3><ul class="{kind}">'
+        + "".join(f"<li>{esc(line)}</li>" for line in lines)
+        + "</ul>"
+        for heading, kind, lines in (
+            ("Never entered", "never-entered", never_entered),
+            ("Never taken", "never-taken", never_taken),
+        )
+        if lines
+    ]
+    return f'<div class="run"><h3>Recorded runs</h3><p class="figures">{esc(said)}</p>{"".join(lists)}</div>'

@@ -1,13 +1,16 @@
-"""What replaying recordings found (``sclint trace``): the summary of a check, and the
-coverage of each machine as a table or JSON."""
+"""What replaying recordings found (``sclint trace``): the summary of a check, the
+coverage of each machine as a table or JSON, and the diagram with what a run took, for
+``sclint report --trace``."""
 
 from __future__ import annotations
 
 import json
+from dataclasses import replace
 
 from sclint.findings import Finding
 from sclint.model import Machine, Model
 from sclint.replay import Coverage, Replay, described, reaction_key, usable_reactions
+from sclint.reporters.diagram import Edge, MachineDiagram
 
 COVERAGE_SCHEMA = "sclint-trace-coverage/1"
 
@@ -110,12 +113,11 @@ def render_coverage(model: Model, machines: list[Machine], replay: Replay, outpu
     widths = [max(len(row[column]) for row in rows) for column in range(4)]
     lines = ["  ".join(cell.ljust(width) for cell, width in zip(row, widths, strict=True)).rstrip() for row in rows]
     for f in shown:
-        never_entered = [s for s in f.states if s not in f.states_entered]
-        never_taken = [r for r in f.reactions if r not in f.reactions_taken]
+        _, never_entered, never_taken = never_lines(model, f.machine, f.coverage)
         if never_entered or never_taken:
             lines += ["", f"{f.machine.name}:"]
-        lines += [f"  never entered: '{s.name}' ({s.location.file}:{s.location.line})" for s in never_entered]
-        lines += [f"  never taken: {described(model, r)} ({r.location.file}:{r.location.line})" for r in never_taken]
+        lines += [f"  never entered: {said}" for said in never_entered]
+        lines += [f"  never taken: {said}" for said in never_taken]
     return "".join(line + "\n" for line in lines)
 
 
@@ -130,3 +132,52 @@ def under(model: Model, machines: list[Machine], replay: Replay, threshold: floa
             if total and covered * 100 < threshold * total:
                 lines.append(f"{f.machine.name}: {what} {figure(covered, total)}, under --fail-under {threshold:g}%")
     return lines
+
+
+# -- the report's diagram, coloured by a run -----------------------------------------
+
+
+def edge_taken(coverage: Coverage, edge: Edge) -> int:
+    """How often the run took a drawn reaction towards the edge's end: a transition's or
+    termination's every time it was taken, a custom reaction's only to this target."""
+    key = reaction_key(edge.reaction)
+    if edge.kind != "custom":
+        return coverage.taken[key]
+    if edge.target_kind == "final":
+        return coverage.ends[(key, "terminate")]
+    return coverage.ends[(key, edge.default or edge.target)]
+
+
+def times(count: int) -> str:
+    return f"{count}×"
+
+
+def with_counts(drawing: MachineDiagram, coverage: Coverage) -> MachineDiagram:
+    """The diagram with how often the run took each drawn reaction after its label
+    (``EvGo ×3``) and entered each state under its name, for ``sclint report --trace``."""
+    covered = coverage.states_covered()
+    states = {}
+    for usr, node in drawing.states.items():
+        entered = coverage.entered[usr]
+        said = f"entered {times(entered)}" if entered else "active" if usr in covered else "never entered"
+        states[usr] = replace(node, listed=(*node.listed, said))
+    edges = [replace(edge, label=f"{edge.label} {times(edge_taken(coverage, edge))}") for edge in drawing.edges]
+    return replace(drawing, states=states, edges=edges)
+
+
+def never_lines(model: Model, machine: Machine, coverage: Coverage | None) -> tuple[str, list[str], list[str]]:
+    """(the machine's figures in words, the states never entered, the reactions never
+    taken), each line as the report lists it."""
+    f = MachineFigures(model, machine, coverage)
+    said = (
+        f"states entered {figure(len(f.states_entered), len(f.states))}, reactions taken"
+        f" {figure(len(f.reactions_taken), len(f.reactions))}, in {plural(f.coverage.steps, 'step')} of"
+        f" {plural(len(f.coverage.recordings), 'recording')}"
+    )
+    never_entered = [f"'{s.name}' ({s.location.file}:{s.location.line})" for s in f.states if s not in f.states_entered]
+    never_taken = [
+        f"{described(model, r)} ({r.location.file}:{r.location.line})"
+        for r in f.reactions
+        if r not in f.reactions_taken
+    ]
+    return said, never_entered, never_taken

@@ -399,6 +399,10 @@
         element("p", { class: "source" }, "Source: ", element("a", { href: state.href }, state.location)),
       ];
       parts.push(element("h3", {}, "How to get here"), element("p", { class: "way" }, state.way));
+      if (state.entered !== undefined) {
+        const times = state.entered === 1 ? "once" : `${state.entered} times`;
+        parts.push(element("h3", {}, "In the recorded runs"), element("p", { class: "entered" }, `entered ${times}`));
+      }
       const parents = [...state.parents].reverse();
       parts.push(element("h3", {}, "Inside"));
       parts.push(

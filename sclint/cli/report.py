@@ -17,7 +17,7 @@ from sclint.cli.inputs import (
     session_of,
 )
 from sclint.cli.output import links_from, write_output
-from sclint.cli.trace import is_recording, replay_recordings
+from sclint.cli.trace import is_recording, note_unexplained, replay_recordings
 from sclint.findings import Finding
 from sclint.graphviz import DotError, GraphvizMissing, run_dot
 from sclint.model import Model
@@ -73,6 +73,8 @@ def run(args: argparse.Namespace, extra: list[str]) -> int:
         print(f"sclint: error: {err}; no report written", file=sys.stderr)
         return EXIT_FAILURE
     write_output(args.output, html_report(model, findings, svgs, legend=legend, link_from=folder, replay=replay))
+    if replay is not None:
+        note_unexplained(replay)
     print_failures(model)
     print(findings_summary(model, findings), file=sys.stderr)
     return EXIT_FAILURE if model.failures or (replay and replay.errors) else EXIT_CLEAN

@@ -125,6 +125,11 @@ def replay_recordings(model: Model, recordings: list[str]) -> Replay:
         print(f"sclint: error: {error}", file=sys.stderr)
     for note in done.notes:
         print(f"sclint: note: {note}", file=sys.stderr)
+    return done
+
+
+def note_unexplained(done: Replay) -> None:
+    """What coverage leaves out, said where it is shown (``check`` reports each step)."""
     if done.unexplained:
         print(
             f"sclint: note: {len(done.unexplained):,} step{'s' if len(done.unexplained) != 1 else ''} of the"
@@ -132,7 +137,6 @@ def replay_recordings(model: Model, recordings: list[str]) -> Replay:
             " it explains",
             file=sys.stderr,
         )
-    return done
 
 
 def check(args: argparse.Namespace, extra: list[str]) -> int:
@@ -158,6 +162,7 @@ def coverage(args: argparse.Namespace, extra: list[str]) -> int:
     session, model, done = replayed(args, extra)
     machines = chosen_machines(model, session, args.machine)
     write_output(args.output, trace.render_coverage(model, machines, done, args.format))
+    note_unexplained(done)
     if model.failures or done.errors:
         return EXIT_FAILURE
     if args.fail_under is not None:

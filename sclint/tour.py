@@ -75,19 +75,19 @@ def tour(simulator: Simulator, max_configurations: int = MAX_CONFIGURATIONS) -> 
     groups: dict[tuple[Configuration | None, str | None], list[Outcome]] = {}
     for edge in found.edges:
         groups.setdefault((edge.source, edge.event), []).append(edge.outcome)
-    followed: dict[Configuration | None, list[Edge]] = {}
+    moves: dict[Configuration | None, list[Move]] = {}  # what the search may follow, by source
     for edge in found.edges:
         if edge.outcome.limit is None:
-            followed.setdefault(edge.source, []).append(edge)
-    takes = {id(edge): taken_by(edge.outcome) for edges in followed.values() for edge in edges}
-    uncovered = {key for taken in takes.values() for key in taken}
+            outcomes = groups[(edge.source, edge.event)]
+            move = Move(edge, len(outcomes) > 1, telling(outcomes, edge.outcome), frozenset(taken_by(edge.outcome)))
+            moves.setdefault(edge.source, []).append(move)
+    uncovered = {key for listed in moves.values() for move in listed for key in move.takes}
     reachable = set(uncovered)
     sequences: list[list[Step]] = []
     current: list[Step] = []
     at: Configuration | None = None
     while uncovered:
-        way = nearest(followed, groups, takes, uncovered, at, through_may=False)
-        way = way or nearest(followed, groups, takes, uncovered, at, through_may=True)
+        way = nearest(moves, uncovered, at, through_may=False) or nearest(moves, uncovered, at, through_may=True)
         if way is None:
             if not current:  # from initiate() itself: nothing more can be taken
                 break
@@ -95,11 +95,11 @@ def tour(simulator: Simulator, max_configurations: int = MAX_CONFIGURATIONS) -> 
             current, at = [], None
             continue
         for edge in way:
-            outcomes = tuple(groups[(edge.source, edge.event)])
+            possible = groups[(edge.source, edge.event)]
             first = [r for r in reactions_of(edge.outcome) if key_of(r) in uncovered]
             uncovered -= {key_of(r) for r in first}
-            open_ = any(o.limit is not None for o in outcomes)
-            current.append(Step(edge, tuple(o for o in outcomes if o.limit is None), tuple(first), open_))
+            open_ = any(o.limit is not None for o in possible)
+            current.append(Step(edge, tuple(o for o in possible if o.limit is None), tuple(first), open_))
         at = way[-1].outcome.configuration
         if not telling(groups[(way[-1].source, way[-1].event)], way[-1].outcome):
             sequences.append(current)
@@ -136,10 +136,18 @@ def telling(outcomes: list[Outcome], assumed: Outcome) -> bool:
     )
 
 
+@dataclass(frozen=True)
+class Move:
+    """An edge the tour may follow, with what it needs to know of it."""
+
+    edge: Edge
+    may: bool  # the event has more than one outcome from there
+    tells: bool  # see telling(): a way may go on after it
+    takes: frozenset[ReactionKey]
+
+
 def nearest(
-    followed: dict[Configuration | None, list[Edge]],
-    groups: dict[tuple[Configuration | None, str | None], list[Outcome]],
-    takes: dict[int, set[ReactionKey]],
+    moves: dict[Configuration | None, list[Move]],
     uncovered: set[ReactionKey],
     start: Configuration | None,
     through_may: bool,
@@ -153,22 +161,20 @@ def nearest(
     queue: deque[Configuration | None] = deque([start])
     while queue:
         node = queue.popleft()
-        for edge in followed.get(node, ()):
-            outcomes = groups[(edge.source, edge.event)]
-            if not through_may and len(outcomes) > 1:
+        for move in moves.get(node, ()):
+            if move.may and not through_may:
                 continue
-            if takes[id(edge)] & uncovered:
-                way = [edge]
+            if move.takes & uncovered:
+                way = [move.edge]
                 back = came[node]
                 while back is not None:
                     way.append(back)
                     back = came[back.source]
                 return way[::-1]
-            target = edge.outcome.configuration
-            if target in came or not telling(outcomes, edge.outcome):
-                continue
-            came[target] = edge
-            queue.append(target)
+            target = move.edge.outcome.configuration
+            if move.tells and target not in came:
+                came[target] = move.edge
+                queue.append(target)
     return None
 
 

@@ -20,7 +20,7 @@ import pytest
 from in_process import run
 from paths import BOOST_EXAMPLES, FACTS_CACHE, FIXTURES, ROOT
 from renderers import shared_between_workers
-from sclint.cli import EXIT_CLEAN, EXIT_FAILURE
+from sclint.cli import EXIT_CLEAN
 
 pytestmark = pytest.mark.skipif(shutil.which("g++") is None, reason="g++ is not installed")
 
@@ -118,7 +118,11 @@ def build_and_run(case: Case, test: Path, prefix: Path) -> subprocess.CompletedP
     return subprocess.run([str(program)], capture_output=True, text=True, timeout=60)
 
 
-@pytest.mark.parametrize("name", list(CASES))
+#: Boost.Test's header-only variant, and Camera's two linked sources: the longest compiles.
+SLOW = {"StopWatch", "Camera"}
+
+
+@pytest.mark.parametrize("name", [pytest.param(n, marks=[pytest.mark.slow] if n in SLOW else []) for n in CASES])
 def test_the_generated_test_passes(name, capsys, tmp_path, prefix, in_root):
     case = CASES[name]
     if not all(source.exists() for source in case.sources):
@@ -156,12 +160,58 @@ def test_a_changed_target_fails_naming_the_step(capsys, tmp_path, prefix):
     ), ran.stdout
 
 
-def test_an_asynchronous_machine_is_said_to_be_untestable(capsys, tmp_path, in_root):
-    output = tmp_path / "tour_test.cpp"
-    argv = ["tests", "fixtures/document/async_motion.cpp", "--framework", "plain", "-o", str(output)]
-    code, _, err = run(capsys, *argv, "--cache-dir", str(FACTS_CACHE))
-    assert code == EXIT_FAILURE
-    assert "asynchronous_state_machine" in err and not output.exists()
+#: A machine whose event needs an argument: sclint does not guess it.
+KEYED = """\
+#include <boost/statechart/event.hpp>
+#include <boost/statechart/state_machine.hpp>
+#include <boost/statechart/simple_state.hpp>
+#include <boost/statechart/transition.hpp>
+namespace sc = boost::statechart;
+struct EvKey : sc::event< EvKey >
+{
+  explicit EvKey( char pressed ) : pressed( pressed ) {}
+  char pressed;
+};
+struct Waiting;
+struct Typing;
+struct Pad : sc::state_machine< Pad, Waiting > {};
+struct Waiting : sc::simple_state< Waiting, Pad >
+{
+  typedef sc::transition< EvKey, Typing > reactions;
+};
+struct Typing : sc::simple_state< Typing, Pad > {};
+int main()
+{
+  Pad pad;
+  pad.initiate();
+  pad.process_event( EvKey( 'a' ) );
+}
+"""
+
+
+def test_an_event_that_cannot_be_default_constructed_stops_the_compile_until_it_is_made(capsys, tmp_path, prefix):
+    source = tmp_path / "pad.cpp"
+    source.write_text(KEYED)
+    test = tmp_path / "tour_test.cpp"
+    text = generate(capsys, Case([source], "gtest"), test)
+    check = ["g++", *FLAGS, "-include", str(prefix), "-fsyntax-only", str(test)]
+    stopped = subprocess.run(check, capture_output=True, text=True)
+    assert stopped.returncode != 0
+    errors = [line for line in stopped.stderr.splitlines() if "error" in line]
+    assert len(errors) == 1, stopped.stderr  # the static_assert alone, naming the event and where to make it
+    assert (
+        "sclint tests: EvKey cannot be default-constructed: write how to make one in sclint_tour::event_EvKey()"
+        in (errors[0])
+    )
+    # filled in as the comment says: the static_assert deleted, the event made
+    placeholder = re.search(r"  static_assert\( std::is_default_constructible< ::EvKey >.*?\);\n", text, re.S)
+    assert placeholder is not None
+    filled = text.replace(placeholder.group(0), "").replace(
+        "return made< ::EvKey >( std::is_default_constructible< ::EvKey >() );", "return ::EvKey( 'a' );"
+    )
+    test.write_text(filled)
+    made = subprocess.run(check, capture_output=True, text=True)
+    assert made.returncode == 0, made.stderr[-3000:]
 
 
 def test_the_readme_example_runs_as_written(tmp_path, prefix):

@@ -69,11 +69,11 @@ class Recorded:
         if self.records_itself:
             return text
         if self.variable:
-            declaration = rf"^(\s*){self.machine} {self.variable};$"
+            declaration = rf"^(\s*){re.escape(self.machine)} {self.variable}( = [^;]*)?;$"
             recorder = rf"\g<0>\n\1sclint::trace::recorder< {self.machine} > sclint_rec( {self.variable}, sclint_out );"
-            text, found = re.subn(declaration, recorder, text, count=1, flags=re.M)
+            text, found = re.subn(declaration, recorder, text, flags=re.M)
             assert found, f"{self.name}: no line '{self.machine} {self.variable};' in main()"
-            text, calls = re.subn(rf"\b{self.variable}\.(initiate|process_event|terminate)\(", r"sclint_rec.\1(", text)
+            text, calls = re.subn(rf"\b{self.variable}\.(initiate|process_event)\(", r"sclint_rec.\1(", text)
             assert calls, f"{self.name}: main() makes no call on {self.variable}"
         else:  # asynchronous: the scheduler creates the recorded machine instead
             text = re.sub(

@@ -28,7 +28,9 @@ CASES = sorted(EXPECTED.rglob("*.json"))
 def test_model_matches_expectation(expected):
     model = model_of(fixture_for(expected))
     assert not [d for d in model.diagnostics if d.severity in ("error", "fatal")]
-    assert comparable(model.to_json()) == json.loads(expected.read_text())
+    stated = json.loads(expected.read_text())
+    timers = any("timers" in machine for machine in stated["machines"])
+    assert comparable(model.to_json(), timers=timers) == stated
 
 
 def test_every_fixture_of_constructs_and_document_has_an_expectation():

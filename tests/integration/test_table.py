@@ -158,15 +158,18 @@ def test_events_defined_and_unused_are_project_wide(in_root):
     assert report["total"]["events_unused"] == len(model.events) - report["total"]["events"]
 
 
-def test_text_columns_are_aligned(in_root):
-    """Every line of the transition table is its cells padded to the ruler's widths (no
-    timer column: no state of this machine arms one)."""
-    model = model_of(DOCUMENT / "motion_old.cpp")
+@pytest.mark.parametrize("stem, timers", [("motion_old", True), ("async_motion", False)])
+def test_text_columns_are_aligned(in_root, stem, timers):
+    """Every line of the transition table is its cells padded to the ruler's widths (the
+    timer column only where a state of the machine arms a timer)."""
+    model = model_of(DOCUMENT / f"{stem}.cpp")
     heading, ruler, *lines = table.render(model, [], "text").split("\n\n")[0].splitlines()
     widths = [len(dashes) for dashes in ruler.split("  ")]
-    assert len(widths) == len(table.HEADINGS) - 1
+    assert len(widths) == len(table.HEADINGS) - (0 if timers else 1)
     assert len(lines) == len(table.rows(model))
-    shown = [table.without(table.TIMER_COLUMN, c) for c in [table.HEADINGS, *(r.cells() for r in table.rows(model))]]
+    shown = [table.HEADINGS, *(r.cells() for r in table.rows(model))]
+    if not timers:
+        shown = [table.without(table.TIMER_COLUMN, cells) for cells in shown]
     for cells, line in zip(shown, [heading, *lines], strict=True):
         assert line == "  ".join(cell.ljust(width) for cell, width in zip(cells, widths, strict=True)).rstrip()
 

@@ -377,7 +377,7 @@ def test_each_group_of_equivalent_events_is_reported_once(in_root):
     found = findings(equivalent_events, model_of(FIXTURES / "document/motion_new.cpp"))
     assert summary(found) == [
         (
-            23,
+            32,
             "evObstacle",
             "events 'evObstacle', 'evObstacleSide' and 'evObstacleBehind' are handled identically in every state",
         )

@@ -104,8 +104,13 @@ class Recorded:
         return folder / "run.sctrace"
 
 
-def bundled(name: str, machine: str, variable: str) -> Recorded:
-    return Recorded(name, [FIXTURES / "document" / f"{name}.cpp"], machine, variable)
+def bundled(name: str, machine: str, variable: str, **how) -> Recorded:
+    return Recorded(name, [FIXTURES / "document" / f"{name}.cpp"], machine, variable, **how)
+
+
+#: The motion machines' main() advances their timers, which process the events that
+#: expire on the machine it is given: the recorder's, so that they are recorded too.
+THROUGH_THE_RECORDER = [(r"advance\( (\d+), motion \)", r"advance( \1, sclint_rec )")]
 
 
 def boost_example(name: str, sources: list[str], **how) -> Recorded:
@@ -121,8 +126,8 @@ def programs() -> list[Recorded]:
         bundled("keyboard", "Keyboard", "keyboard"),
         bundled("competition", "MainFSM", "robot"),
         bundled("line_follower", "LineFollower", "robot"),
-        bundled("motion_new", "FSMMotion", "motion"),
-        bundled("motion_old", "FSMMotion", "motion"),
+        bundled("motion_new", "FSMMotion", "motion", changes=THROUGH_THE_RECORDER),
+        bundled("motion_old", "FSMMotion", "motion", changes=THROUGH_THE_RECORDER),
         Recorded("async_motion", [FIXTURES / "document" / "async_motion.cpp"]),
         boost_example(
             "StopWatch",

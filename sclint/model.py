@@ -277,6 +277,7 @@ class TimerStop:
     context: str  # one of TIMER_CONTEXTS
     state: str | None = None  # the state whose code it is in, if any
     function: str = ""  # the qualified name of the function it is in
+    react_event: str | None = None  # in a react( const E & ): E's USR
 
 
 @dataclass
@@ -357,6 +358,7 @@ class Timer:
                     "call": stop.call,
                     "context": stop.context,
                     "state": stop.state and name(stop.state),
+                    "react_event": stop.react_event and name(stop.react_event),
                     "function": stop.function,
                     "location": stop.location.to_json(),
                 }

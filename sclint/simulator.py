@@ -40,7 +40,9 @@ Boost (``tests/integration/test_boost_differential.py``):
   (``Configuration.timers``) until it expires (``expire()``, a step of its own that
   processes the events it delivers to this machine), or until its state is exited when
   that stops it (``Timer.ends_with_state``; a timer that outlives its state keeps
-  running, as a thesis ``runTimer`` with a target machine does).  Armed again while
+  running, as a thesis ``runTimer`` with a target machine does), or until a call stops
+  it (``Timer.stops``: in a state's constructor, destructor or ``react()``, or in a
+  reaction's action).  Armed again while
   running, it starts over (the thesis' ``TimerList`` and asio's ``expires_after`` replace
   the pending expiry).  Durations are not compared: any running timer may expire next.
   An event only such timers send to the machine is no event ``explore`` sends from
@@ -213,10 +215,18 @@ class Simulator:
         self.timers = machine.timers
         #: The timers it follows, by the code that arms them: (context, state, react event).
         self._arming: dict[tuple[str, str, str | None], list[int]] = {}
+        #: The calls that stop them, by the code they are in: (context, state or function,
+        #: react event) -> the timers (``Timer.timer``) they stop.
+        self._stopping: dict[tuple[str, str, str | None], set[str]] = {}
         for index, timer in enumerate(self.timers):
             if _followed(machine, timer):
                 assert timer.state is not None  # _followed: armed in a state's code
                 self._arming.setdefault((timer.context, timer.state, timer.react_event), []).append(index)
+                # asio calls the handler of a cancelled wait too: one that does not
+                # check for operation_aborted still delivers
+                for stop in timer.stops if timer.api == "runTimer" or timer.checks_error else ():
+                    code = stop.function if stop.context == "function" else stop.state or ""
+                    self._stopping.setdefault((stop.context, code, stop.react_event), set()).add(timer.timer)
         self._timer_only = _timer_only_events(model, machine, [self.timers[i] for i in self._followed()])
         handlers = {d.location for m in model.machines.values() for t in m.timers for d in t.deliveries}
         # the posts each piece of code makes, in source order
@@ -481,8 +491,11 @@ class Simulator:
     # -- entering and leaving -----------------------------------------------------------
 
     def _arm(self, run: _Run, code: tuple[str, str, str | None]) -> None:
-        """The timers that code arms start running, each replacing the same timer's
-        pending expiry."""
+        """The timers that code stops stop, then those it arms start running, each
+        replacing the same timer's pending expiry."""
+        stopped = self._stopping.get(code)
+        if stopped and run.timers:
+            run.timers = {i for i in run.timers if self.timers[i].timer not in stopped}
         for index in self._arming.get(code, ()):
             same = self.timers[index].timer
             run.timers = {i for i in run.timers if self.timers[i].timer != same}
@@ -491,6 +504,7 @@ class Simulator:
     def _run_action(self, run: _Run, action: str | None) -> None:
         if action is not None:
             run.made += self._posts.get(("function", action), [])
+            self._arm(run, ("function", action, None))
 
     def _transit(self, run: _Run, source: str, transit: Transit) -> None:
         """transit<>: exit below the innermost common context, the action, then enter."""
@@ -552,6 +566,7 @@ class Simulator:
         state = self.states[usr]
         run.exited.append(usr)
         run.made += self._posts.get(("exit", usr, None), [])
+        self._arm(run, ("exit", usr, None))
         if run.timers:
             run.timers = {i for i in run.timers if not (self.timers[i].state == usr and self.timers[i].ends_with_state)}
         outer = self.outer(usr)

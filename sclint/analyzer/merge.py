@@ -289,7 +289,8 @@ class Merger:
         for stopping in sorted(self.timer_stops.values(), key=lambda f: f.location):
             state, machine = self.placed(stopping.owner)
             context = self.context(stopping.function, stopping.name, state)
-            stop = TimerStop(self.loc(stopping.location), stopping.call, context, state, stopping.name)
+            react_event = stopping.react_event if context == "react" else None
+            stop = TimerStop(self.loc(stopping.location), stopping.call, context, state, stopping.name, react_event)
             stops.setdefault(stopping.timer, []).append((machine, stop))
         for fact in sorted(self.timers.values(), key=lambda f: f.location):
             state, machine = self.placed(fact.owner)

@@ -88,3 +88,75 @@ def _usr(simulator: Simulator, short: str) -> str:
 
 def _event(simulator: Simulator, short: str) -> str:
     return next(u for u, e in simulator.model.events.items() if e.name.endswith("::" + short))
+
+
+def test_the_thesis_motion_machine_waits_only_in_the_states_that_arm_a_timer():
+    """evTimer comes from the motion states' runTimer alone (main() advances the timers
+    rather than process it): each state that reacts to it runs its own timer, and
+    wait_for_command, which arms none, waits for nothing."""
+    motion = simulator_of(FIXTURES / "document/motion_new.cpp", "FSMMotion")
+    assert "evTimer" not in [motion.model.name(e) for e in motion.external_events()]
+    assert configurations(motion) == [
+        (["lost"], ["TIMER_SEARCH of lost"]),
+        (["movement"], ["TIMER_TRAJECTORY of movement"]),
+        (["wait_and_try_again"], ["TIMER_RETRY of wait_and_try_again"]),
+        (["wait_for_command"], []),
+    ]
+
+
+#: Warming arms its limit on entry; its react( EvReached ) cancels it and stays, its
+#: handler checking for operation_aborted: once the heat is reached, no limit expires.
+#: Its transition's action cancels the limit of the machine's other timer, the alarm.
+STOPPED_IN_A_REACTION = """\
+#include <boost/asio/io_context.hpp>
+#include <boost/asio/steady_timer.hpp>
+#include <boost/statechart/custom_reaction.hpp>
+#include <boost/statechart/event.hpp>
+#include <boost/statechart/state.hpp>
+#include <boost/statechart/state_machine.hpp>
+#include <boost/statechart/transition.hpp>
+#include <boost/mpl/list.hpp>
+#include <chrono>
+namespace sc = boost::statechart;
+namespace mpl = boost::mpl;
+namespace warm {
+struct EvReached : sc::event< EvReached > {};
+struct EvLimit : sc::event< EvLimit > {};
+struct Warming; struct Failed;
+struct Oven : sc::state_machine< Oven, Warming > {
+  explicit Oven( boost::asio::io_context & io ) : limit( io ) {}
+  boost::asio::steady_timer limit;
+};
+struct Warming : sc::state< Warming, Oven > {
+  typedef mpl::list< sc::custom_reaction< EvReached >, sc::transition< EvLimit, Failed > > reactions;
+  Warming( my_context ctx ) : my_base( ctx ) {
+    Oven & oven = outermost_context();
+    oven.limit.expires_after( std::chrono::seconds( 90 ) );
+    oven.limit.async_wait( [ &oven ]( const boost::system::error_code & ec ) {
+      if ( !ec ) oven.process_event( EvLimit() );
+    } );
+  }
+  ~Warming() { outermost_context().limit.cancel(); }
+  sc::result react( const EvReached & ) {
+    outermost_context().limit.cancel();
+    return discard_event();
+  }
+};
+struct Failed : sc::state< Failed, Oven > {
+  Failed( my_context ctx ) : my_base( ctx ) {}
+};
+}
+"""
+
+
+def test_a_call_that_stops_the_timer_in_a_react_ends_its_wait(tmp_path):
+    source = tmp_path / "warm.cpp"
+    source.write_text(STOPPED_IN_A_REACTION)
+    oven = simulator_of(source, "warm::Oven")
+    [stop] = [s for t in oven.timers for s in t.stops if s.context == "react"]
+    assert oven.model.name(stop.react_event or "") == "warm::EvReached"
+    assert configurations(oven) == [
+        (["warm::Failed"], []),
+        (["warm::Warming"], []),  # EvReached cancelled the limit
+        (["warm::Warming"], ["warm::Oven::limit of warm::Warming"]),
+    ]

@@ -443,11 +443,14 @@ class Replayer:
         if record.event is None:
             return []
         event = self._event_usrs.get(record.event)
-        active = set().union(*(instance.simulator.active(c) for c in before)) if before else set()
         machine = instance.machine
+        # in the order Boost offers the event: each innermost state, then its outer states
+        offered = dict.fromkeys(
+            usr for configuration in before for leaf in configuration.leaves for usr in [leaf, *machine.ancestors(leaf)]
+        )
         return [
             (reaction, f"a candidate: {described(self.model, reaction)}")
-            for usr in sorted(active, key=lambda u: machine.states[u].location)
+            for usr in offered
             for reaction in machine.states[usr].effective_reactions()
             if reaction.event in (event, EVENT_BASE_USR)
         ]

@@ -228,15 +228,19 @@ def how_to_get_here(model: Model, machine: Machine, found: Route) -> str:
 
 def ways_to_states(model: Model, machine: Machine, max_configurations: int) -> dict[str, str]:
     """``how_to_get_here`` for every state of ``machine``, from one search (breadth
-    first, so each way is the shortest, the one ``sclint path`` finds), by USR."""
+    first, so each way is the shortest, the one ``sclint path`` finds), by USR.  The
+    search ends when every state has been active."""
     from sclint.simulator import Route, Simulator, explore
 
     simulator = Simulator(model, machine)
-    found = explore(simulator, max_configurations=max_configurations)
-    first: dict[str, Configuration] = {}
-    for configuration in found.first:  # in the order the search reached them
+    first: dict[str, Configuration] = {}  # each state's first configuration, in the search's order
+
+    def every_state_seen(configuration: Configuration) -> bool:
         for usr in simulator.active(configuration):
             first.setdefault(usr, configuration)
+        return len(first) == len(machine.states)
+
+    found = explore(simulator, until=every_state_seen, max_configurations=max_configurations)
     searched = len(found.first)
     ways = {}
     for usr in machine.states:

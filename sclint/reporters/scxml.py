@@ -31,12 +31,16 @@ from __future__ import annotations
 import re
 import textwrap
 from dataclasses import dataclass, field
+from typing import TYPE_CHECKING
 from xml.sax.saxutils import escape
 
 from sclint.findings import Finding
 from sclint.model import EVENT_BASE_USR, Location, Machine, Model, Reaction, State
 from sclint.reporters.diagram import NO_MARK, marks_by_usr
 from sclint.reporters.names import Namer, distinct_ids
+
+if TYPE_CHECKING:
+    from sclint.reporters.xstate import XstateWriter
 
 SCXML_NS = "http://www.w3.org/2005/07/scxml"
 #: sclint's namespace for what SCXML cannot say (a URN: it names, it locates nothing).
@@ -60,10 +64,18 @@ EXTENSIONS = {
     "several results, one transition each; the event's data names the one react() returns (when it "
     "forwards, none matches and the outer states take the event)",
     "react": "a custom reaction whose react() sclint did not read: what it returns is unknown",
+    "terminated": "a region that terminated (its <final>) inside a state whose history is restored: "
+    "Boost's history keeps the state that terminated, SCXML's the <final>",
+    "history": "a transition to the deep history of a state from inside it, which it does not leave: "
+    "Boost stores a history each time an inner state exits, and so restores the states the transition "
+    "exits; SCXML stores it when the state itself exits, and restores what was active then",
     "shadowed": "reactions listed after the first one for the same event (or after a catch-all): "
     "Boost never uses them, and they are left out",
     "catch-all": "a reaction to sc::event_base, which takes every event: here the events the model knows",
 }
+
+#: The EXTENSIONS that say what a W3C statechart runs otherwise than Boost does.
+BOOST_ONLY = ("defer", "dispatch", "forward", "terminated", "history")
 
 #: The EXTENSIONS that are attributes in sclint's namespace (the others say how a thing is written).
 ATTRIBUTES = ("name", "location", "action", "defer", "dispatch", "react")
@@ -102,6 +114,9 @@ class ChartTransition:
     defer: bool = False
     catch_all: bool = False
     react_unread: bool = False
+    #: a result's history target where the transition enters a state instead (see
+    #: ``history_target``): what the cond names, as react() returns it
+    named: ChartNode | None = None
 
 
 @dataclass
@@ -117,8 +132,8 @@ class Chart:
     @property
     def boost_only(self) -> list[str]:
         """What the chart has that a W3C statechart runs otherwise than Boost does:
-        deferral, events Boost dispatches to one region, a forward before a catch-all."""
-        return [name for name in ("defer", "dispatch", "forward") if name in self.extensions]
+        the EXTENSIONS in BOOST_ONLY."""
+        return [name for name in BOOST_ONLY if name in self.extensions]
 
     def nodes(self) -> list[ChartNode]:
         """Every node, parents before their children, in document order."""
@@ -165,6 +180,8 @@ class _ChartBuilder:
             parallel.one_region = self.one_region(parallel)
             if parallel.one_region:
                 self.used.add("dispatch")
+        if self.history_keeps_a_final():
+            self.used.add("terminated")
         events = sorted({e for n in self.nodes.values() for t in n.transitions for e in t.events}, key=self.model.name)
         extensions = [name for name in EXTENSIONS if name in self.used or name in ("name", "location")]
         return Chart(machine, self.root, events, extensions)
@@ -214,6 +231,19 @@ class _ChartBuilder:
             found |= events & (seen | outer)
             seen |= events
         return tuple(sorted(found, key=self.model.name))
+
+    def history_keeps_a_final(self) -> bool:
+        """Whether a history node records a region's final (shallow history: one of
+        its region; deep history: one below it), which Boost's does not: it keeps the
+        state that terminated."""
+        for (_, region), final in self.finals.items():
+            if region < 0:
+                continue  # the machine's end: nothing is entered after it
+            for history in self.histories.values():
+                holder = self.holders[(history.usr, history.region or 0)]
+                if final in holder.children or (history.history == "deep" and final in subtree(holder)):
+                    return True
+        return False
 
     def all_nodes(self) -> list[ChartNode]:
         return subtree(self.root)
@@ -278,7 +308,7 @@ class _ChartBuilder:
         inside = [t for t in sorted(reaction.targets, key=self.model.name) if t in self.nodes]
         if reaction.kind == "transition":
             if reaction.history:
-                return [made(self.history_target(t, reaction.history)) for t in inside[:1]]
+                return [made(self.history_target(state.usr, t, reaction.history)[0]) for t in inside[:1]]
             return [made(self.nodes[t]) for t in inside[:1]]
         if reaction.kind == "termination":
             return [made(self.final(state.usr))]
@@ -291,23 +321,51 @@ class _ChartBuilder:
         if not reaction.results:
             self.used.add("react")
             return [made(None, react_unread=True)]
-        results: list[tuple[str, str | None]] = [
-            (r, None) for r in RESULT_ORDER if r in reaction.results and r != "transit"
-        ]
-        results = [("transit", t) for t in inside] + results
+        # each transit<> by its target and history (transits that differ only in their
+        # action go to the same place); the targets alone when the model has no transits
+        places: list[tuple[str, str | None]] = [(t, None) for t in inside]
+        if reaction.transits:
+            kept = {(t.target, t.history) for t in reaction.transits if t.target in self.nodes}
+            places = sorted(kept, key=lambda place: (self.model.name(place[0]), place[1] or ""))
+        results: list[tuple[str, str | None, str | None]] = [("transit", t, history) for t, history in places]
+        results += [(r, None, None) for r in RESULT_ORDER if r in reaction.results and r != "transit"]
         several = len(results) + ("forward" in reaction.results) > 1
         found = []
-        for result, target in results:
+        for result, target, history in results:
             if result == "defer":
                 self.used.add("defer")
-            end = self.nodes[target] if target else self.final(state.usr) if result == "terminate" else None
-            found.append(made(end, result=result if several else None, defer=result == "defer"))
+            end: ChartNode | None
+            named = None
+            if target and history:
+                end, named = self.history_target(state.usr, target, history)
+            else:
+                end = self.nodes[target] if target else self.final(state.usr) if result == "terminate" else None
+            found.append(made(end, result=result if several else None, defer=result == "defer", named=named))
         if several:
             self.used.add("result")
         return found
 
-    def history_target(self, target: str, mode: str) -> ChartNode:
-        return self.history(*self.region_of(target), mode, target)
+    def history_target(self, source: str, target: str, mode: str) -> tuple[ChartNode, ChartNode | None]:
+        """Where a transition of ``source`` to a history of ``target``'s region goes.
+
+        Boost stores a history each time an inner state exits, SCXML only when the state
+        that keeps it exits: so a transition from inside that state, which it does not
+        leave, restores in Boost what the transition itself exits, the inner state on
+        the source's side.  That state is the target, entered as shallow history enters
+        it, and for deep history when it has no inner states; else what deep history
+        restores depends on where the machine is ("history").  Then the history node
+        it stands for comes second, unplaced: what a result's cond names."""
+        container, region = self.region_of(target)
+        if container in self.states and container in self.machine.ancestors(source):
+            chain = [source, *self.machine.ancestors(source)]
+            exited = next(usr for usr in chain if self.states[usr].parent == container)
+            if mode == "shallow" or not self.machine.children(exited):
+                location = self.holders[(container, region)].location
+                named = ChartNode("history", container, location, region=region, history=mode)
+                named.default = self.nodes[target]
+                return self.nodes[exited], named
+            self.used.add("history")
+        return self.history(container, region, mode, target), None
 
 
 def subtree(node: ChartNode) -> list[ChartNode]:
@@ -471,10 +529,7 @@ class ScxmlWriter:
             events = " ".join(self.events[e] for e in transition.events)
         attrs = [f"event={attribute(events)}"] if events else []
         if transition.result:
-            value = transition.result
-            if transition.target is not None and transition.result == "transit":
-                value += ":" + self.node_id(transition.target)
-            attrs.append(f"cond={attribute(f'_event.data == {value!r}')}")
+            attrs.append(f"cond={attribute(f'_event.data == {result_value(self, transition)!r}')}")
         if transition.target is not None:
             attrs.append(f"target={attribute(self.node_id(transition.target))}")
         if reaction is not None and reaction.action:
@@ -486,6 +541,16 @@ class ScxmlWriter:
         if reaction is not None:
             attrs.append(f"sclint:location={attribute(self.location(reaction.location))}")
         self.emit(depth, f"<transition {' '.join(attrs)}/>")
+
+
+def result_value(writer: ScxmlWriter | XstateWriter, transition: ChartTransition) -> str:
+    """What the event's data is when react() returns a transition's result, in the
+    writer's ids: ``discard``, ``transit:ID`` (the target, or the history it names)."""
+    assert transition.result is not None
+    named = transition.named or transition.target
+    if named is None or transition.result != "transit":
+        return transition.result
+    return f"{transition.result}:{writer.node_id(named)}"
 
 
 def to_scxml(model: Model, machine: str, findings: list[Finding] | None = None) -> str:

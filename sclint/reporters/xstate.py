@@ -25,7 +25,7 @@ from sclint.findings import Finding
 from sclint.model import Model
 from sclint.reporters.diagram import NO_MARK, marks_by_usr
 from sclint.reporters.names import Namer, distinct_ids
-from sclint.reporters.scxml import EXTENSIONS, Chart, ChartNode, ChartTransition, chart_of
+from sclint.reporters.scxml import EXTENSIONS, Chart, ChartNode, ChartTransition, chart_of, result_value
 
 #: The guard a custom reaction's results are told apart by.
 RESULT_GUARD = "reactReturns"
@@ -141,10 +141,7 @@ class XstateWriter:
             # (as SCXML's external transitions do); XState v5 does so only when told
             found.update(target="#" + self.node_id(transition.target), reenter=True)
         if transition.result:
-            result = transition.result
-            if transition.target is not None and result == "transit":
-                result += ":" + self.node_id(transition.target)
-            found["guard"] = {"type": RESULT_GUARD, "params": {"result": result}}
+            found["guard"] = {"type": RESULT_GUARD, "params": {"result": result_value(self, transition)}}
         if reaction.action:
             found["actions"] = [{"type": self.model.name(reaction.action)}]
         meta: dict = {"location": f"{reaction.location.file}:{reaction.location.line}", "kind": reaction.kind}

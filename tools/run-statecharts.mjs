@@ -3,12 +3,16 @@
 //   node tools/run-statecharts.mjs < jobs.json > results.json
 //
 // jobs.json: {"scxml": [JOB], "xstate": [JOB]}, each JOB {"name", "document" (the SCXML
-// text, or the XState config), "runs": [[{"event", "data"}...]...], "paths": [event...]}.
-// results.json: {"scxml": [RESULT], "xstate": [RESULT]} in the same order, each RESULT
-// {"name", "error" (null, or why the interpreter refused the machine), "runs": [[leaves
-// after start, after each event...]...], "paths": {leaves: length of the shortest event
-// sequence reaching them}} (paths: XState only, by @xstate/graph; "paths" lists the
-// events it may send).  Leaves are the ids of the active atomic and final states, sorted.
+// text, or the XState config), "runs": [[{"event", "data"}...]...], "paths" (XState only,
+// or null)}.  results.json: {"scxml": [RESULT], "xstate": [RESULT]} in the same order,
+// each RESULT {"name", "error" (null, or why the interpreter refused the machine), "runs":
+// [[leaves after start, after each event...]...], "paths"}.  Leaves are the ids of the
+// active atomic and final states, sorted.
+//
+// "paths": {"events": {leaves (JSON): [{"type", "result"}...]}, "otherwise": [...]}: the
+// events @xstate/graph may send in a snapshot with those leaves (else "otherwise"); the
+// RESULT's "paths" gives, for the leaves of each snapshot it reaches, the shortest path
+// there: {leaves (JSON): [{"type", "result"}...]}.
 //
 // SCION (@scion-scxml/scxml) interprets SCXML as the W3C recommendation says, XState as
 // XState v5 does; a custom reaction's guard (reactReturns) compares the event's result.
@@ -59,8 +63,29 @@ function leaves(snapshot) {
     .sort();
 }
 
+// A snapshot as @xstate/graph tells them apart: by its value, as by default, and by what
+// its history nodes hold, which decides where they lead (the default leaves it out and so
+// would take two snapshots that differ only in their history for one).
+function serializeState(snapshot) {
+  const history = Object.entries(snapshot.historyValue || {})
+    .map(([node, states]) => [node, states.map((state) => state.id).sort()])
+    .sort();
+  return JSON.stringify({ value: snapshot.value, history });
+}
+
+function shortestPaths(machine, { events, otherwise }) {
+  const found = {};
+  const offered = (snapshot) => events[JSON.stringify(leaves(snapshot))] || otherwise;
+  for (const path of getShortestPaths(machine, { events: offered, serializeState })) {
+    const key = JSON.stringify(leaves(path.state));
+    const steps = path.steps.slice(1).map(({ event }) => ({ type: event.type, result: event.result ?? null }));
+    if (!(key in found) || steps.length < found[key].length) found[key] = steps;
+  }
+  return found;
+}
+
 function runXstate(job) {
-  const result = { name: job.name, error: null, runs: [], paths: {} };
+  const result = { name: job.name, error: null, runs: [], paths: null };
   let machine;
   try {
     machine = createMachine(job.document).provide({ guards: { reactReturns } });
@@ -75,14 +100,7 @@ function runXstate(job) {
       actor.stop();
       result.runs.push(seen);
     }
-    if (job.paths) {
-      const events = job.paths.map((type) => ({ type }));
-      for (const path of getShortestPaths(machine, { events })) {
-        const key = JSON.stringify(leaves(path.state));
-        const length = path.steps.length - 1; // the first step is the initial state
-        if (!(key in result.paths) || length < result.paths[key]) result.paths[key] = length;
-      }
-    }
+    if (job.paths) result.paths = shortestPaths(machine, job.paths);
   } catch (err) {
     result.error = String(err && err.stack ? err.stack : err);
   }

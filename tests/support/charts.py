@@ -176,7 +176,9 @@ def visible_in(file: int) -> set[int]:
 
 
 @st.composite
-def charts(draw, namespace: str, files: int, posting: bool = False) -> Chart:
+def charts(draw, namespace: str, files: int, posting: bool = False, deferring: bool = True) -> Chart:
+    """One chart; ``deferring=False``: without deferral (no ``sc::deferral<>``, no
+    react() that returns ``defer_event()``)."""
     count = draw(st.integers(1, 10))
     depth: dict[str, int] = {}
     states: list[StateSpec] = []
@@ -196,7 +198,7 @@ def charts(draw, namespace: str, files: int, posting: bool = False) -> Chart:
     for state in states:
         _draw_class(draw, chart, state)
     for state in states:
-        _draw_reactions(draw, chart, state, files)
+        _draw_reactions(draw, chart, state, files, deferring)
     if posting:
         _draw_posts(draw, chart)
     return chart
@@ -280,18 +282,20 @@ def _draw_class(draw, chart: Chart, state: StateSpec) -> None:
     state.typedef_form = draw(st.sampled_from(["typedef", "using", "list", "vector"]))
 
 
-def _draw_reactions(draw, chart: Chart, state: StateSpec, files: int) -> None:
+def _draw_reactions(draw, chart: Chart, state: StateSpec, files: int, deferring: bool) -> None:
     # An event may be listed twice (Boost takes the first); a custom reaction only once,
     # as its react( const E & ) can be defined only once.
     events = draw(st.lists(st.sampled_from(chart.events + [CATCH_ALL]), max_size=3))
     kinds = ["transition", "transition", "custom", "custom", "deferral", "in_state", "termination"]
+    if not deferring:
+        kinds.remove("deferral")
     for event in events:
         custom_listed = any(r.kind == "custom" and r.event == event for r in state.reactions)
         kind = draw(st.sampled_from([k for k in kinds if not (custom_listed and k == "custom")]))
         if kind == "transition":
             state.reactions.append(_draw_transition(draw, chart, state, event))
         elif kind == "custom":
-            state.reactions.append(_draw_custom(draw, chart, state, event, files))
+            state.reactions.append(_draw_custom(draw, chart, state, event, files, deferring))
         elif kind == "in_state":
             action_class = draw(st.sampled_from([None, state.name, chart.machine]))
             state.reactions.append(ReactionSpec("in_state", event, action_class=action_class))
@@ -323,7 +327,7 @@ def _draw_transition(draw, chart: Chart, state: StateSpec, event: str) -> Reacti
     return ReactionSpec("transition", event, target=target, history=history, action_class=action_class)
 
 
-def _draw_custom(draw, chart: Chart, state: StateSpec, event: str, files: int) -> ReactionSpec:
+def _draw_custom(draw, chart: Chart, state: StateSpec, event: str, files: int, deferring: bool) -> ReactionSpec:
     out_of_line = draw(st.booleans())
     body_file = state.file
     if out_of_line and files > 1:
@@ -335,7 +339,9 @@ def _draw_custom(draw, chart: Chart, state: StateSpec, event: str, files: int) -
                 lambda history: replace(result, history=history)
             )
         ),
-        st.sampled_from([Result("discard"), Result("forward"), Result("defer"), Result("terminate")]),
+        st.sampled_from(
+            [Result(kind) for kind in ("discard", "forward", "defer", "terminate") if deferring or kind != "defer"]
+        ),
     )
     results = tuple(draw(st.lists(alternatives, min_size=1, max_size=4)))
     return ReactionSpec(

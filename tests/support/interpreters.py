@@ -18,7 +18,7 @@ import pytest
 
 from renderers import TOOLS
 from sclint.model import Model
-from sclint.reporters.scxml import Chart, ScxmlWriter, chart_of
+from sclint.reporters.scxml import Chart, ChartTransition, ScxmlWriter, chart_of, result_value
 from sclint.reporters.xstate import XstateWriter
 
 
@@ -42,6 +42,8 @@ class Exported:
     xstate_ids: dict[str, Leaf]
     scxml_events: dict[str, str]  # event USR -> SCXML event name
     xstate_events: dict[str, str]  # event USR -> XState event type
+    #: each format's cond (guard) values of the results custom reactions return
+    results: dict[str, dict[Chosen, str]]
 
     def leaves(self, ids: list[str], fmt: str) -> frozenset[Leaf]:
         names = self.scxml_ids if fmt == "scxml" else self.xstate_ids
@@ -56,6 +58,7 @@ def exported(model: Model, usr: str, name: str) -> Exported:
         return ("state", node.usr, None) if node.kind in ("state", "parallel") else (node.kind, node.usr, node.region)
 
     nodes = [n for n in chart.nodes() if n.kind != "history" and n is not chart.root]
+    transitions = [t for n in chart.nodes() for t in n.transitions if t.result]
     return Exported(
         name,
         chart,
@@ -65,26 +68,46 @@ def exported(model: Model, usr: str, name: str) -> Exported:
         {xstate.node_id(n): leaf(n) for n in nodes},
         dict(scxml.events),
         dict(xstate.events),
+        {
+            fmt: {chosen_of(t): result_value(writer, t) for t in transitions}
+            for fmt, writer in (("scxml", scxml), ("xstate", xstate))
+        },
     )
 
 
+#: What a custom reaction's react() returns, as its transitions' conds tell the results
+#: apart: (result, target USR, history) for a transit<>, else (result, None, None);
+#: ("forward", None, None) matches no cond.
+Chosen = tuple[str, str | None, str | None]
+FORWARD: Chosen = ("forward", None, None)
+
 #: A step of a run: an event (USR) and, for a custom reaction that may return several
-#: results, the one it returns (("transit", target USR), ("discard", None), ...).
-Step = tuple[str, tuple[str, str | None] | None]
+#: results, the one it returns.
+Step = tuple[str, Chosen | None]
+
+
+def chosen_of(transition: ChartTransition) -> Chosen:
+    """The result a transition of a custom reaction stands for."""
+    assert transition.result is not None
+    target = transition.named or transition.target
+    if transition.result != "transit" or target is None:
+        return (transition.result, None, None)
+    if target.kind == "history" and target.default is not None:
+        return ("transit", target.default.usr, target.history)
+    return ("transit", target.usr, None)
 
 
 def random_runs(machine: Exported, rng: random.Random, runs: int, length: int) -> list[list[Step]]:
     """Random event sequences, each event with a result its custom reactions may return."""
     events = machine.chart.events
-    results: dict[str, list] = {}
+    results: dict[str, list[Chosen]] = {}
     for node in machine.chart.nodes():
         for transition in node.transitions:
             if transition.result:
-                target = transition.target.usr if transition.result == "transit" and transition.target else None
                 for event in transition.events:
-                    results.setdefault(event, []).append((transition.result, target))
+                    results.setdefault(event, []).append(chosen_of(transition))
     for event in results:
-        results[event].append(("forward", None))
+        results[event].append(FORWARD)
     if not events:
         return [[] for _ in range(runs)]
     return [
@@ -93,16 +116,11 @@ def random_runs(machine: Exported, rng: random.Random, runs: int, length: int) -
     ]
 
 
-def result_text(machine: Exported, chosen: tuple[str, str | None] | None, fmt: str) -> str | None:
+def result_text(machine: Exported, chosen: Chosen | None, fmt: str) -> str | None:
     """A chosen result as the format's cond or guard compares it."""
     if chosen is None:
         return None
-    result, target = chosen
-    if target is None:
-        return result
-    node = next(n for n in machine.chart.nodes() if n.kind in ("state", "parallel") and n.usr == target)
-    ids = machine.scxml_ids if fmt == "scxml" else machine.xstate_ids
-    return f"{result}:" + next(i for i, leaf in ids.items() if leaf == ("state", node.usr, None))
+    return machine.results[fmt].get(chosen, chosen[0])  # a result no cond names: any value will do
 
 
 @dataclass
@@ -112,17 +130,52 @@ class Runs:
     error: str | None
     #: each run's configurations: after the start, then after each event (leaves)
     configurations: list[list[frozenset[Leaf]]]
-    #: @xstate/graph: the fewest events that reach each configuration of leaves
-    paths: dict[frozenset[Leaf], int]
+    #: @xstate/graph: a shortest path to each configuration of leaves it reaches
+    paths: dict[frozenset[Leaf], list[Step]]
+
+
+@dataclass
+class PathSearch:
+    """What @xstate/graph may send, as the model tells which results a react() returns."""
+
+    #: the events (with a result each) in a configuration of these leaves
+    events: dict[frozenset[Leaf], list[Step]]
+    otherwise: list[Step]  # in any other configuration
+
+
+def search_job(machine: Exported, search: PathSearch) -> tuple[dict, dict[tuple[str, str | None], Step]]:
+    """The "paths" of an XState job, and each event it offers by (type, result)."""
+    ids = {leaf: i for i, leaf in machine.xstate_ids.items()}
+    as_sent: dict[tuple[str, str | None], Step] = {}
+
+    def offered(steps: list[Step]) -> list[dict]:
+        found = []
+        for event, chosen in steps:
+            sent = {"type": machine.xstate_events[event], "result": result_text(machine, chosen, "xstate")}
+            as_sent[(sent["type"], sent["result"])] = (event, chosen)
+            found.append(sent)
+        return found
+
+    events = {
+        json.dumps(sorted(ids[leaf] for leaf in leaves), separators=(",", ":")): offered(steps)
+        for leaves, steps in search.events.items()
+    }
+    return {"events": events, "otherwise": offered(search.otherwise)}, as_sent
 
 
 def run_interpreters(
-    machines: list[Exported], runs: list[list[list[Step]]], paths: bool = False
+    machines: list[Exported], runs: list[list[list[Step]]], paths: list[PathSearch] | None = None
 ) -> tuple[list[Runs], list[Runs]]:
-    """(SCION's runs, XState's runs) of each machine, all in one node process."""
+    """(SCION's runs, XState's runs) of each machine, all in one node process; with
+    ``paths`` (one for each machine), @xstate/graph's shortest paths too."""
     require_interpreters()
     jobs: dict[str, list] = {"scxml": [], "xstate": []}
-    for machine, machine_runs in zip(machines, runs, strict=True):
+    sent: list[dict[tuple[str, str | None], Step]] = []  # each machine's path events, as XState has them
+    for number, (machine, machine_runs) in enumerate(zip(machines, runs, strict=True)):
+        search = None
+        if paths is not None:
+            search, as_sent = search_job(machine, paths[number])
+            sent.append(as_sent)
         for fmt, document, names in (
             ("scxml", machine.scxml, machine.scxml_events),
             ("xstate", machine.xstate, machine.xstate_events),
@@ -135,7 +188,7 @@ def run_interpreters(
                         [{"event": names[e], "data": result_text(machine, chosen, fmt)} for e, chosen in run]
                         for run in machine_runs
                     ],
-                    "paths": [names[e] for e in machine.chart.events] if paths and fmt == "xstate" else None,
+                    "paths": search if fmt == "xstate" else None,
                 }
             )
     done = subprocess.run(
@@ -149,9 +202,12 @@ def run_interpreters(
             Runs(
                 found["error"],
                 [[machine.leaves(ids, fmt) for ids in run] for run in found["runs"]],
-                {machine.leaves(json.loads(k), fmt): v for k, v in (found.get("paths") or {}).items()},
+                {
+                    machine.leaves(json.loads(key), fmt): [sent[number][(e["type"], e["result"])] for e in steps]
+                    for key, steps in (found.get("paths") or {}).items()
+                },
             )
-            for machine, found in zip(machines, results[fmt], strict=True)
+            for number, (machine, found) in enumerate(zip(machines, results[fmt], strict=True))
         ]
 
     return read("scxml"), read("xstate")

@@ -19,8 +19,8 @@ route to each state (what ``sclint path`` prints), and must hold the simulator's
 configuration after the start and after every event.  @xstate/graph's shortest path to
 each state must be as long as the simulator's route, and lead there in the simulator
 too.  One more machine's histories restore other states than their defaults, which
-few generated ones do; then simulators with semantics planted wrong must disagree:
-the comparisons can fail.
+few generated ones do; then simulators with semantics planted wrong
+(tests/support/planted.py) must disagree: the comparisons can fail.
 
 One node process runs every machine (tools/run-statecharts.mjs).  ``make soak`` runs
 ten times as many machines.
@@ -36,7 +36,7 @@ from hypothesis import HealthCheck, given, settings
 
 from charts import Chart, ReactionSpec, StateSpec, charts, expected_model
 from interpreters import Exported, Runs, Step, exported, run_interpreters
-from sclint.model import EVENT_BASE_USR
+from planted import PLANTED
 from sclint.simulator import Simulator, route
 from simulated import Simulated, relocated, with_other_event
 from soak import SOAK, sized
@@ -169,24 +169,6 @@ def paths_apart(compared: Compared) -> tuple[list[str], Counter[int | None]]:
     return wrong, lengths
 
 
-# Semantics planted wrong in the simulator, which the comparisons must catch.
-
-
-def restore_nothing(self, run, default, history):
-    """History targets and history inner initial states enter their default."""
-    self._enter(run, default)
-
-
-def without_catch_alls(self, run, event, origin, leaf, usr, reaction, forwarding=True):
-    """Reactions to sc::event_base take no event: the search goes on outward."""
-    if reaction.event == EVENT_BASE_USR:
-        return self._offer(run, event, origin, leaf, self.outer(usr))
-    return REACT(self, run, event, origin, leaf, usr, reaction, forwarding)
-
-
-REACT = Simulator._react
-
-
 def test_the_exports_run_as_the_simulator_does(monkeypatch):
     compared = compare(MIN_CHARTS)
     steps = sum(len(steps) for runs in compared.runs for steps in runs)
@@ -197,11 +179,10 @@ def test_the_exports_run_as_the_simulator_does(monkeypatch):
     print(f"states by the length of their shortest path (None: unreachable): {sorted(lengths.items(), key=str)}")
     assert not wrong, "\n".join(wrong[:5])
     assert len(compared.machines) >= MIN_CHARTS and max(n for n in lengths if n is not None) >= 2
-    # the comparisons can fail
-    with monkeypatch.context() as planted:
-        planted.setattr(Simulator, "_restore", restore_nothing)
-        assert configurations_apart(compared), "a simulator that restores no history agrees"
-    with monkeypatch.context() as planted:
-        planted.setattr(Simulator, "_react", without_catch_alls)
-        assert configurations_apart(compared), "a simulator whose catch-alls take nothing agrees"
-        assert paths_apart(compared)[0], "a simulator whose catch-alls take nothing has the same paths"
+    # the comparisons can fail: each semantics planted wrong in the simulator shows
+    for name in ("_restore", "_react"):  # the others are about order and deferral, which sets of states do not show
+        with monkeypatch.context() as patch:
+            patch.setattr(Simulator, name, PLANTED[name])
+            assert configurations_apart(compared), f"a simulator with {PLANTED[name].__name__} agrees"
+            if name == "_react":  # history does not shorten a way in
+                assert paths_apart(compared)[0], f"a simulator with {PLANTED[name].__name__} has the same paths"

@@ -156,7 +156,7 @@ def search_job(machine: Exported, search: PathSearch) -> tuple[dict, dict[tuple[
             found.append(sent)
         return found
 
-    events = {
+    events = {  # keyed as JSON.stringify writes the leaves
         json.dumps(sorted(ids[leaf] for leaf in leaves), separators=(",", ":")): offered(steps)
         for leaves, steps in search.events.items()
     }

@@ -43,7 +43,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument(
         "--cflags", action="store_true", help="print the compiler flag that finds <sclint/trace.hpp> and exit"
     )
-    actions = parser.add_subparsers(dest="action", metavar="ACTION", parser_class=ArgumentParser)
+    actions = parser.add_subparsers(dest="action", metavar="ACTION", parser_class=ArgumentParser, prog=parser.prog)
     check = actions.add_parser("check", help="replay recordings through the model; report the steps it cannot explain")
     add_recording_arguments(check, "trace check")
     from sclint.cli.check import FORMATS

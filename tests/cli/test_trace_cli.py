@@ -86,3 +86,11 @@ def test_coverage_counts_what_the_run_took(capsys, tmp_path):
         "synchronous  5/5 100.0%      3/5 60.0%        5",
     ]
     assert "  never taken: 'running' takes 'evStartStop' to 'stopped' (" in out
+
+
+@pytest.mark.parametrize("action", ["check", "coverage"])
+def test_each_action_s_help_names_it_and_its_recordings(capsys, action):
+    with pytest.raises(SystemExit):
+        cli.main(["trace", action, "--help"])
+    out = capsys.readouterr().out
+    assert out.startswith(f"usage: sclint trace {action} [options] RECORDING... [paths ...] [-- CLANG_FLAGS ...]\n")

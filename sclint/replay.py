@@ -76,7 +76,7 @@ class Coverage:
     #: (reaction, where it went): the target state of a transit, "terminate", or for a
     #: transit<> into a history the history's default (the reaction's target as listed)
     ends: Counter[tuple[ReactionKey, str]] = field(default_factory=Counter)
-    steps: int = 0  # records replayed
+    records: int = 0  # records replayed (a "start" one too)
     recordings: set[str] = field(default_factory=set)
 
     def states_covered(self) -> set[str]:
@@ -100,7 +100,7 @@ class Replay:
     notes: list[str] = field(default_factory=list)
     coverage: dict[str, Coverage] = field(default_factory=dict)  # by machine USR
     recordings: int = 0
-    steps: int = 0
+    records: int = 0
 
 
 @dataclass(frozen=True)
@@ -178,8 +178,8 @@ class Replayer:
         if leaves is None:
             instance.broken = True
             return
-        self.result.steps += 1
-        coverage.steps += 1
+        self.result.records += 1
+        coverage.records += 1
         coverage.visited |= instance.simulator.active(Configuration(leaves))
         previous, instance.last_line = instance.last_line, record.line
         if record.kind != "queued":

@@ -20,11 +20,12 @@ def plural(count: int, word: str) -> str:
 
 
 def check_summary(replay: Replay, findings: list[Finding]) -> str:
-    """One line for stderr: "1 unexplained step in 58 steps of 3 recordings"."""
+    """One line for stderr: "1 unexplained step in 58 records of 3 recordings"."""
     errors = f", {plural(len(replay.errors), 'recording error')}" if replay.errors else ""
     unfollowed = f", {len(replay.notes)} not followed" if replay.notes else ""
     said = plural(len(findings), "unexplained step") if findings else "no unexplained step"
-    return f"{said} in {plural(replay.steps, 'step')} of {plural(replay.recordings, 'recording')}{unfollowed}{errors}"
+    read = f"{plural(replay.records, 'record')} of {plural(replay.recordings, 'recording')}"
+    return f"{said} in {read}{unfollowed}{errors}"
 
 
 def figure(covered: int, total: int) -> str:
@@ -55,7 +56,7 @@ class MachineFigures:
         return {
             "machine": self.machine.name,
             "recordings": sorted(self.coverage.recordings),
-            "steps": self.coverage.steps,
+            "records": self.coverage.records,
             "states": {
                 "covered": len(self.states_entered),
                 "total": len(self.states),
@@ -100,13 +101,13 @@ def render_coverage(model: Model, machines: list[Machine], replay: Replay, outpu
     if output_format == "json":
         document = {"schema": COVERAGE_SCHEMA, "machines": [f.to_json() for f in shown]}
         return json.dumps(document, indent=2) + "\n"
-    rows = [("machine", "states entered", "reactions taken", "steps")]
+    rows = [("machine", "states entered", "reactions taken", "records")]
     rows += [
         (
             f.machine.name,
             figure(len(f.states_entered), len(f.states)),
             figure(len(f.reactions_taken), len(f.reactions)),
-            f"{f.coverage.steps:,}",
+            f"{f.coverage.records:,}",
         )
         for f in shown
     ]
@@ -171,7 +172,7 @@ def never_lines(model: Model, machine: Machine, coverage: Coverage | None) -> tu
     f = MachineFigures(model, machine, coverage)
     said = (
         f"states entered {figure(len(f.states_entered), len(f.states))}, reactions taken"
-        f" {figure(len(f.reactions_taken), len(f.reactions))}, in {plural(f.coverage.steps, 'step')} of"
+        f" {figure(len(f.reactions_taken), len(f.reactions))}, in {plural(f.coverage.records, 'record')} of"
         f" {plural(len(f.coverage.recordings), 'recording')}"
     )
     never_entered = [f"'{s.name}' ({s.location.file}:{s.location.line})" for s in f.states if s not in f.states_entered]

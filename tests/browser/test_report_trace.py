@@ -67,7 +67,7 @@ def test_the_diagram_shows_what_the_run_took_and_entered(chromium, report):
         assert red.locator("path, polygon").first.evaluate("e => getComputedStyle(e).fill") == "rgb(230, 244, 234)"
         run = part.locator(".run")
         assert run.locator("p.figures").inner_text() == (
-            "states entered 4/5 80.0%, reactions taken 2/5 40.0%, in 4 steps of 1 recording"
+            "states entered 4/5 80.0%, reactions taken 2/5 40.0%, in 4 records of 1 recording"
         )
         assert run.locator("ul.never-entered li").all_inner_texts() == [f"'orange' ({LIGHT.relative_to(ROOT)}:66)"]
         assert len(run.locator("ul.never-taken li").all_inner_texts()) == 3

@@ -59,7 +59,7 @@ def test_a_recording_named_otherwise_is_known_by_its_first_character(capsys, tmp
     path = tmp_path / "light.log"
     path.write_text("".join(RUN))
     code, out, err = trace(capsys, "check", str(path), LIGHT)
-    assert (code, out, err) == (cli.EXIT_CLEAN, "", "no unexplained step in 5 steps of 1 recording\n")
+    assert (code, out, err) == (cli.EXIT_CLEAN, "", "no unexplained step in 5 records of 1 recording\n")
 
 
 def test_a_timeout_that_the_model_does_not_take_there(capsys, tmp_path):
@@ -82,7 +82,7 @@ def test_coverage_counts_what_the_run_took(capsys, tmp_path):
     code, out, _ = trace(capsys, "coverage", str(path), LIGHT)
     assert code == cli.EXIT_CLEAN
     assert out.splitlines()[:2] == [
-        "machine      states entered  reactions taken  steps",
+        "machine      states entered  reactions taken  records",
         "synchronous  5/5 100.0%      3/5 60.0%        5",
     ]
     assert "  never taken: 'running' takes 'evStartStop' to 'stopped' (" in out

@@ -49,8 +49,8 @@ def trace(capsys, *args: str):
 def test_every_recording_of_a_real_run_checks_with_no_unexplained_step(capsys, recordings, name):
     code, out, err = trace(capsys, "check", recordings[name], *sources(name))
     assert (code, out) == (cli.EXIT_CLEAN, ""), err
-    steps = sum(1 for _ in open(recordings[name]))
-    assert err == f"no unexplained step in {steps} steps of 1 recording\n"
+    records = sum(1 for _ in open(recordings[name]))
+    assert err == f"no unexplained step in {records} records of 1 recording\n"
 
 
 def edited(recordings, name: str, tmp_path, line: int, old: str, new: str):
@@ -80,7 +80,7 @@ def test_a_state_name_swapped_by_hand_is_an_unexplained_step_at_its_line(capsys,
         "a candidate: 'NotShooting' reacts to 'EvShutterHalf' (react(), which may go to 'Shooting')"
     ]
     assert lines[1].startswith(str(BOOST_EXAMPLES / "Camera" / "Camera.hpp"))
-    assert err.startswith("1 unexplained step in 14 steps")
+    assert err.startswith("1 unexplained step in 14 records")
 
 
 def test_a_swapped_order_of_orthogonal_states_is_said_so(capsys, recordings, tmp_path):
@@ -157,7 +157,7 @@ def test_bad_recordings_are_one_sentence_each_and_the_others_are_still_checked(c
         " (its machines: Camera)",
         f"sclint: error: {unknown_state}:5: the run reached state 'Asleep', which machine 'Camera' of the model"
         " does not have",
-        "1 unexplained step in 22 steps of 4 recordings, 3 recording errors",
+        "1 unexplained step in 22 records of 4 recordings, 3 recording errors",
     ]
     assert out.startswith(f"{swapped}:3:1: error: ")
 
@@ -168,7 +168,7 @@ def test_coverage_of_a_known_run(capsys, recordings):
     code, out, err = trace(capsys, "coverage", recordings["Camera"], *sources("Camera"), "--format", "json")
     assert code == cli.EXIT_CLEAN, err
     [camera] = json.loads(out)["machines"]
-    assert (camera["machine"], camera["steps"]) == ("Camera", 14)
+    assert (camera["machine"], camera["records"]) == ("Camera", 14)
     assert {k: camera["states"][k] for k in ("covered", "total", "percent")} == {
         "covered": 7,
         "total": 7,
@@ -195,7 +195,7 @@ def test_coverage_of_a_known_run(capsys, recordings):
     }
     code, out, _ = trace(capsys, "coverage", recordings["Camera"], *sources("Camera"))
     assert out.splitlines()[:2] == [
-        "machine  states entered  reactions taken  steps",
+        "machine  states entered  reactions taken  records",
         "Camera   7/7 100.0%      6/7 85.7%        14",
     ]
     assert "  never taken: 'Focusing' defers 'EvShutterFull' (" in out

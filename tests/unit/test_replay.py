@@ -46,7 +46,7 @@ RUN = [record(1, "start"), record(2, "initiate", "Idle"), record(3, "event", "Id
 
 def test_two_ways_that_take_different_reactions_count_only_what_both_take():
     done = replay(MODEL, [("run.sctrace", RUN + [record(4, "event", "Busy", event="Ev1")])])
-    assert (done.unexplained, done.errors, done.notes, done.steps) == ([], [], [], 4)
+    assert (done.unexplained, done.errors, done.notes, done.records) == ([], [], [], 4)
     coverage = done.coverage[MACHINE.usr]
     taken = {(MODEL.name(r.state), r.kind): coverage.taken[reaction_key(r)] for r in MACHINE.reactions()}
     # Ev0: Idle's react() or Outer's in-state reaction, the run cannot tell which
@@ -80,7 +80,7 @@ def test_another_machine_in_the_same_recording_is_one_sentence_and_the_rest_is_r
         "mixed.sctrace:1: the recording is of machine 't::Other', which the model does not have"
         " (its machines: t::Machine)"
     ]
-    assert (done.unexplained, done.steps) == ([], 3)
+    assert (done.unexplained, done.records) == ([], 3)
 
 
 def test_a_state_the_model_does_not_have_stops_that_instance_only():
@@ -89,4 +89,4 @@ def test_a_state_the_model_does_not_have_stops_that_instance_only():
     assert done.errors == [
         "run.sctrace:4: the run reached state 't::Gone', which machine 't::Machine' of the model does not have"
     ]
-    assert (done.recordings, done.steps, done.unexplained) == (2, 6, [])
+    assert (done.recordings, done.records, done.unexplained) == (2, 6, [])

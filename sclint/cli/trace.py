@@ -148,7 +148,13 @@ def check(args: argparse.Namespace, extra: list[str]) -> int:
 
     session, model, done = replayed(args, extra)
     findings = session.config.apply(list(unexplained_step.check(done.unexplained)))
-    write_output(args.output, render_findings(args.format, model, findings))
+    if args.format == "sarif":  # code scanning hears of the recordings that could not be read
+        from sclint.reporters import sarif
+        from sclint.rules import REGISTRY
+
+        write_output(args.output, sarif.render(model, findings, REGISTRY, problems=tuple(done.errors)))
+    else:
+        write_output(args.output, render_findings(args.format, model, findings))
     print(check_summary(done, findings), file=sys.stderr)
     if model.failures or done.errors:
         return EXIT_FAILURE

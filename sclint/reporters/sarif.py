@@ -141,12 +141,15 @@ def render(
     *,
     source_root: str | None = None,
     read_source: Callable[[str], str] | None = None,
+    problems: tuple[str, ...] = (),
 ) -> str:
     """The SARIF log of one run as JSON text.
 
     ``source_root`` is the folder ``%SRCROOT%`` stands for (default: the current folder,
     which the model's relative paths are relative to); ``read_source(path)`` gives a
-    file's text, for regions and fingerprints.  ``rules`` are the rules the log
+    file's text, for regions and fingerprints.  ``problems``: inputs other than the
+    sources that could not be used (a recording that is not one), each a sentence, as
+    error notifications of an unsuccessful run.  ``rules`` are the rules the log
     describes (the command line gives every rule sclint has).
     """
     root = os.path.abspath(source_root or os.getcwd())
@@ -190,8 +193,9 @@ def render(
         },
         "invocations": [
             {
-                "executionSuccessful": not model.failures,
-                "toolExecutionNotifications": notifications(model, locator, len(ordered) - len(kept)),
+                "executionSuccessful": not model.failures and not problems,
+                "toolExecutionNotifications": notifications(model, locator, len(ordered) - len(kept))
+                + [{"level": "error", "message": {"text": problem}} for problem in problems],
             }
         ],
         "originalUriBaseIds": {SRCROOT: {"uri": Path(root).as_uri().rstrip("/") + "/"}},

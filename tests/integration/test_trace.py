@@ -129,6 +129,7 @@ def test_sources_changed_after_the_recording_give_the_line_of_the_first_step_the
 
 
 def test_unexplained_steps_reach_code_scanning_as_sarif(capsys, recordings, tmp_path):
+    """And a recording that could not be read is an error notification of a run that failed."""
     path = edited(recordings, "Camera", tmp_path, 3, '"Focused"', '"Storing"')
     code, out, _ = trace(capsys, "check", path, *sources("Camera"), "--format", "sarif")
     assert code == cli.EXIT_FINDINGS
@@ -139,6 +140,26 @@ def test_unexplained_steps_reach_code_scanning_as_sarif(capsys, recordings, tmp_
     assert result["locations"][0]["physicalLocation"]["region"]["startLine"] == 3
     rules = log["runs"][0]["tool"]["driver"]["rules"]
     assert rules[result["ruleIndex"]]["name"] == "unexplained-step"
+    assert log["runs"][0]["invocations"] == [{"executionSuccessful": True, "toolExecutionNotifications": []}]
+    code, out, _ = trace(capsys, "check", path, recordings["StopWatch"], *sources("Camera"), "--format", "sarif")
+    assert code == cli.EXIT_FAILURE
+    log = json.loads(out)
+    VALIDATOR.validate(log)
+    assert len(log["runs"][0]["results"]) == 1
+    assert log["runs"][0]["invocations"] == [
+        {
+            "executionSuccessful": False,
+            "toolExecutionNotifications": [
+                {
+                    "level": "error",
+                    "message": {
+                        "text": f"{recordings['StopWatch']}:1: the recording is of machine 'StopWatch', which the"
+                        " model does not have (its machines: Camera)"
+                    },
+                }
+            ],
+        }
+    ]
 
 
 def test_bad_recordings_are_one_sentence_each_and_the_others_are_still_checked(capsys, recordings, tmp_path):

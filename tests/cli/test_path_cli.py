@@ -14,7 +14,10 @@ from pathlib import Path
 import pytest
 
 from in_process import run
+from models import model_of
 from sclint.cli import EXIT_CLEAN, EXIT_FAILURE, EXIT_FINDINGS
+from sclint.reporters.path import how_to_get_here
+from sclint.simulator import Simulator, route
 
 ROOT = Path(__file__).resolve().parents[2]
 
@@ -273,3 +276,12 @@ def test_a_timer_without_a_constant_duration_is_a_wait_for_timeout(sources, caps
     assert [(d["event"], d["origin"], d["state"]) for d in wait["dispatches"]] == [
         ("brew::EvBrewed", "timer", "brew::Brewing")
     ]
+
+
+def test_the_one_line_way_says_the_wait_too(sources):
+    """What a hover and the report say of the way to a state (reporters.path's one line)."""
+    model = model_of(sources / "brewer.cpp")
+    [machine] = model.machines.values()
+    done = next(usr for usr, state in machine.states.items() if state.name == "brew::Done")
+    found = route(Simulator(model, machine), done)
+    assert how_to_get_here(model, machine, found) == "initiate(), then EvStart, wait for timeout"

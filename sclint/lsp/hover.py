@@ -14,10 +14,7 @@ from sclint.model import Event, Machine, State
 from sclint.replay import Replay
 from sclint.reporters import table
 from sclint.reporters.names import Namer
-from sclint.reporters.path import how_to_get_here
-
-#: How far a hover searches for the way to a state (configurations): it answers at once.
-HOVER_CONFIGURATIONS = 10_000
+from sclint.reporters.path import QUICK_CONFIGURATIONS, how_to_get_here
 
 
 def short_name(name: str) -> str:
@@ -104,7 +101,7 @@ def way_to(model, machine: Machine, state: State):
     """The shortest event sequence to ``state``, as ``sclint path`` finds it."""
     from sclint.simulator import Simulator, route
 
-    return route(Simulator(model, machine), state.usr, max_configurations=HOVER_CONFIGURATIONS)
+    return route(Simulator(model, machine), state.usr, max_configurations=QUICK_CONFIGURATIONS)
 
 
 def hover(snapshot: Snapshot, path: str, text: str, position: types.Position) -> types.Hover | None:

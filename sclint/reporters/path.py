@@ -22,6 +22,9 @@ if TYPE_CHECKING:
 
 FORMATS = ("text", "json")
 SCHEMA = "sclint-path/1"
+#: How far the hover and the report search for the way to a state (configurations): they
+#: answer at once, and both say the same.
+QUICK_CONFIGURATIONS = 10_000
 
 #: What became of an event, as a step says it after the reaction (a transit says nothing more).
 RESULTS = {

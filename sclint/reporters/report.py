@@ -31,7 +31,7 @@ from sclint.reporters import table
 from sclint.reporters.diagram import MachineDiagram, diagram
 from sclint.reporters.dot import MachineDrawing, dot_id, source_href
 from sclint.reporters.names import Namer, distinct_ids
-from sclint.reporters.path import ways_to_states
+from sclint.reporters.path import QUICK_CONFIGURATIONS, ways_to_states
 from sclint.reporters.plantuml import plantuml_name, to_plantuml
 from sclint.reporters.scxml import to_scxml
 from sclint.reporters.text import plural
@@ -41,9 +41,6 @@ from sclint.reporters.xstate import to_xstate
 SVG_NS = "http://www.w3.org/2000/svg"
 XLINK_NS = "http://www.w3.org/1999/xlink"
 ASSETS = ("report.css", "report.js")
-#: How far the report searches each machine for the ways to its states (configurations):
-#: as far as the language server's hover, so that both say the same.
-WAY_CONFIGURATIONS = 10_000
 
 
 def asset(name: str) -> str:
@@ -95,7 +92,7 @@ class Page:
         for machine in self.machines:
             namer = Namer(self.model, machine)
             drawing = self.diagrams[machine.usr]
-            ways = ways_to_states(self.model, machine, WAY_CONFIGURATIONS)
+            ways = ways_to_states(self.model, machine, QUICK_CONFIGURATIONS)
             for usr, state in machine.states.items():
                 node = drawing.node(usr)
                 states[self.state_key[usr]] = {

@@ -40,6 +40,36 @@ def timed(argv: list[str], cwd: Path) -> tuple[float, float]:
     return wall, (after.children_user - before.children_user) + (after.children_system - before.children_system)
 
 
+def beyond_model(runs: dict[str, list[str]], project: Path, repeat: int, states: int, command: str, label: str) -> None:
+    """Times ``runs`` round robin, ``repeat`` times, in ``project``; prints each round, then
+    the medians as ratios to ``clang++ -fsyntax-only`` and what ``command`` costs beyond
+    ``sclint model --no-cache`` (the parse and the model every command pays)."""
+    times: dict[str, list[tuple[float, float]]] = {name: [] for name in runs}
+    for round_ in range(repeat):
+        for name, argv in runs.items():
+            times[name].append(timed(argv, project))
+        print(
+            f"run {round_ + 1}: "
+            + ", ".join(f"{name} {t[-1][0]:.2f} s / {t[-1][1]:.2f} s CPU" for name, t in times.items())
+        )
+    wall = {name: statistics.median(w for w, _ in t) for name, t in times.items()}
+    cpu = {name: statistics.median(c for _, c in t) for name, t in times.items()}
+    base_wall, base_cpu = wall["clang++ -fsyntax-only"], cpu["clang++ -fsyntax-only"]
+    print(f"\n| {states} states (medians of {repeat}) | wall s | ratio | CPU s | ratio |")
+    print("| --- | ---: | ---: | ---: | ---: |")
+    for name in runs:
+        print(
+            f"| {name} | {wall[name]:.2f} | {wall[name] / base_wall:.3f} "
+            f"| {cpu[name]:.2f} | {cpu[name] / base_cpu:.3f} |"
+        )
+    beyond_wall = wall[command] - wall["sclint model --no-cache"]
+    beyond_cpu = cpu[command] - cpu["sclint model --no-cache"]
+    print(
+        f"| {label} beyond model | {beyond_wall:.2f} | {beyond_wall / base_wall:.3f} | {beyond_cpu:.2f} "
+        f"| {beyond_cpu / base_cpu:.3f} |"
+    )
+
+
 def farthest_state(project: Path) -> tuple[str, int, int, float]:
     """(the state whose shortest sequence is longest, its length, configurations, search seconds)."""
     from sclint.analyzer import Request, analyze
@@ -78,30 +108,7 @@ def main() -> int:
             "sclint model --no-cache": [*SCLINT, "model", "--no-cache", "-p", ".", "-o", "model.json"],
             "sclint path --no-cache": [*SCLINT, "path", "--no-cache", "-p", ".", "--to", target],
         }
-        times: dict[str, list[tuple[float, float]]] = {name: [] for name in runs}
-        for repeat in range(args.repeat):
-            for name, argv in runs.items():
-                times[name].append(timed(argv, project))
-            print(
-                f"run {repeat + 1}: "
-                + ", ".join(f"{name} {t[-1][0]:.2f} s / {t[-1][1]:.2f} s CPU" for name, t in times.items())
-            )
-        wall = {name: statistics.median(w for w, _ in t) for name, t in times.items()}
-        cpu = {name: statistics.median(c for _, c in t) for name, t in times.items()}
-        base_wall, base_cpu = wall["clang++ -fsyntax-only"], cpu["clang++ -fsyntax-only"]
-        print(f"\n| {args.states} states (medians of {args.repeat}) | wall s | ratio | CPU s | ratio |")
-        print("| --- | ---: | ---: | ---: | ---: |")
-        for name in runs:
-            print(
-                f"| {name} | {wall[name]:.2f} | {wall[name] / base_wall:.3f} "
-                f"| {cpu[name]:.2f} | {cpu[name] / base_cpu:.3f} |"
-            )
-        beyond_wall = wall["sclint path --no-cache"] - wall["sclint model --no-cache"]
-        beyond_cpu = cpu["sclint path --no-cache"] - cpu["sclint model --no-cache"]
-        print(
-            f"| path beyond model | {beyond_wall:.2f} | {beyond_wall / base_wall:.3f} | {beyond_cpu:.2f} "
-            f"| {beyond_cpu / base_cpu:.3f} |"
-        )
+        beyond_model(runs, project, args.repeat, args.states, "sclint path --no-cache", "path")
     return 0
 
 

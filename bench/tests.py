@@ -14,7 +14,6 @@ and the writing cost beyond the parse.  It also times the tour alone in process
 from __future__ import annotations
 
 import argparse
-import statistics
 import sys
 import tempfile
 import time
@@ -24,7 +23,7 @@ ROOT = Path(__file__).resolve().parent
 sys.path.insert(0, str(ROOT))
 
 from generate import write_project  # noqa: E402  (bench/generate.py)
-from path import SCLINT, timed  # noqa: E402  (bench/path.py)
+from path import SCLINT, beyond_model  # noqa: E402  (bench/path.py)
 
 
 def tour_alone(project: Path) -> tuple[str, float, float]:
@@ -65,30 +64,7 @@ def main() -> int:
                 *("tests", "--no-cache", "-p", ".", "--framework", "gtest", "-o", "tour_test.cpp"),
             ],
         }
-        times: dict[str, list[tuple[float, float]]] = {name: [] for name in runs}
-        for repeat in range(args.repeat):
-            for name, argv in runs.items():
-                times[name].append(timed(argv, project))
-            print(
-                f"run {repeat + 1}: "
-                + ", ".join(f"{name} {t[-1][0]:.2f} s / {t[-1][1]:.2f} s CPU" for name, t in times.items())
-            )
-        wall = {name: statistics.median(w for w, _ in t) for name, t in times.items()}
-        cpu = {name: statistics.median(c for _, c in t) for name, t in times.items()}
-        base_wall, base_cpu = wall["clang++ -fsyntax-only"], cpu["clang++ -fsyntax-only"]
-        print(f"\n| {args.states} states (medians of {args.repeat}) | wall s | ratio | CPU s | ratio |")
-        print("| --- | ---: | ---: | ---: | ---: |")
-        for name in runs:
-            print(
-                f"| {name} | {wall[name]:.2f} | {wall[name] / base_wall:.3f} "
-                f"| {cpu[name]:.2f} | {cpu[name] / base_cpu:.3f} |"
-            )
-        beyond_wall = wall["sclint tests --no-cache"] - wall["sclint model --no-cache"]
-        beyond_cpu = cpu["sclint tests --no-cache"] - cpu["sclint model --no-cache"]
-        print(
-            f"| tests beyond model | {beyond_wall:.2f} | {beyond_wall / base_wall:.3f} | {beyond_cpu:.2f} "
-            f"| {beyond_cpu / base_cpu:.3f} |"
-        )
+        beyond_model(runs, project, args.repeat, args.states, "sclint tests --no-cache", "tests")
     return 0
 
 

@@ -20,8 +20,9 @@ DEMO_PACKAGES := libboost-dev graphviz
 TEST_PACKAGES := $(DEMO_PACKAGES) libboost1.74-doc cmake gcc g++ chromium nodejs default-jre-headless maven doxygen \
   clang libclang-rt-14-dev libboost-thread-dev libgtest-dev
 JOBS ?= 2
-# The real Mermaid (mermaid-cli and puppeteer), SCXML interpreter (SCION) and XState, and
-# @xstate/graph (its shortest paths, against sclint path's), pinned by tools/package-lock.json.
+# The real Mermaid (mermaid-cli and puppeteer; the ELK layout mmdc registers, measured
+# in bench/diagrams.py), SCXML interpreter (SCION) and XState, and @xstate/graph (its
+# shortest paths, against sclint path's), pinned by tools/package-lock.json.
 RENDERERS := tools/node_modules/.installed
 # PlantUML itself, which draws the PlantUML export in the tests: the MIT-licensed build of
 # its jar from Maven Central, by version and checksum, fetched by Maven's own client.

@@ -1,6 +1,6 @@
 """How legible sclint's diagrams are: the edge labels that overlap, cross a frame or stray.
 
-    python bench/diagrams.py [--folder DIR] [--list]
+    python bench/diagrams.py [--folder DIR] [--list] [--front-matter FILE]
 
 Draws every input the tests draw (renderers.drawn_inputs(): the fixtures, the bundled
 machines, Boost's examples) with every renderer as the tests do (tests/support/renderers.py:
@@ -9,7 +9,10 @@ them in Debian's chromium, and prints per renderer the diagrams drawn and the la
 overlap another label or a state, cross a frame's border, or lie farther than 25 px from
 their line; ``--list`` names each.  The same measurement as
 tests/browser/test_diagram_geometry.py, summed: run it on two checkouts to compare two
-ways of drawing.  Needs ``make tools/node_modules/.installed``.
+ways of drawing.  ``--front-matter`` puts a Mermaid front matter (a file holding
+``---``, ``config:``, ... ``---``) before every .mmd and draws them again: Mermaid's
+options (``layout: elk``, ``state: {nodeSpacing: 80}``) measured without changing sclint.
+Needs ``make tools/node_modules/.installed``.
 """
 
 from __future__ import annotations
@@ -22,30 +25,29 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parents[1]
 sys.path[:0] = [str(ROOT), str(ROOT / "tests" / "support")]
 
-from models import model_of  # noqa: E402  (the tests' cached models)
 from renderers import (  # noqa: E402  (the tests' inputs and renderers)
     PICTURES,
     diagram_name,
+    draw_pictures,
     drawn_inputs,
-    drawn_path,
     measured,
     render_diagrams,
-    write_pictures,
 )
-from sclint.rules import run_all  # noqa: E402
 
 
 def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--folder", type=Path, help="draw here (default: a temporary folder)")
     parser.add_argument("--list", action="store_true", help="name every label counted")
+    parser.add_argument("--front-matter", type=Path, help="put this file's text before every .mmd")
     args = parser.parse_args()
     with tempfile.TemporaryDirectory() as scratch:
         folder = args.folder or Path(scratch)
-        for name in drawn_inputs():
-            model = model_of(drawn_path(name))
-            write_pictures(folder / diagram_name(name), model, run_all(model))
-        render_diagrams(folder)
+        draw_pictures(folder)
+        if args.front_matter:
+            for mmd in folder.rglob("*.mmd"):
+                mmd.write_text(args.front_matter.read_text() + mmd.read_text())
+            render_diagrams(folder)
         print(f"{'renderer':10} {'diagrams':>8} {'overlaps':>8} {'crossings':>9} {'far':>5}")
         for renderer in PICTURES:
             totals = [0, 0, 0]

@@ -43,23 +43,11 @@ def chromium():
 @pytest.fixture(scope="session")
 def pictures(tmp_path_factory) -> Path:
     """The folder where every input of renderers.drawn_inputs() was drawn by every renderer, with its
-    findings, and measured in one chromium (renderers.write_pictures): made once a run,
+    findings, and measured in one chromium (renderers.draw_pictures): made once a run,
     whichever test process asks first."""
-    from models import model_of
-    from renderers import (
-        diagram_name,
-        drawn_inputs,
-        drawn_path,
-        render_diagrams,
-        shared_between_workers,
-        write_pictures,
-    )
-    from sclint.rules import run_all
+    from renderers import draw_pictures, shared_between_workers
 
     with shared_between_workers(tmp_path_factory, "pictures") as (folder, made):
         if not made:
-            for name in drawn_inputs():
-                model = model_of(drawn_path(name))
-                write_pictures(folder / diagram_name(name), model, run_all(model))
-            render_diagrams(folder)
+            draw_pictures(folder)
     return folder

@@ -1,6 +1,6 @@
 // Draws every .mmd file under a folder with the real Mermaid, in Debian's chromium, and
 // measures every diagram there as chromium lays it out: the .mmd files' and the .svg files
-// found in the folder (Graphviz's), in one browser and one page.
+// found in the folder (Graphviz's), in one browser, a page per core.
 //
 //   node tools/render-diagrams.mjs FOLDER
 //
@@ -12,13 +12,16 @@
 // region, legend).  tests/renderers.py reads them.
 //
 // Mermaid is drawn mermaid-cli's way (the Mermaid that @mermaid-js/mermaid-cli depends on,
-// initialised as mmdc does, in a headless chromium launched with puppeteer-config.json),
-// but one page draws all the diagrams in turn, as a Markdown page with many diagrams does:
-// loading Mermaid for each one costs ~1 s, a diagram ~0.15 s.
+// initialised as mmdc does, with the ELK layout it registers, in a headless chromium
+// launched with puppeteer-config.json), but each page draws many diagrams in turn, as a
+// Markdown page with many diagrams does: loading Mermaid for each one costs ~1 s, a
+// diagram ~0.15 s.  A diagram that asks for ELK (``layout: elk``) gets it, as from mmdc.
 //
-// The page may fetch nothing: every request is aborted and reported, and so is every
-// console error, in the diagram's error file.
+// The page may fetch nothing but itself and ELK's files (served from tools/node_modules):
+// every other request is aborted and reported, and so is every console error, in the
+// diagram's error file.
 import fs from "node:fs";
+import os from "node:os";
 import path from "node:path";
 import url from "node:url";
 import { createRequire } from "node:module";
@@ -30,6 +33,22 @@ const config = JSON.parse(fs.readFileSync(path.join(here, "puppeteer-config.json
 // pins this Mermaid to the version mermaid-cli uses, so that npm installs it once.
 const mermaidPackage = createRequire(import.meta.url).resolve("mermaid/package.json");
 const mermaidBundle = path.join(path.dirname(mermaidPackage), "dist", "mermaid.min.js");
+// Mermaid's ELK layout, registered as mmdc registers it.
+// Its ES module imports its chunks by relative paths, so the page is served from an origin
+// of our own that answers with the page and with that folder's files, and nothing else.
+const elkPackage = createRequire(import.meta.url).resolve("@mermaid-js/layout-elk/package.json");
+const elkFolder = path.join(path.dirname(elkPackage), "dist");
+const origin = "http://sclint.invalid/";
+const pageHtml = '<!DOCTYPE html><html><body style="margin:0"><div id="container"></div></body></html>';
+
+// What the page may load: the page itself and ELK's files; null for anything else.
+function served(address) {
+  if (address === origin) return { contentType: "text/html", body: pageHtml };
+  if (!address.startsWith(`${origin}elk/`)) return null;
+  const file = path.join(elkFolder, new URL(address).pathname.slice("/elk/".length));
+  if (!file.startsWith(elkFolder + path.sep) || !fs.existsSync(file)) return null;
+  return { contentType: "text/javascript", body: fs.readFileSync(file) };
+}
 
 function filesEnding(folder, suffix) {
   return fs
@@ -104,8 +123,9 @@ function measure() {
       if (outline) frames.push({ id: title(cluster), box: rect(outline) });
     }
   } else {
-    // Mermaid: path[data-id] in g.edgePaths, its label g.label[data-id] in g.edgeLabels
-    for (const path of svg.querySelectorAll("g.edgePaths path[data-id]")) {
+    // Mermaid: an edge's path[data-edge][data-id] (in g.edgePaths with dagre, elsewhere
+    // with ELK), its label g.label[data-id] in g.edgeLabels
+    for (const path of svg.querySelectorAll('path[data-edge="true"][data-id]')) {
       lines.push({ edge: path.dataset.id, points: linePoints(path) });
     }
     for (const label of svg.querySelectorAll("g.edgeLabels g.label[data-id]")) {
@@ -170,49 +190,75 @@ function show(svg) {
   container.innerHTML = svg.slice(svg.indexOf("<svg"));
 }
 
+// A page ready to draw: Mermaid loaded, with ELK, its requests and console errors
+// collected in ``problems``.
+async function openPage(browser) {
+  const problems = [];
+  const page = await browser.newPage();
+  await page.setViewport({ width: 1600, height: 1200 });
+  await page.setRequestInterception(true);
+  page.on("request", (request) => {
+    if (request.url().startsWith("data:") || request.url() === "about:blank") return request.continue();
+    const answer = served(request.url());
+    if (answer) return request.respond(answer);
+    problems.push(`requested ${request.url()}`);
+    return request.abort();
+  });
+  page.on("console", (message) => {
+    if (message.type() === "error") problems.push(`console error: ${message.text()}`);
+  });
+  page.on("pageerror", (error) => problems.push(`page error: ${error.message}`));
+  await page.goto(origin);
+  await page.addScriptTag({ path: mermaidBundle });
+  await page.evaluate(async (elk) => {
+    window.mermaid.registerLayoutLoaders((await import(elk)).default);
+    window.mermaid.initialize({ startOnLoad: false });
+  }, `${origin}elk/mermaid-layout-elk.esm.mjs`);
+  return { page, problems };
+}
+
+// One .mmd drawn and measured (or its error written), on a page of openPage.
+async function drawFile({ page, problems }, file, svgId) {
+  const stem = file.slice(0, -".mmd".length);
+  problems.length = 0;
+  const drawn = await page.evaluate(draw, svgId, fs.readFileSync(file, "utf-8"));
+  if (drawn.error) problems.unshift(drawn.error);
+  else {
+    fs.writeFileSync(`${stem}.svg`, drawn.svg);
+    fs.writeFileSync(`${stem}.boxes.json`, JSON.stringify(drawn.boxes));
+    fs.writeFileSync(`${stem}.geometry.json`, JSON.stringify(await page.evaluate(measure)));
+  }
+  if (problems.length) fs.writeFileSync(`${stem}.error.txt`, problems.join("\n") + "\n");
+}
+
+// One SVG drawn elsewhere, measured.
+async function measureFile({ page }, file) {
+  await page.evaluate(show, fs.readFileSync(file, "utf-8"));
+  fs.writeFileSync(`${file.slice(0, -".svg".length)}.geometry.json`, JSON.stringify(await page.evaluate(measure)));
+}
+
 async function main() {
-  const folder = process.argv[2];
-  if (!folder) {
+  const [folder, ...rest] = process.argv.slice(2);
+  if (!folder || rest.length) {
     console.error("usage: node render-diagrams.mjs FOLDER");
     process.exit(2);
   }
   // drawn elsewhere (not Mermaid's of a .mmd beside it): measured only
   const given = filesEnding(folder, ".svg").filter((file) => !fs.existsSync(`${file.slice(0, -".svg".length)}.mmd`));
+  const jobs = [
+    ...filesEnding(folder, ".mmd").map((file, index) => (page) => drawFile(page, file, `diagram${index}`)),
+    ...given.map((file) => (page) => measureFile(page, file)),
+  ];
   const browser = await puppeteer.launch(config);
-  const problems = [];
   try {
-    const page = await browser.newPage();
-    await page.setViewport({ width: 1600, height: 1200 });
-    await page.setRequestInterception(true);
-    page.on("request", (request) => {
-      if (request.url().startsWith("data:") || request.url() === "about:blank") return request.continue();
-      problems.push(`requested ${request.url()}`);
-      return request.abort();
-    });
-    page.on("console", (message) => {
-      if (message.type() === "error") problems.push(`console error: ${message.text()}`);
-    });
-    page.on("pageerror", (error) => problems.push(`page error: ${error.message}`));
-    await page.setContent('<!DOCTYPE html><html><body style="margin:0"><div id="container"></div></body></html>');
-    await page.addScriptTag({ path: mermaidBundle });
-    await page.evaluate(() => window.mermaid.initialize({ startOnLoad: false }));
-    let count = 0;
-    for (const file of filesEnding(folder, ".mmd")) {
-      const stem = file.slice(0, -".mmd".length);
-      problems.length = 0;
-      const drawn = await page.evaluate(draw, `diagram${count++}`, fs.readFileSync(file, "utf-8"));
-      if (drawn.error) problems.unshift(drawn.error);
-      else {
-        fs.writeFileSync(`${stem}.svg`, drawn.svg);
-        fs.writeFileSync(`${stem}.boxes.json`, JSON.stringify(drawn.boxes));
-        fs.writeFileSync(`${stem}.geometry.json`, JSON.stringify(await page.evaluate(measure)));
-      }
-      if (problems.length) fs.writeFileSync(`${stem}.error.txt`, problems.join("\n") + "\n");
-    }
-    for (const file of given) {
-      await page.evaluate(show, fs.readFileSync(file, "utf-8"));
-      fs.writeFileSync(`${file.slice(0, -".svg".length)}.geometry.json`, JSON.stringify(await page.evaluate(measure)));
-    }
+    // a page per core, each taking the next job when it is done with one: a page is
+    // drawn by a renderer process of its own, so the pages draw at the same time
+    const pages = Math.max(1, Math.min(os.availableParallelism(), jobs.length));
+    let next = 0;
+    const work = async (page) => {
+      while (next < jobs.length) await jobs[next++](page);
+    };
+    await Promise.all(Array.from({ length: pages }, async () => work(await openPage(browser))));
   } finally {
     await browser.close();
   }

@@ -9,6 +9,7 @@ own region, one region each.  All diagrams are drawn in one chromium, once per r
 
 from __future__ import annotations
 
+import re
 import subprocess
 from pathlib import Path
 
@@ -107,8 +108,9 @@ def test_mermaid_draws_every_state_inside_its_parent_and_region(in_root, picture
     assert not wrong, "\n".join(wrong)
 
 
-def test_mmdc_draws_a_diagram_offline(in_root, tmp_path):
-    """mermaid-cli's own command, as a user runs it, with the puppeteer config of tools/."""
+def test_mmdc_draws_a_diagram_offline_as_the_tests_measure_it(in_root, pictures, tmp_path):
+    """mermaid-cli's own command, as a user runs it, with the puppeteer config of tools/:
+    every state where the pictures the tests measure (render-diagrams.mjs) have it."""
     require_mermaid()
     source = tmp_path / "keyboard.mmd"
     source.write_text(mermaid_of("document/keyboard.cpp"), encoding="utf-8")
@@ -130,3 +132,12 @@ def test_mmdc_draws_a_diagram_offline(in_root, tmp_path):
     assert done.returncode == 0, done.stderr
     svg = (tmp_path / "keyboard.svg").read_text()
     assert all(f"-state-{state}-" in svg for state in ("NumLockOff", "CapsLockOn", "ScrollLockOff"))
+    assert node_places(svg) == node_places(picture_of(pictures, "document/keyboard.cpp").svg)
+
+
+def node_places(svg: str) -> list[tuple[str, str]]:
+    """(state, translate) of every node of a Mermaid SVG, its diagram's id left out, and
+    the random part of the ids Mermaid makes for a region's pseudo-states."""
+    places = re.findall(r'<g class="node [^"]*" id="[^"]*-state-([^"]*)-\d+"[^>]* transform="([^"]*)"', svg)
+    assert places, "no state found in the SVG"
+    return [(re.sub(r"^id-[\w-]+", "id", state), place) for state, place in places]

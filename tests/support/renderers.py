@@ -14,9 +14,12 @@ import contextlib
 import fcntl
 import functools
 import json
+import multiprocessing
+import os
 import re
 import subprocess
 import xml.etree.ElementTree as ET
+from concurrent.futures import ProcessPoolExecutor
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import NamedTuple
@@ -259,6 +262,26 @@ def write_pictures(stem: Path, model, findings) -> None:
     for index, usr in enumerate(model.machines):
         svg = run_dot(to_dot(model, findings, machines=[usr], show_legend=False), "svg").decode()
         Path(f"{stem}.report.{index}.svg").write_text(interactive_svg(svg, page, page.diagrams[usr]), encoding="utf-8")
+
+
+def draw_pictures(folder: Path) -> None:
+    """Every input of drawn_inputs() drawn by every renderer into ``folder``, with its
+    findings (write_pictures), and measured (render_diagrams).  The inputs are drawn in
+    a process per core (their findings are Python's work, their pictures dot's), and
+    render_diagrams draws with a page per core: whoever waits for the pictures waits
+    on all the cores."""
+    # (not multiprocessing.Pool: its workers are daemons, which may not fork the parses)
+    with ProcessPoolExecutor(os.cpu_count(), mp_context=multiprocessing.get_context("fork")) as pool:
+        list(pool.map(functools.partial(_draw_input, folder), drawn_inputs()))
+    render_diagrams(folder)
+
+
+def _draw_input(folder: Path, name: str) -> None:
+    from models import model_of
+    from sclint.rules import run_all
+
+    model = model_of(drawn_path(name))
+    write_pictures(folder / diagram_name(name), model, run_all(model))
 
 
 def measured(stem: Path, renderer: str) -> Legibility:

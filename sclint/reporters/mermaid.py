@@ -15,6 +15,7 @@ writes it.  Order follows the model (sorted by name).
 
 from __future__ import annotations
 
+import re
 import string
 
 from sclint.findings import Finding
@@ -109,9 +110,18 @@ def label(value: str) -> str:
     return text(value).replace(":", "#58;")
 
 
+#: Where a reaction's timeout begins in its label (``EvLimit after 200 ms``, Model.after):
+#: the label of a transition of one reaction has it on a line of its own, so that it
+#: stays narrow (dagre drew the long ones over their neighbours': bench/RESULTS.md).  A
+#: label of several reactions keeps a line per reaction.
+_TIMEOUT = re.compile(r" (?=after (?:\d|timeout\b))")
+
+
 def lines_of(labels: tuple[str, ...], after: str) -> list[str]:
     """The lines of a transition's label (Mermaid breaks them at ``<br/>``), ``after``
     ending the last."""
+    if len(labels) == 1:
+        return [label(line) for line in _TIMEOUT.split(labels[0] + after)]
     return [label(text) for text in (*labels[:-1], labels[-1] + after)]
 
 

@@ -40,10 +40,6 @@ DEFECTS: dict[tuple[str, str], str] = {
     ("rules/dead-end-state/clean.cpp", "mermaid"): "3 far (27-30 px)",
     ("rules/equivalent-events/clean.cpp", "mermaid"): "1 overlapping",
     ("rules/invalid-orthogonal-region/invalid_region.cpp", "mermaid"): "1 crossing",
-    # the timer fixtures' longer labels (an event and its delay), new this session
-    ("rules/stale-timeout/aborted_wait.cpp", "mermaid"): "1 overlapping",
-    ("rules/stale-timeout/clean.cpp", "mermaid"): "2 overlapping",
-    ("rules/stale-timeout/machine_timer.cpp", "mermaid"): "1 overlapping",
     ("rules/unreachable-state/clean.cpp", "mermaid"): "1 overlapping",
     ("rules/unreachable-state/restored.cpp", "mermaid"): "1 crossing",
     ("rules/unhandled-timeout/unhandled.cpp", "mermaid"): "1 overlapping",

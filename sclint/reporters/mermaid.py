@@ -110,10 +110,10 @@ def label(value: str) -> str:
     return text(value).replace(":", "#58;")
 
 
-#: Where a reaction's timeout begins in its label (``EvLimit after 200 ms``, Model.after):
-#: the label of a transition of one reaction has it on a line of its own, so that it
-#: stays narrow (dagre drew the long ones over their neighbours': bench/RESULTS.md).  A
-#: label of several reactions keeps a line per reaction.
+#: Where a reaction's timeout begins in its label (the event, then ``after`` and the
+#: duration: Model.after).  The label of a transition of one reaction has it on a line
+#: of its own, so that it stays narrow (dagre drew the long ones over their neighbours':
+#: bench/RESULTS.md); a label of several reactions keeps a line per reaction.
 _TIMEOUT = re.compile(r" (?=after (?:\d|timeout\b))")
 
 

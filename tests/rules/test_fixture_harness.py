@@ -78,7 +78,12 @@ def test_findings_match_the_expect_markers(case, in_root):
     )
 
 
-@pytest.mark.parametrize("rule", REGISTRY, ids=lambda r: r.id)
+#: Rules of the ``recording`` phase read recordings of runs, not sources: their triggering
+#: and clean cases are recordings (tests/integration/test_trace.py), not fixtures here.
+SOURCE_RULES = [rule for rule in REGISTRY if rule.phase != "recording"]
+
+
+@pytest.mark.parametrize("rule", SOURCE_RULES, ids=lambda r: r.id)
 def test_every_rule_has_a_triggering_and_a_clean_fixture(rule):
     folder = RULE_FIXTURES / rule.name
     own = [case for case in CASES if case.parent == folder]

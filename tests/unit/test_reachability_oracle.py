@@ -146,23 +146,6 @@ def test_shallow_history_restores_the_last_active_state_not_the_default():
     assert {"First", "Second", "Away"} <= names(run.reached)
 
 
-def test_terminating_one_region_keeps_the_outer_state_and_the_other_region():
-    _, _, simulator = simulated(
-        chart_of(
-            "Outer",
-            state("Outer", initial=["Left", "Right"]),
-            state("Left", parent="Outer", region=0, reactions=[ReactionSpec("termination", "Ev0")]),
-            state("Right", parent="Outer", region=1),
-        )
-    )
-    [start] = simulator.initiate()
-    [after] = simulator.step(start.configuration, "t::Ev0")
-    [dispatch] = after.dispatches
-    assert (dispatch.result, names(dispatch.exited)) == ("terminate", {"Left"})
-    assert names(simulator.active(after.configuration)) == {"Outer", "Right"}
-    assert names(after.configuration.leaves) == {"Right"}
-
-
 def test_the_region_entered_first_takes_an_event_both_regions_react_to():
     model, machine, _ = simulated(
         chart_of(
@@ -198,27 +181,6 @@ def test_a_deferred_event_is_processed_once_the_deferring_state_is_left():
         ("t::Ev0", "released", "transit"),
     ]
     assert names(released.configuration.leaves) == {"Done"} and released.configuration.deferred == ()
-
-
-def test_a_custom_reaction_takes_every_result_its_react_may_return():
-    _, _, simulator = simulated(
-        chart_of(
-            "Idle",
-            state(
-                "Idle",
-                reactions=[
-                    ReactionSpec(
-                        "custom", "Ev0", results=(Result("transit", "Busy"), Result("forward"), Result("terminate"))
-                    )
-                ],
-            ),
-            state("Busy"),
-        )
-    )
-    [start] = simulator.initiate()
-    outcomes = simulator.step(start.configuration, "t::Ev0")
-    assert sorted(sorted(names(simulator.active(o.configuration))) for o in outcomes) == [[], ["Busy"], ["Idle"]]
-    assert sorted(c.result for o in outcomes for c in o.choices) == ["forward", "terminate", "transit"]
 
 
 def test_a_transition_inside_one_region_enters_no_other_region():

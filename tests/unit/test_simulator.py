@@ -79,6 +79,7 @@ def test_terminating_one_region_keeps_the_outer_state_and_the_other_region():
     [dispatch] = after(simulator, "Ev0").dispatches
     assert (dispatch.result, names(dispatch.exited)) == ("terminate", ["Left"])
     assert sorted(names(simulator.active(after(simulator, "Ev0").configuration))) == ["Outer", "Right"]
+    assert names(after(simulator, "Ev0").configuration.leaves) == ["Right"]
     ended = after(simulator, "Ev0", "Ev1")  # the last innermost state: the machine ends
     assert names(ended.dispatches[0].exited) == ["Right", "Outer"] and ended.configuration.terminated
 

@@ -10,8 +10,9 @@ overlap another label or a state, cross a frame's border, or lie farther than 25
 their line; ``--list`` names each.  The same measurement as
 tests/browser/test_diagram_geometry.py, summed: run it on two checkouts to compare two
 ways of drawing.  ``--front-matter`` puts a Mermaid front matter (a file holding
-``---``, ``config:``, ... ``---``) before every .mmd and draws them again: Mermaid's
-options (``layout: elk``, ``state: {nodeSpacing: 80}``) measured without changing sclint.
+``---``, ``config:``, ... ``---``) in place of sclint's before every .mmd and draws them
+again: Mermaid's options (``layout: elk``, ``flowchart: {curve: linear}``) measured
+without changing sclint.
 Needs ``make tools/node_modules/.installed``.
 """
 
@@ -33,6 +34,7 @@ from renderers import (  # noqa: E402  (the tests' inputs and renderers)
     measured,
     render_diagrams,
 )
+from sclint.reporters.mermaid import FRONT_MATTER  # noqa: E402
 
 
 def main() -> int:
@@ -46,7 +48,7 @@ def main() -> int:
         draw_pictures(folder)
         if args.front_matter:
             for mmd in folder.rglob("*.mmd"):
-                mmd.write_text(args.front_matter.read_text() + mmd.read_text())
+                mmd.write_text(args.front_matter.read_text() + mmd.read_text().removeprefix(FRONT_MATTER))
             render_diagrams(folder)
         print(f"{'renderer':10} {'diagrams':>8} {'overlaps':>8} {'crossings':>9} {'far':>5}")
         for renderer in PICTURES:

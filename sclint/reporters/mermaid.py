@@ -10,7 +10,8 @@ region of its states), since Mermaid resolves ``[*]`` per block and puts a state
 is named last; an arrow that would name a state nested deeper than that block meets the
 outermost composite it enters or leaves instead, its label saying ``(to S)``/``(from S)``.
 What is drawn is the diagram model's (``sclint.reporters.diagram``); this module only
-writes it.  Order follows the model (sorted by name).
+writes it.  Order follows the model (sorted by name).  A front matter before the diagram
+sets Mermaid's options (FRONT_MATTER).
 """
 
 from __future__ import annotations
@@ -296,6 +297,16 @@ class MachineWriter:
         return found
 
 
+#: Mermaid's options for sclint's diagrams, as a front matter (Mermaid 10.5 and later read
+#: it, GitHub's too).  Mermaid 11 leaves a transition's label where its layout (dagre)
+#: made room for it only if the line drawn passes through that point, and draws state
+#: transitions with the flowchart's curve: its default (basis) passes near its points, not
+#: through them, so Mermaid moved labels to the middle of their lines, over each other and
+#: off their bent lines.  A curve through the points (catmullRom) keeps every label in its
+#: place: bench/RESULTS.md.
+FRONT_MATTER = "---\nconfig:\n  flowchart:\n    curve: catmullRom\n---\n"
+
+
 def to_mermaid(
     model: Model, findings: list[Finding], *, machines: list[str] | None = None, shared_from: int | None = None
 ) -> str:
@@ -304,8 +315,9 @@ def to_mermaid(
 
 
 def mermaid_of(chosen: list[MachineDiagram]) -> str:
-    """The ``stateDiagram-v2`` of these machine diagrams (perhaps marked by a diff)."""
-    lines = ["stateDiagram-v2"]
+    """The ``stateDiagram-v2`` of these machine diagrams (perhaps marked by a diff), after
+    the front matter."""
+    lines = [FRONT_MATTER + "stateDiagram-v2"]
     classes: dict[str, list[str]] = {}
     ids = mermaid_ids(chosen)
     for machine in chosen:

@@ -32,18 +32,7 @@ from sclint.reporters.dot import dot_id
 
 #: (input, renderer) pairs drawn hard to read today, with what is wrong (strict: a fix
 #: fails the test until its mark is removed).
-DEFECTS: dict[tuple[str, str], str] = {
-    ("constructs/custom_reaction_results.cpp", "mermaid"): "1 overlapping",
-    ("document/motion_new.cpp", "mermaid"): "2 overlapping",
-    ("document/motion_old.cpp", "mermaid"): "2 overlapping",
-    ("real/metaprogrammed_reactions/pump.cpp", "mermaid"): "1 overlapping",
-    ("rules/dead-end-state/clean.cpp", "mermaid"): "3 far (27-30 px)",
-    ("rules/equivalent-events/clean.cpp", "mermaid"): "1 overlapping",
-    ("rules/invalid-orthogonal-region/invalid_region.cpp", "mermaid"): "1 crossing",
-    ("rules/unreachable-state/clean.cpp", "mermaid"): "1 overlapping",
-    ("rules/unreachable-state/restored.cpp", "mermaid"): "1 crossing",
-    ("rules/unhandled-timeout/unhandled.cpp", "mermaid"): "1 overlapping",
-}
+DEFECTS: dict[tuple[str, str], str] = {}
 
 
 @pytest.mark.parametrize(

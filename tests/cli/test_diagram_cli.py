@@ -7,6 +7,7 @@ from sclint.cli import diagram as diagram_command
 from sclint.cli import main
 from sclint.cli.diagram import machine_file_names
 from sclint.model import Location, Machine
+from sclint.reporters.mermaid import FRONT_MATTER
 
 SEVERAL = str(FIXTURES / "constructs" / "several_machines.cpp")
 TRAFFIC = str(FIXTURES / "document" / "traffic_light.cpp")
@@ -18,7 +19,7 @@ def test_extension_picks_the_format(in_root, tmp_path):
         ("d.svg", b"<?xml"),
         ("d.png", b"\x89PNG"),
         ("d.pdf", b"%PDF"),
-        ("d.mmd", b"stateDiagram-v2"),
+        ("d.mmd", FRONT_MATTER.encode() + b"stateDiagram-v2"),
     ]
     for name, start in starts:
         assert main(["diagram", TRAFFIC, "-o", str(tmp_path / name)]) == 0

@@ -15,6 +15,7 @@ import pytest
 from renderers import assert_mermaid_draws, mermaid_blocks
 from sclint.analyzer import Request, analyze
 from sclint.cli import main
+from sclint.reporters.mermaid import FRONT_MATTER
 
 HEADERS = """\
 #include <boost/statechart/state_machine.hpp>
@@ -472,7 +473,7 @@ def test_markdown_summarises_and_draws_each_changed_machine(repo, capsys, tmp_pa
     blocks = mermaid_blocks(out)
     assert len(blocks) == 2
     door = blocks[0].splitlines()
-    assert door[0] == "stateDiagram-v2"
+    assert door[:6] == [*FRONT_MATTER.splitlines(), "stateDiagram-v2"]
     assert "    Closed --> Ajar : EvOpen (added)" in door
     assert "    Closed --> Opened : EvOpen (removed)" in door  # the lost state drawn, dashed by its class
     assert "    class Ajar added" in door and "    class Opened removed" in door

@@ -12,7 +12,7 @@ from charts import charts, expected_model
 from sclint.diff import Side, compare, reaction_key
 from sclint.reporters.diagram import diff_diagrams
 from sclint.reporters.dot import dot_of
-from sclint.reporters.mermaid import mermaid_of
+from sclint.reporters.mermaid import FRONT_MATTER, mermaid_of
 
 #: Two charts in one namespace: the same machine's name, other states and reactions.
 PAIRS = {"base": charts("n0", 1), "head": charts("n0", 1)}
@@ -66,4 +66,4 @@ def test_the_marked_drawing_holds_both_sides_and_dot_accepts_it(base, head):
     assert {n for n, change in drawn.items() if change == "removed"} <= base_names - head_names
     assert {n for n, change in drawn.items() if change is None} == head_names & base_names
     subprocess.run(["dot", "-Tsvg", "-o", "/dev/null"], input=dot_of([drawing]), text=True, check=True)
-    assert mermaid_of([drawing]).startswith("stateDiagram-v2\n")
+    assert mermaid_of([drawing]).startswith(FRONT_MATTER + "stateDiagram-v2\n")

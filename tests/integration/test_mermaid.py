@@ -9,8 +9,8 @@ from paths import BOOST_EXAMPLES, FIXTURES
 from sclint.findings import Subject
 from sclint.model import Location
 from sclint.reporters.diagram import UNREACHABLE
+from sclint.reporters.mermaid import FRONT_MATTER, to_mermaid
 from sclint.reporters.mermaid import text as label
-from sclint.reporters.mermaid import to_mermaid
 from snapshot import assert_snapshot
 
 CONSTRUCTS, DOCUMENT = FIXTURES / "constructs", FIXTURES / "document"
@@ -18,7 +18,7 @@ CONSTRUCTS, DOCUMENT = FIXTURES / "constructs", FIXTURES / "document"
 
 def test_composite_states_are_blocks_with_their_initial_state(in_root):
     text = to_mermaid(model_of(DOCUMENT / "traffic_light.cpp"), [])
-    assert text.startswith("stateDiagram-v2\n")
+    assert text.startswith(FRONT_MATTER + "stateDiagram-v2\n")
     block = text[text.index('state "running" as running {') : text.index("    }")]
     assert "[*] --> red" in block and "red --> green : evTimeout" in block
     assert "orange --> red : evTimeout (custom)" in block

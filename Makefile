@@ -80,10 +80,12 @@ typecheck: $(INSTALLED)
 # (tests/support/soak.py): 2,000 round-trip charts, 5,000 oracle charts, 2,000 fuzzed
 # sources, 3,000 charts run by Boost against the simulator, 2,000 machines run by SCION,
 # XState and @xstate/graph against the simulator; -rP prints the count each of them
-# checked.  And the recorder built and run at every C++ standard by both compilers.
+# checked.  And the recorder built and run at every C++ standard by both compilers, and
+# the comparison with and without precompiled headers over every fixture file and Boost
+# example program alone.
 SOAK_TESTS := tests/integration/test_round_trip.py tests/unit/test_reachability_oracle.py tests/cli/test_fuzz.py \
   tests/integration/test_boost_differential.py tests/integration/test_recorder.py \
-  tests/integration/test_exports_simulated.py
+  tests/integration/test_exports_simulated.py tests/integration/test_precompiled_headers.py
 soak: PACKAGES = $(TEST_PACKAGES)
 soak: debian-packages $(INSTALLED)
 	SCLINT_SOAK=1 $(BIN)/pytest -n $(JOBS) -q -rP $(SOAK_TESTS)

@@ -30,7 +30,7 @@ if TYPE_CHECKING:
     from sclint.rules import Rule
 
 FILE_NAMES = (".sclint.toml", "pyproject.toml")
-KEYS = ("select", "ignore", "severity", "per-file-ignores", "exclude", "compile-commands", "extra-args")
+KEYS = ("select", "ignore", "severity", "per-file-ignores", "exclude", "compile-commands", "extra-args", "pch")
 
 
 class ConfigError(UserError):
@@ -48,6 +48,7 @@ class Config:
     exclude: list[str] = field(default_factory=list)
     compile_commands: str | None = None  # a build folder, as -p
     extra_args: list[str] = field(default_factory=list)
+    pch: bool = True  # parse with precompiled headers of Boost's headers (false: as --no-pch)
     root: str = "."  # the folder the globs are relative to (the configuration file's)
     path: str | None = None  # the configuration file, when there is one
 
@@ -153,6 +154,10 @@ def from_table(table: dict, root: str = ".", path: str | None = None, prefix: st
         config.compile_commands = os.path.join(root, folder)
     if "extra-args" in table:
         config.extra_args = _strings(table, "extra-args", prefix)
+    if "pch" in table:
+        if not isinstance(table["pch"], bool):
+            raise ConfigError(f"{prefix}pch: expected true or false")
+        config.pch = table["pch"]
     return config
 
 

@@ -536,6 +536,8 @@ class Model:
     project_includes: dict[str, list[str]] = field(default_factory=dict)
     #: Sources of the folders named that git ignores, or does not track (``--tracked``).
     left_out: list[str] = field(default_factory=list)
+    #: (TU, which precompiled header it was parsed with, or why none): for -v (pch.py).
+    precompiled: list[tuple[str, str]] = field(default_factory=list)
     unplaced: list[Unplaced] = field(default_factory=list)  # states in no machine (shown by -v)
     #: Events handed to functions that may be timers sclint does not know (shown by -v).
     handoffs: list[Handoff] = field(default_factory=list)

@@ -106,12 +106,14 @@ def prepare(
     cache_dir: str | None = None,
     facts: list[str] | tuple[str, ...] = (),
     unsaved: dict[str, str] | None = None,
+    precompile: bool = True,
 ) -> Session:
     """The session of a command on ``paths``.  ``cache``: read and write the facts
     cache (in ``cache_dir``, else ``$SCLINT_CACHE_DIR``, else ``.sclint_cache``);
     ``facts``: the files of ``sclint facts`` to merge instead of analysing;
     ``unsaved``: an editor's text of files that differ from the disk's;
     ``tracked_only``: folders give the files git tracks only.
+    ``precompile``: parse with precompiled headers unless the file's ``pch`` is false.
 
     Raises a ``UserError`` for a configuration sclint cannot use, and
     ``NothingToAnalyse`` when the configuration excludes every input."""
@@ -132,6 +134,7 @@ def prepare(
         cache_dir=(Path(cache_dir) if cache_dir else default_cache_dir()) if cache else None,
         facts=list(facts),
         unsaved=dict(unsaved or {}),
+        precompile=precompile and config.pch,
     )
     if config.exclude and not request.facts:  # the shards' files are of the TUs left
         request.exclude = config.excluded

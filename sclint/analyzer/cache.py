@@ -52,9 +52,10 @@ MARKERS = {
     b"# This file is a cache directory tag created by sclint.\n"
     b"# For information about cache directory tags, see https://bford.info/cachedir/\n",
 }
-#: What eviction may remove: entries (``.pickle``: those of sclint before the JSON format,
-#: never read now), each in the sub-folder named by its key's first two digits.
-ENTRY_NAME = re.compile(r"([0-9a-f]{2})[0-9a-f]{62}\.(?:json|pickle)")
+#: What eviction may remove: entries, and precompiled headers (``.pch``, pch.py) beside
+#: theirs (``.pickle``: entries of sclint before the JSON format, never read now), each in
+#: the sub-folder named by its key's first two digits.
+ENTRY_NAME = re.compile(r"([0-9a-f]{2})[0-9a-f]{62}\.(?:json|pch|pickle)")
 SUBFOLDER_NAME = re.compile(r"[0-9a-f]{2}")
 
 _DIRECTORY = os.O_RDONLY | os.O_DIRECTORY | os.O_NOFOLLOW | os.O_CLOEXEC
@@ -187,7 +188,20 @@ class CacheFolder:
     def store(self, key: str, text: bytes) -> None:
         """Write the entry ``key`` whole or not at all; a read-only or full disk, or a
         planted symlink, costs the next run's speed, never a result."""
-        name = f"{key}.json"
+        self._write(f"{key}.json", key, lambda fd: _write_all(fd, text))
+
+    def store_file(self, key: str, suffix: str, source: str) -> bool:
+        """Copy the file ``source`` in beside the entry ``key``, as ``<key><suffix>``,
+        whole or not at all; whether it was."""
+
+        def copy(fd: int) -> None:
+            with open(source, "rb") as f:
+                for block in iter(lambda: f.read(1 << 20), b""):
+                    _write_all(fd, block)
+
+        return self._write(f"{key}{suffix}", key, copy)
+
+    def _write(self, name: str, key: str, write: Callable[[int], None]) -> bool:
         # named before it exists (not mkstemp), so that an interrupt at any point knows what to remove
         tmp = f".{os.urandom(6).hex()}.tmp"
         try:
@@ -195,7 +209,7 @@ class CacheFolder:
                 try:
                     fd = os.open(tmp, _CREATE, 0o644, dir_fd=sub)
                     try:
-                        _write_all(fd, text)
+                        write(fd)
                     finally:
                         os.close(fd)
                     os.replace(tmp, name, src_dir_fd=sub, dst_dir_fd=sub)  # replaces a symlink, never follows it
@@ -204,7 +218,50 @@ class CacheFolder:
                         os.unlink(tmp, dir_fd=sub)
                     raise
         except OSError:
-            pass
+            return False
+        return True
+
+    def copy_out(self, key: str, suffix: str, target: str, size: int, sha256: str, limit: int) -> bool:
+        """Copy the file ``<key><suffix>`` beside the entry ``key`` to ``target`` (a new
+        file in a folder of this run's own) when it has ``size`` bytes (at most ``limit``)
+        whose SHA-256 is ``sha256``; else, or when it is a symlink or no regular file, a
+        miss noted in ``rejected``, and no ``target``.  Checked as copied: what is checked
+        is what is used, whatever happens to the entry meanwhile."""
+        import hashlib
+
+        name = f"{key}{suffix}"
+        digest, copied = hashlib.sha256(), 0
+        try:
+            with self._subfolder(key[:2]) as sub:
+                fd = os.open(name, _READ, dir_fd=sub)
+                try:
+                    info = os.fstat(fd)
+                    if not S_ISREG(info.st_mode) or info.st_size != size or size > limit:
+                        return self._missed(name, f"not the file its entry names ({info.st_size:,} bytes)", target)
+                    with open(target, "xb") as out, open(fd, "rb", closefd=False) as f:
+                        for block in iter(lambda: f.read(1 << 20), b""):
+                            copied += len(block)
+                            if copied > size:
+                                break
+                            digest.update(block)
+                            out.write(block)
+                    os.utime(fd)  # recently used: evicted last
+                finally:
+                    os.close(fd)
+        except FileNotFoundError:
+            return self._missed(name, "", target)
+        except OSError as err:
+            return self._missed(name, f"cannot be read: a symlink or no regular file ({err.strerror or err})", target)
+        if copied != size or digest.hexdigest() != sha256:
+            return self._missed(name, "its bytes are not those its entry names: corrupt or replaced", target)
+        return True
+
+    def _missed(self, name: str, why: str, target: str) -> bool:
+        with contextlib.suppress(OSError):
+            os.unlink(target)
+        if why:
+            self._reject(name, why)
+        return False
 
     def _reject(self, name: str, why: str) -> None:
         self.rejected.append((str(self.folder / name[:2] / name), why))
@@ -372,7 +429,7 @@ class FactsCache(CacheFolder):
         stamps = self._stamps(data["inputs"], facts)
         if all(map(self._checked.get, stamps)):  # each already found unchanged in this run
             return facts
-        return facts if all(map(self._still_valid, stamps)) else None
+        return facts if all(map(self.still_valid, stamps)) else None
 
     def _stamps(self, inputs: object, facts: TUFacts) -> list[tuple[str, int, int, str]]:
         """The entry's file stamps: of the TU's includes, then of the ``also`` files (those
@@ -400,7 +457,7 @@ class FactsCache(CacheFolder):
             raise FactsDataError(f"names a file it does not stamp, or stamps one it does not name: {stray[0][:200]}")
         return list(zip(paths, inputs["size"], inputs["mtime_ns"], inputs["sha1"], strict=True))
 
-    def _still_valid(self, stamp: tuple[str, int, int, str]) -> bool:
+    def still_valid(self, stamp: tuple[str, int, int, str]) -> bool:
         valid = self._checked.get(stamp)
         if valid is None:
             valid = self._checked[stamp] = self._matches(FileStamp(*stamp))

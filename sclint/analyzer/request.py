@@ -38,6 +38,8 @@ class Request:
     tracked_only: bool = False
     #: Leave out the TUs whose #includes provably reach no Boost.Statechart (prefilter.py).
     prefilter: bool = True
+    #: Parse TUs with precompiled headers of the Boost and system headers they begin with (pch.py).
+    precompile: bool = True
     #: The checkout the inputs are in, for a cache shared by checkouts (``sclint diff``).
     root: str | None = None
     #: database_of's answer, with the fields it was found from: looking for a database

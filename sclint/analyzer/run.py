@@ -3,9 +3,9 @@ processes, or skipped by the pre-filter, merged into one model."""
 
 from __future__ import annotations
 
+import contextlib
 import os
 from collections.abc import Callable
-from functools import partial
 from typing import TYPE_CHECKING
 
 from sclint.analyzer.compdb import CompileCommand
@@ -15,6 +15,7 @@ from sclint.model import Failure, Model
 
 if TYPE_CHECKING:  # the facts' classes load with the parse: a run whose findings are reused needs none
     from sclint.analyzer.facts import TUFacts
+    from sclint.analyzer.pch import Precompiled, Use
     from sclint.analyzer.prefilter import Screening
 
 
@@ -53,6 +54,8 @@ class Analysis:
         #: Named headers no TU of the database reached, each with the TUs that analysed it.
         self.outside: dict[str, list[CompileCommand]] = {}
         self.left_out: list[str] = []  # sources of folders named that git ignores (plan's ``left_out``)
+        #: Which precompiled header each TU parsed was parsed with, or why none (for -v).
+        self.headers: dict[int, str] = {}
 
     def run(self, numbers, prefilter=None) -> None:
         """Analyse the TUs ``numbers``; ``prefilter``: one that has read their files already."""
@@ -121,21 +124,89 @@ class Analysis:
             # Load the bindings and libclang.so here, once: every worker is forked from this
             # process and inherits them, instead of each paying the import.
             import sclint.analyzer.extract  # noqa: F401
-        from sclint.analyzer.runner import default_jobs, run_parallel
-        from sclint.analyzer.unit import analyze_one
+        with contextlib.ExitStack() as folder:
+            headers = self.precompiled(numbers, folder) if self.request.precompile and numbers else {}
+            self.parse_with(numbers, headers)
 
-        commands, results = self.commands, self.results
+    def parse_with(self, numbers: list[int], headers: dict[str, Use]) -> None:
+        """Parse the TUs ``numbers``, each with its precompiled header of ``headers``."""
+        from sclint.analyzer.runner import default_jobs, run_parallel
+        from sclint.analyzer.unit import Parsed, analyze_one
+
+        commands, unsaved = self.commands, self.request.unsaved
         by_command = {id(commands[n]): n for n in numbers}
-        to_parse = [commands[n] for n in numbers]
+
+        def analyse(command: CompileCommand) -> Parsed:  # in a worker
+            rejected: list[str] = []
+            header = headers.get(command.file)
+            result = analyze_one(command, unsaved=unsaved or None, header=header, rejected=rejected.append)
+            return Parsed(result, rejected[0] if rejected else None)
+
         jobs = self.request.jobs or default_jobs()
-        unsaved = self.request.unsaved
-        analyse = partial(analyze_one, unsaved=unsaved) if unsaved else analyze_one
         while_waiting, self.request.while_parsing = self.request.while_parsing, None
-        for command, result in run_parallel(to_parse, analyse, jobs, self.request.tu_timeout, while_waiting):
-            results[by_command[id(command)]] = result
-            if self.cache and not isinstance(result, Failure) and not self.reads_unsaved(result):
-                self.cache.put(command, result)
-            self.report_progress()
+        to_parse = [commands[n] for n in numbers]
+        for command, parsed in run_parallel(to_parse, analyse, jobs, self.request.tu_timeout, while_waiting):
+            number = by_command[id(command)]
+            result = parsed.result if isinstance(parsed, Parsed) else parsed  # a Failure of the worker itself
+            if isinstance(parsed, Parsed) and parsed.rejected:
+                self.headers[number] = f"parsed without its precompiled header: {parsed.rejected}"
+            self.took(number, result)
+
+    def took(self, number: int, result: TUFacts | Failure) -> None:
+        self.results[number] = result
+        if self.cache and not isinstance(result, Failure) and not self.reads_unsaved(result):
+            self.cache.put(self.commands[number], result)
+        self.report_progress()
+
+    def precompiled(self, numbers: list[int], folder: contextlib.ExitStack) -> dict[str, Use]:
+        """The precompiled headers of the TUs ``numbers`` by TU, from the cache or built in
+        workers now (pch.py) in a folder of the run's own that ``folder`` removes; what each
+        TU is given, or why nothing, goes to ``headers``."""
+        from sclint.analyzer import pch
+        from sclint.analyzer.prefilter import Prefilter
+        from sclint.analyzer.runner import default_jobs, run_parallel
+
+        commands, unsaved, cache = self.commands, self.request.unsaved, self.cache
+        prefilter = self.screening.prefilter if self.screening else Prefilter(unsaved=unsaved)
+        secret = pch.user_key() if cache is not None else None
+        kept = pch.HeaderCache(cache, secret) if cache is not None and secret else None
+        run_folder = folder.enter_context(pch.run_folder())
+        plan = pch.plan_headers(commands, numbers, prefilter, run_folder, unsaved, alone=kept is not None)
+        ready: dict[str, Precompiled] = {}
+        earlier: set[str] = set()  # kept from an earlier run
+        unusable: dict[str, str] = {}
+        to_build = []
+        for key, header in plan.headers.items():
+            hit = kept.get(header, kept.folder.still_valid) if kept else None
+            if hit:
+                ready[key] = hit
+                earlier.add(key)
+            else:
+                to_build.append(header)
+        jobs = self.request.jobs or default_jobs()
+        while_waiting, self.request.while_parsing = self.request.while_parsing, None
+        for header, built in run_parallel(to_build, pch.build, jobs, self.request.tu_timeout, while_waiting):
+            if isinstance(built, Failure):
+                unusable[header.key] = built.message
+                continue
+            ready[header.key] = built
+            if kept:
+                kept.put(header, built, kept.folder.stamp)
+        uses = {}
+        for number, key in plan.uses.items():
+            header, built = plan.headers[key], ready.get(key)
+            if built and unsaved.keys().isdisjoint(built.includes):
+                uses[commands[number].file] = pch.Use(built, plan.texts[number])
+                shared = plan.shared[key]
+                by = f", shared by {shared} translation units" if shared > 1 else ""
+                kept_from = " (kept from an earlier run)" if key in earlier else ""
+                self.headers[number] = f"parsed with the precompiled header of {header.label}{kept_from}{by}"
+            else:
+                why = unusable.get(key, "the editor holds unsaved text of a file it would hold")
+                self.headers[number] = f"no precompiled header of {header.label}: {why}"
+        for number, why in plan.none.items():
+            self.headers[number] = f"no precompiled header: {why}"
+        return uses
 
     def model(self) -> Model:
         # here, not at the top: planning a run, and a run whose findings are reused, need none of them
@@ -152,6 +223,7 @@ class Analysis:
                 merger.add(result)
         model = merger.build(failures)
         model.from_cache = sorted(merger.display(self.commands[n].file) for n in self.from_cache)
+        model.precompiled = sorted((merger.display(self.commands[n].file), why) for n, why in self.headers.items())
         if self.screening:
             shown = [merger.display(command.file) for command in self.commands]
             model.skipped = sorted(shown[n] for n in self.screening.skipped)

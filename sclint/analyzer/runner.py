@@ -4,7 +4,8 @@ libclang can crash (a segfault takes the whole process) or hang on hostile input
 every translation unit is parsed in a forked child that sends its facts back through
 a pipe and exits: a crash or a time-out loses that TU only, reported as a Failure,
 and no translation unit outlives the taking of its facts.  Up to ``jobs`` children
-run at once; each builds its own libclang Index.  A child that sent its facts is
+run at once; each builds its own libclang Index.  A precompiled header (pch.py) is
+built the same way, in a child of its own.  A child that sent its facts is
 waited for only once the last TU's result is taken: the kernel's freeing of its memory
 overlaps the next TU's parse.
 """
@@ -20,12 +21,20 @@ import time
 from collections.abc import Callable, Iterator
 from contextlib import contextmanager
 from multiprocessing.connection import Connection, wait
+from typing import Any, Protocol, TypeVar
 
-from sclint.analyzer.compdb import CompileCommand
-from sclint.analyzer.facts import TUFacts
 from sclint.model import Failure
 
-Result = TUFacts | Failure
+
+class Task(Protocol):
+    """What a worker is given: a TU's CompileCommand, or a precompiled header to build
+    (pch.Header); ``file`` names it in a Failure."""
+
+    @property
+    def file(self) -> str: ...
+
+
+T = TypeVar("T", bound=Task)
 
 #: fork: children inherit the loaded bindings, so starting one costs milliseconds.
 _CONTEXT = multiprocessing.get_context("fork")
@@ -47,7 +56,7 @@ def interrupts_held():
         signal.pthread_sigmask(signal.SIG_SETMASK, held)
 
 
-def _child(command: CompileCommand, analyze_one: Callable, conn: Connection) -> None:
+def _child(command: Task, analyze_one: Callable, conn: Connection) -> None:
     # Ctrl-C is the parent's to handle: it stops the children itself; and a crash is
     # the parent's to report, as a Failure, without a dump from an inherited faulthandler.
     signal.signal(signal.SIGINT, signal.SIG_IGN)
@@ -73,7 +82,7 @@ def _signal_name(exitcode: int) -> str:
 
 
 class _Running:
-    def __init__(self, command: CompileCommand, analyze_one: Callable):
+    def __init__(self, command: Task, analyze_one: Callable):
         self.command = command
         self.reader, writer = _CONTEXT.Pipe(duplex=False)
         self.process = _CONTEXT.Process(target=_child, args=(command, analyze_one, writer), daemon=True)
@@ -81,7 +90,7 @@ class _Running:
         writer.close()
         self.started = time.monotonic()
 
-    def collect(self) -> Result:
+    def collect(self) -> Any:
         """The child's result; call when its pipe is readable (data, or closed by its death)."""
         try:
             data = self.reader.recv_bytes()
@@ -103,12 +112,12 @@ class _Running:
 
 
 def run_parallel(
-    commands: list[CompileCommand],
-    analyze_one: Callable[[CompileCommand], Result],
+    commands: list[T],
+    analyze_one: Callable[[T], Any],
     jobs: int,
     timeout: float | None,
     while_waiting: Callable[[], object] | None = None,
-) -> Iterator[tuple[CompileCommand, Result]]:
+) -> Iterator[tuple[T, Any]]:
     """Results in completion order; every command gives exactly one.  ``while_waiting``
     is called once, when the first workers have started."""
     pending = list(reversed(commands))

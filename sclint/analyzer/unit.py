@@ -3,7 +3,8 @@
 from __future__ import annotations
 
 import os
-from dataclasses import replace
+from collections.abc import Callable
+from dataclasses import dataclass, field, replace
 from typing import TYPE_CHECKING
 
 from sclint.analyzer.compdb import CompileCommand, surely_known, unknown_flags
@@ -13,6 +14,7 @@ from sclint.model import Diagnostic, Failure
 
 if TYPE_CHECKING:
     from sclint.analyzer.facts import TUFacts
+    from sclint.analyzer.pch import Use
 
 #: Said under ``check -v`` of a unit that names Boost.Statechart and gave nothing: a
 #: machine lost to a parse that went wrong must not go unnoticed.
@@ -32,21 +34,64 @@ def mentions_statechart(facts: TUFacts) -> bool:
         return False
 
 
+@dataclass
+class Parsed:
+    """What a worker sends back of a TU: its facts (or Failure), and why it was parsed
+    without the precompiled header it was given, if it was."""
+
+    result: TUFacts | Failure
+    rejected: str | None = None
+
+
 def analyze_one(
     command: CompileCommand,
     boost_headers: str = "auto",
     skip_preamble_bodies: bool | None = None,
     unsaved: dict[str, str] | None = None,
+    header: Use | None = None,
+    rejected: Callable[[str], object] | None = None,
 ) -> TUFacts | Failure:
     """Facts of one translation unit, or a Failure; never raises.  ``boost_headers``:
     see ``boost_include_flags``; ``skip_preamble_bodies``: whether to try skipping the
     preamble's bodies first (None: when ``skipping_preamble_bodies_pays``; tests
     compare both ways); ``unsaved``: see ``Request.unsaved``, whose text the prediction
-    and the extractor's check of a skipped body read instead of the file on disk."""
-    import stat
+    and the extractor's check of a skipped body read instead of the file on disk;
+    ``header``: a precompiled header of the TU's preamble (pch.py) to parse it with,
+    and ``rejected`` is told why, when the TU is parsed without it after all."""
+    failure = unreadable(command, unsaved)
+    if failure:
+        return failure
+    args = parse_arguments(command, boost_headers)
+    try:
+        # Without the preamble's function bodies when that pays; again in full when a
+        # project body was among them (see libclang.SKIP_PREAMBLE_BODIES).
+        if header is not None:
+            skip_preamble_bodies = False  # the header's function bodies are skipped already
+        elif skip_preamble_bodies is None:
+            skip_preamble_bodies = skipping_preamble_bodies_pays(command, unsaved)
+        # A parse that builds a preamble drops clang's word on the flags, so it is asked
+        # then anyway; else only when some flag may be one clang does not know.
+        flags = Flags.asked(args) if skip_preamble_bodies or not surely_known(args) else Flags(args)
+        facts, why = extracted_with(header, command.file, flags.args, unsaved) if header else (None, "")
+        if why and rejected:
+            rejected(why)
+        if facts is not None:
+            missed = False
+        else:
+            facts, missed = extracted(command.file, flags.args, skip_preamble_bodies, unsaved)
+        if missed:  # a project body was among those skipped
+            facts, _ = extracted(command.file, flags.args, False, unsaved)
+        return flags.finished(facts, dropped=skip_preamble_bodies and not missed)
+    except Exception as err:  # libclang reports a failed parse as a bare error
+        refused = refused_flag(args)
+        if refused is not None:
+            return Failure(command.file, f"clang refuses the flag {refused} (the parse succeeds without it)")
+        return Failure(command.file, f"clang could not parse it, and libclang gives no reason ({err})")
 
-    from sclint.analyzer import libclang
-    from sclint.analyzer.extract import Extractor
+
+def unreadable(command: CompileCommand, unsaved: dict[str, str] | None) -> Failure | None:
+    """Why the TU cannot be parsed at all, or None."""
+    import stat
 
     try:
         os.fsencode(command.file).decode("utf-8")
@@ -62,34 +107,38 @@ def analyze_one(
                 pass
     except OSError as err:
         return Failure(command.file, f"cannot read: {err.strerror or err}")
-    args = parse_arguments(command, boost_headers)
-    try:
-        # Without the preamble's function bodies when that pays; again in full when a
-        # project body was among them (see libclang.SKIP_PREAMBLE_BODIES).
-        if skip_preamble_bodies is None:
-            skip_preamble_bodies = skipping_preamble_bodies_pays(command, unsaved)
-        # A parse that builds a preamble drops clang's word on the flags, so it is asked
-        # then anyway; else only when some flag may be one clang does not know.
-        flag_diagnostics, ignored = [], []
-        if skip_preamble_bodies or not surely_known(args):
-            flag_diagnostics = Extractor(libclang.parse_flags_alone(args)).run().diagnostics
-            ignored = unknown_flags([d.message for d in flag_diagnostics], args)
-            args = [arg for arg in args if arg not in ignored]
-        facts, missed = extracted(command.file, args, skip_preamble_bodies, unsaved)
-        if missed:  # a project body was among those skipped
-            facts, _ = extracted(command.file, args, False, unsaved)
-        elif skip_preamble_bodies:
-            kept = [d for d in flag_diagnostics if not unknown_flags([d.message], ignored)]
+    return None
+
+
+@dataclass
+class Flags:
+    """A TU's arguments for clang, less those clang said it does not know (when asked:
+    ``asked``), with what it said of them."""
+
+    args: list[str]
+    diagnostics: list[Diagnostic] = field(default_factory=list)
+    ignored: list[str] = field(default_factory=list)
+
+    @classmethod
+    def asked(cls, args: list[str]) -> Flags:
+        from sclint.analyzer import libclang
+        from sclint.analyzer.extract import Extractor
+
+        diagnostics = Extractor(libclang.parse_flags_alone(args)).run().diagnostics
+        ignored = unknown_flags([d.message for d in diagnostics], args)
+        return cls([arg for arg in args if arg not in ignored], diagnostics, ignored)
+
+    def finished(self, facts: TUFacts, dropped: bool) -> TUFacts:
+        """The facts with sclint's notes: each flag left out, and a unit that names
+        Boost.Statechart but gave nothing; with ``dropped`` (the parse built a preamble,
+        which drops them), clang's other words on the flags too."""
+        if dropped:
+            kept = [d for d in self.diagnostics if not unknown_flags([d.message], self.ignored)]
             facts.diagnostics += [replace(d, file=facts.file) for d in kept]
-        facts.diagnostics += [ignored_flag_note(facts.file, flag) for flag in ignored]
+        facts.diagnostics += [ignored_flag_note(facts.file, flag) for flag in self.ignored]
         if not facts.machines and not facts.states and mentions_statechart(facts):
             facts.diagnostics.append(Diagnostic(facts.file, 0, 0, "note", NOTHING_FOUND, True))
         return facts
-    except Exception as err:  # libclang reports a failed parse as a bare error
-        refused = refused_flag(args)
-        if refused is not None:
-            return Failure(command.file, f"clang refuses the flag {refused} (the parse succeeds without it)")
-        return Failure(command.file, f"clang could not parse it, and libclang gives no reason ({err})")
 
 
 def refused_flag(args: list[str]) -> str | None:
@@ -112,6 +161,28 @@ def refused_flag(args: list[str]) -> str | None:
                 continue
             return arg
     return None
+
+
+def extracted_with(use: Use, file: str, args: list[str], unsaved: dict[str, str] | None) -> tuple[TUFacts | None, str]:
+    """(the facts of a parse with the precompiled header, ""), or (None, why not): the
+    TU is then parsed without it.  The header's files join the TU's includes, and its
+    warnings the TU's diagnostics, as a parse without it gives them."""
+    from sclint.analyzer import libclang
+    from sclint.analyzer.extract import Extractor
+
+    header = use.header
+    texts = {**(unsaved or {}), **use.texts}
+    try:
+        tu = libclang.parse(file, [*args, "-include-pch", header.path], unsaved=texts)
+    except libclang.cindex.TranslationUnitLoadError:  # what a header clang cannot read makes of the parse
+        return None, "clang did not take it (the parse with it failed)"
+    for diagnostic in tu.diagnostics:
+        if header.path in diagnostic.spelling or "precompiled header" in diagnostic.spelling:
+            return None, f"clang did not take it ({diagnostic.spelling})"
+    facts = Extractor(tu, unsaved=unsaved).run()
+    facts.includes = sorted(header.includes.union(facts.includes))
+    facts.diagnostics = header.diagnostics + facts.diagnostics
+    return facts, ""
 
 
 def extracted(file: str, args: list[str], skip_preamble_bodies: bool, unsaved: dict[str, str] | None):

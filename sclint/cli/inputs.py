@@ -73,6 +73,9 @@ def add_input_arguments(parser: argparse.ArgumentParser, command: str, merge: bo
         action="store_true",
         help="in folders named, only the files git tracks (what is staged; the pre-commit hooks pass it)",
     )
+    parser.add_argument(
+        "--no-pch", action="store_true", help="parse Boost's headers in every translation unit, not once (pch = false)"
+    )
     if merge:
         parser.add_argument(
             "--facts",
@@ -112,6 +115,7 @@ def session_of(args: argparse.Namespace, extra: list[str], paths: list[str] | No
         cache=not args.no_cache,
         cache_dir=args.cache_dir,
         facts=getattr(args, "facts", None) or [],
+        precompile=not args.no_pch,
     )
 
 

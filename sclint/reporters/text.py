@@ -128,6 +128,8 @@ def verbose_lines(model: Model, in_scope: Callable[[str], bool]) -> list[str]:
         lines.append(f"sclint: left out {left} that git ignores or does not track: {first_five(model.left_out)}")
     for file, why in model.in_doubt:
         lines.append(f"sclint: parsed {file}, though it may not use Boost.Statechart: {why}")
+    for file, how in model.precompiled:
+        lines.append(f"sclint: {file}: {how}")
     notes: dict[str, list[str]] = {}
     for diagnostic in model.diagnostics:
         if diagnostic.severity == "note" and in_scope(diagnostic.file):

@@ -257,10 +257,10 @@ def test_a_changed_header_invalidates_the_units_that_include_it(project, tmp_pat
 def test_corrupt_entries_are_ignored_and_rebuilt(project, tmp_path):
     cache = tmp_path / "cache"
     expected = run_cached(project, cache).to_json()
-    entries = sorted(cache.glob("*/*.json"))
-    assert len(entries) == 2
-    entries[0].write_bytes(b"{ not json")
-    entries[1].write_bytes(b"")
+    spoilt = entries(cache)
+    assert len(spoilt) == 2
+    spoilt[0].write_bytes(b"{ not json")
+    spoilt[1].write_bytes(b"")
     again = run_cached(project, cache)
     assert again.from_cache == [] and again.to_json() == expected
     assert len(run_cached(project, cache).from_cache) == 2
@@ -400,7 +400,8 @@ def shared(filled, tmp_path):
 
 
 def entries(cache):
-    return sorted(cache.glob("*/*.json"))
+    """The facts entries, not those of the precompiled headers beside them (pch.py)."""
+    return sorted(p for p in cache.glob("*/*.json") if not p.with_suffix(".pch").exists())
 
 
 def test_a_planted_pickle_in_every_entry_never_runs(shared, tmp_path):

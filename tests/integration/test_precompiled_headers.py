@@ -1,0 +1,296 @@
+"""Precompiled headers (pch.py) change how fast a model comes, never the model.
+
+Analysed with and without precompiled headers, the models, every diagnostic, the files
+read and the findings must be the same: in ``make test``, Boost's examples as one
+project (the headers TUs share), the bundled machines (fixtures/document), the door
+project and the patterns of fixtures/real that ``QUICK_REAL`` names; with
+``SCLINT_SOAK=1`` (``make soak``), every fixture file and folder alone, each pattern of
+fixtures/real and each Boost example program.  The runs with headers keep
+them in a cache folder of this module's own, so that a TU that no other one of its run
+shares a preamble with gets a header too (none would be built for it with no cache),
+and each of them must say it was parsed with one.  Then the cache: a header kept for
+later runs is used only while it is this user's sclint's and whole; a corrupt, foreign
+or planted one is a miss, and a header it holds that changed makes it one too.
+``--no-cache`` builds the headers in a folder of the run's own and removes it.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+import os
+import shutil
+import tempfile
+from pathlib import Path
+
+import pytest
+
+from fixture_cases import CASES
+from in_process import run as run_cli
+from paths import BOOST_EXAMPLES, FIXTURES
+from sclint.analyzer import Request, analyze, pch
+from sclint.analyzer.flags import BUNDLED_BOOST
+from sclint.config import Config
+from sclint.lint import lint
+
+REAL = FIXTURES / "real"
+SOAK = os.environ.get("SCLINT_SOAK") == "1"
+
+
+def real_cases() -> list[tuple[str, tuple[Path, ...], tuple[str, ...]]]:
+    """Each pattern of fixtures/real with its include folder and flags, as test_real_fixtures
+    analyses it."""
+    cases = []
+    for case in sorted(p for p in REAL.iterdir() if p.is_dir()):
+        flags = case / "flags"
+        extra = ("-I", str(case / "include"), *(flags.read_text(encoding="utf-8").split() if flags.exists() else ()))
+        cases.append((f"real/{case.name}", tuple(sorted(case.rglob("*.cpp"))), extra))
+    return cases
+
+
+#: The patterns of fixtures/real that ``make test`` compares: Boost in the project's own
+#: folder, clang errors, headers that are missing (a preamble that ends there), a build's
+#: GCC flags, two TUs sharing a header.
+QUICK_REAL = {
+    "boost_folder",
+    "error_limit",
+    "missing_headers",
+    "events_from_missing_header",
+    "gcc_build",
+    "event_in_two_units",
+}
+
+
+def quick_cases() -> list[tuple[str, tuple[Path, ...], tuple[str, ...]]]:
+    cases = [("document", (FIXTURES / "document",), ())]
+    cases += [c for c in CASES if c[0] == "projects/door"]
+    if BOOST_EXAMPLES.is_dir():
+        cases.append(("boost-examples", (BOOST_EXAMPLES,), ()))
+    return cases + [c for c in real_cases() if c[0].removeprefix("real/") in QUICK_REAL]
+
+
+COMPARED = (CASES + real_cases()) if SOAK else quick_cases()
+
+
+def everything(model) -> dict:
+    """The model as ``sclint model`` gives it, with every diagnostic, the TUs and the
+    files it was built from."""
+    shown = model.to_json()
+    shown["diagnostics"] = [d.to_json() for d in model.diagnostics]
+    shown["files"], shown["inputs"], shown["failures"] = model.files, model.inputs, model.failures
+    return shown
+
+
+def analysed(paths, extra=(), precompile=True, **more):
+    request = Request(paths=[str(p) for p in paths], extra_args=list(extra), jobs=1, precompile=precompile, **more)
+    return analyze(request)
+
+
+@pytest.fixture(scope="module")
+def header_cache(tmp_path_factory):
+    """A cache folder for the runs with headers, and a user cache folder for its key:
+    headers of the same flags and preamble are built once for the module."""
+    folder = tmp_path_factory.mktemp("pch-cache")
+    with pytest.MonkeyPatch.context() as patch:
+        patch.setenv("XDG_CACHE_HOME", str(folder / "home"))
+        yield folder / "cache"
+
+
+@pytest.fixture(scope="module")
+def examples_with_headers(header_cache, tmp_path_factory):
+    """Boost's examples as one project with headers; a cache of their own, lest the
+    examples' programs alone (``make soak``) read their facts from it."""
+    return analysed([BOOST_EXAMPLES], cache_dir=tmp_path_factory.mktemp("examples-cache"))
+
+
+@pytest.mark.parametrize("paths, extra", [c[1:] for c in COMPARED], ids=[c[0] for c in COMPARED])
+def test_precompiled_headers_give_the_model_a_parse_without_them_gives(paths, extra, header_cache, request):
+    if paths == (BOOST_EXAMPLES,):
+        with_headers = request.getfixturevalue("examples_with_headers")
+    else:
+        with_headers = analysed(paths, extra, cache_dir=header_cache)
+    without = analysed(paths, extra, precompile=False)
+    assert everything(with_headers) == everything(without)
+    assert lint(with_headers, Config()) == lint(without, Config())
+    assert without.precompiled == []
+    assert not with_headers.from_cache  # parsed, each TU in one case alone
+    how = dict(with_headers.precompiled)
+    assert len(how) == len(with_headers.files)
+    # not a vacuous comparison: each TU that begins with Boost.Statechart's headers had one
+    assert [f for f, text in how.items() if "no Boost" not in text and not text.startswith("parsed with")] == []
+
+
+@pytest.mark.skipif(not BOOST_EXAMPLES.is_dir(), reason="Debian's libboost1.74-doc is not installed")
+def test_the_boost_examples_share_their_headers(examples_with_headers):
+    """The Camera TUs share one header, Keyboard's is StopWatch's two's, and the one TU
+    that does not begin with Boost.Statechart says so."""
+    how = {Path(file).name: text for file, text in examples_with_headers.precompiled}
+    assert len(how) == 13
+    camera = {"Camera.cpp", "Configuring.cpp", "Main.cpp", "Precompiled.cpp", "Shooting.cpp"}
+    assert all(how[file].endswith("shared by 5 translation units") for file in camera), how
+    assert how["Keyboard.cpp"].endswith("shared by 3 translation units")  # with StopWatch's two
+    assert how["Handcrafted.cpp"].startswith("no precompiled header: no Boost")
+    alone = {file for file, text in how.items() if "shared by" not in text} - {"Handcrafted.cpp"}
+    assert alone == {"Performance.cpp", "BitMachine.cpp"}, how  # each kept for later runs: a cache is used
+
+
+# -- the cache ---------------------------------------------------------------------------
+
+MACHINE = """\
+#include <boost/statechart/state_machine.hpp>
+#include <boost/statechart/simple_state.hpp>
+namespace sc = boost::statechart;
+struct Idle;
+struct Machine : sc::state_machine< Machine, Idle > {};
+struct Idle : sc::simple_state< Idle, Machine > {};
+"""
+
+
+@pytest.fixture
+def project(tmp_path, monkeypatch):
+    """A machine parsed with a copy of the bundled Boost declarations (quick to
+    precompile, and a header of it can change), a cache folder, and a user cache folder
+    of the test's own for the entries' key."""
+    monkeypatch.setenv("XDG_CACHE_HOME", str(tmp_path / "home"))
+    boost = tmp_path / "boost"
+    shutil.copytree(BUNDLED_BOOST, boost)
+    source = tmp_path / "src" / "machine.cpp"
+    source.parent.mkdir()
+    source.write_text(MACHINE)
+    # the same preamble: with no cache, a header is built only for two TUs or more
+    (tmp_path / "src" / "other.cpp").write_text(MACHINE.replace("Machine", "Other").replace("Idle", "Off"))
+    return source, ["-isystem", str(boost)], tmp_path / "cache"
+
+
+def run(project, touch: bool = False):
+    """A run over the project with its cache; ``touch``: the source changed first, so
+    that its facts are parsed again (and its header looked for)."""
+    source, extra, cache = project
+    if touch:
+        source.write_text(source.read_text() + "// again\n")
+    model = analysed([source], extra, cache_dir=cache)
+    (how,) = (text for _, text in model.precompiled)  # the other TU is not parsed: it is not named
+    return model, how
+
+
+def test_a_header_is_kept_for_the_next_run_and_used_from_a_folder_of_the_run(project):
+    first, how = run(project)
+    assert how.startswith("parsed with the precompiled header of <boost/statechart/state_machine.hpp>")
+    assert "kept" not in how
+    (header,) = project[2].rglob("*.pch")
+    again, how = run(project, touch=True)
+    assert "(kept from an earlier run)" in how
+    assert everything(again)["machines"] == everything(first)["machines"]
+    entry = json.loads(header.with_suffix(".json").read_text())
+    assert entry["size"] == header.stat().st_size
+    assert str(project[1][1]) in " ".join(entry["inputs"]["path"])  # it stamps the Boost headers it holds
+
+
+@pytest.mark.parametrize("damage", ["corrupt", "truncated", "planted", "foreign", "symlink"])
+def test_a_corrupt_foreign_or_planted_header_is_a_miss(project, damage, tmp_path, monkeypatch):
+    first, _ = run(project)
+    (header,) = project[2].rglob("*.pch")
+    entry_file = header.with_suffix(".json")
+    entry = json.loads(entry_file.read_text())
+    if damage == "corrupt":  # same size, other bytes
+        header.write_bytes(bytes(header.stat().st_size))
+    elif damage == "truncated":
+        header.write_bytes(header.read_bytes()[:1000])
+    elif damage in ("planted", "foreign"):
+        # a header and an entry that names its size and hash: what a stranger can write,
+        # but not the keyed hash of this user's key (a planted one has none of its own)
+        header.write_bytes(b"CPCH" + bytes(5000))
+        entry["size"], entry["sha256"] = 5004, hashlib.sha256(header.read_bytes()).hexdigest()
+        entry["mac"] = "0" * 64 if damage == "planted" else other_users_mac(entry, tmp_path, monkeypatch)
+        entry_file.write_text(json.dumps(entry))
+    else:
+        outside = tmp_path / "outside.pch"
+        outside.write_bytes(header.read_bytes())
+        header.unlink()
+        header.symlink_to(outside)
+    again, how = run(project, touch=True)
+    assert "kept" not in how and how.startswith("parsed with the precompiled header")
+    assert everything(again)["machines"] == everything(first)["machines"]
+    assert not header.is_symlink()  # replaced by this run's own header, never written through
+    assert json.loads(entry_file.read_text())["sha256"] == hashlib.sha256(header.read_bytes()).hexdigest()
+    if damage == "symlink":
+        assert (tmp_path / "outside.pch").read_bytes()[:4] == b"CPCH"  # untouched
+
+
+def other_users_mac(entry: dict, tmp_path: Path, monkeypatch) -> str:
+    """The keyed hash another user's sclint would give ``entry``."""
+    monkeypatch.setenv("XDG_CACHE_HOME", str(tmp_path / "other-home"))
+    from sclint.analyzer.cache import FactsCache
+
+    mac = pch.HeaderCache(FactsCache(tmp_path / "unused"), pch.user_key())._mac(entry)
+    monkeypatch.setenv("XDG_CACHE_HOME", str(tmp_path / "home"))
+    return mac
+
+
+def test_a_header_of_a_changed_boost_header_is_built_again(project):
+    first, _ = run(project)
+    simple_state = Path(project[1][1]) / "boost" / "statechart" / "simple_state.hpp"
+    simple_state.write_text(simple_state.read_text() + "\n// changed\n")
+    _, how = run(project, touch=True)
+    assert "kept" not in how
+    _, how = run(project, touch=True)
+    assert "(kept from an earlier run)" in how
+
+
+def test_without_a_key_only_this_user_can_read_no_header_is_kept(project, tmp_path):
+    run(project)
+    key = tmp_path / "home" / "sclint" / "pch.key"
+    key.chmod(0o644)
+    _, how = run(project, touch=True)
+    assert "kept" not in how
+    assert list(project[2].rglob("*.pch"))  # the earlier one, left as it was
+
+
+def test_no_cache_builds_the_headers_in_a_folder_of_the_run_and_removes_it(project, tmp_path, monkeypatch):
+    scratch = tmp_path / "tmp"
+    scratch.mkdir()
+    monkeypatch.setattr(tempfile, "tempdir", str(scratch))
+    source, extra, cache = project
+    model = analysed([source.parent], extra)
+    assert [text for _, text in model.precompiled] == [
+        "parsed with the precompiled header of <boost/statechart/state_machine.hpp> and 1 more #includes, "
+        "shared by 2 translation units"
+    ] * 2
+    assert list(scratch.iterdir()) == []
+    assert not cache.exists()
+
+
+def test_a_header_clang_does_not_take_is_parsed_without(project, monkeypatch):
+    """A header clang rejects when the TU loads it (here: not a header at all): the TU is
+    parsed again without it, with the same facts, and -v says why."""
+    built = pch.build
+
+    def broken(header):
+        result = built(header)
+        Path(result.path).write_bytes(b"not a precompiled header")
+        return result
+
+    monkeypatch.setattr(pch, "build", broken)
+    source, extra, _ = project
+    model = analysed([source.parent], extra)
+    assert {text for _, text in model.precompiled} == {
+        "parsed without its precompiled header: clang did not take it (the parse with it failed)"
+    }
+    assert everything(model) == everything(analysed([source.parent], extra, precompile=False))
+
+
+def test_v_says_which_header_each_tu_used_and_no_pch_or_pch_false_turn_them_off(project, capsys, monkeypatch):
+    source, extra, _ = project
+    monkeypatch.chdir(source.parent.parent)
+    check = ["check", "-v", "--no-cache", "src"]
+    code, out, err = run_cli(capsys, *check, "--", *extra)
+    header = "the precompiled header of <boost/statechart/state_machine.hpp> and 1 more #includes"
+    said = [line for line in err.splitlines() if "precompiled" in line]
+    assert said == [
+        f"sclint: src/{name}: parsed with {header}, shared by 2 translation units"
+        for name in ("machine.cpp", "other.cpp")
+    ]
+    without = (code, out, "\n".join(line for line in err.splitlines() if line not in said) + "\n")
+    assert run_cli(capsys, *check, "--no-pch", "--", *extra) == without
+    (source.parent.parent / ".sclint.toml").write_text("pch = false\n")
+    assert run_cli(capsys, *check, "--", *extra) == without

@@ -1,6 +1,6 @@
-"""The language server's latency after a save, and its memory over many edits.
+"""The language server's latency after a save and after an edit, and its memory over many edits.
 
-    python bench/lsp.py [--saves 7] [--edits 200]
+    python bench/lsp.py [--saves 7] [--edits 200] [--body-edits 9] [--against DIR]
 
 On a copy of the door project (fixtures/projects/door, two TUs, a compile database,
 the system's Boost), with ``sclint lsp`` driven over stdio by pytest-lsp's client:
@@ -13,8 +13,17 @@ the system's Boost), with ``sclint lsp`` driven over stdio by pytest-lsp's clien
     database's flags.  Medians, and the ratio of the save latency to the analyzer's parse.
 (b) memory: ``--edits`` didChange edits of src/closed.cpp, unsaved, each waited for
     (its diagnostics published) so that every edit is analysed; the server's RSS
-    (VmRSS of the server process; the parses run in forked workers that exit) before,
-    at the largest, and after.
+    (VmRSS of the server process; the batch's parses run in forked workers that exit)
+    before, at the largest, and after, and that of the worker keeping the open file's
+    translation unit (sclint/analyzer/kept.py) at the largest.
+(c) an edit in a function body: a server with a cold cache opens src/closed.cpp (first
+    open: until its diagnostics), then ``--body-edits`` times a statement is added inside
+    ``Closed::react``'s body, unsaved, each timed from didChange to that file's
+    diagnostics; the first edit apart (the kept unit may still be building its
+    preamble), the median of the others against the median of one analyzer parse of the
+    same text (``analyze_one`` with it unsaved, in this process).  With ``--against DIR``
+    (a checkout of another commit), (c) again with DIR's sclint as the server (its
+    package put first on PYTHONPATH), in the same run.
 
 Benchmarks are not tests: nothing here asserts a time.
 """
@@ -77,6 +86,15 @@ async def wait_for_uri(client, uri: str) -> None:
         params = await client.wait_for_notification(types.TEXT_DOCUMENT_PUBLISH_DIAGNOSTICS)
         if params.uri == uri:
             return
+
+
+def children_rss_mb(pid: int) -> float:
+    """The RSS of ``pid``'s child processes (the kept units' workers)."""
+    total = 0.0
+    for task in os.listdir(f"/proc/{pid}/task"):
+        with open(f"/proc/{pid}/task/{task}/children") as children:
+            total += sum(rss_mb(int(child)) for child in children.read().split())
+    return total
 
 
 async def start_server(project: Path, env: dict, debounce_ms: int):
@@ -148,17 +166,45 @@ async def memory_over_edits(project: Path, env: dict, edits: int) -> None:
     pid = client._server.pid
     await diagnostics_after(client, uri, opened(client, uri, text))
     before = largest = rss_mb(pid)
+    kept = 0.0
     started = time.perf_counter()
     for edit in range(edits):
         edited = text + f"// unsaved edit {edit}\n"
         await diagnostics_after(client, uri, changed(client, uri, edit + 2, edited, save=False))
-        largest = max(largest, rss_mb(pid))
+        largest, kept = max(largest, rss_mb(pid)), max(kept, children_rss_mb(pid))
     after = rss_mb(pid)
     await client.shutdown_session()
     await client.stop()
     print(
         f"(b) {edits} unsaved edits, each analysed, in {time.perf_counter() - started:.0f} s; server RSS "
-        f"{before:.0f} MB before, {largest:.0f} MB at most, {after:.0f} MB after (target < 300 MB)"
+        f"{before:.0f} MB before, {largest:.0f} MB at most, {after:.0f} MB after (target < 300 MB); "
+        f"the kept unit's worker {kept:.0f} MB at most"
+    )
+
+
+async def body_edits(project: Path, env: dict, edits: int, label: str) -> None:
+    closed = project / "src" / "closed.cpp"
+    uri, text = closed.as_uri(), closed.read_text()
+    body = "    return transit< Locked >();"
+    client = await start_server(project, env, 0)  # every edit analysed
+    first = await diagnostics_after(client, uri, opened(client, uri, text))
+    [command] = [c for c in plan(Request(build_dir=str(project))) if c.file == str(closed)]
+    latencies, parses = [], []
+    for edit in range(edits):
+        edited = text.replace(body, f"    int step{edit} = {edit}; (void)step{edit};\n{body}")
+        latencies.append(await diagnostics_after(client, uri, changed(client, uri, edit + 2, edited, save=False)))
+        started = time.perf_counter()
+        facts = analyze_one(command, unsaved={str(closed): edited})
+        assert isinstance(facts, TUFacts) and facts.states, facts
+        parses.append(time.perf_counter() - started)
+    await client.shutdown_session()
+    await client.stop()
+    edit_s, parse_s = statistics.median(latencies[1:]), statistics.median(parses)
+    print(
+        f"(c) {label}: first open {first:.2f} s; first edit in a body {latencies[0]:.2f} s; the next "
+        f"{edits - 1}, median didChange -> diagnostics {edit_s:.3f} s; one analyzer parse {parse_s:.3f} s; "
+        f"ratio {edit_s / parse_s:.2f}x (target <= 0.35x)",
+        flush=True,
     )
 
 
@@ -166,14 +212,26 @@ async def run(args) -> None:
     with tempfile.TemporaryDirectory() as folder:
         project = make_project(Path(folder))
         env = {**os.environ, "SCLINT_CACHE_DIR": str(Path(folder) / "cache")}
-        await save_latency(project, env, args.saves)
-        await memory_over_edits(project, env, args.edits)
+        if args.saves:
+            await save_latency(project, env, args.saves)
+        if args.edits:
+            await memory_over_edits(project, env, args.edits)
+        servers = {"this checkout": env}
+        if args.against:
+            path = os.pathsep.join(filter(None, [str(Path(args.against).resolve()), env.get("PYTHONPATH")]))
+            servers[args.against] = {**env, "PYTHONPATH": path}
+        for number, (label, server_env) in enumerate(servers.items()):
+            cache = {"SCLINT_CACHE_DIR": str(Path(folder) / f"body-cache-{number}")}  # cold for each
+            project = make_project(Path(folder) / f"body-{number}")
+            await body_edits(project, {**server_env, **cache}, args.body_edits, label)
 
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--saves", type=int, default=7)
     parser.add_argument("--edits", type=int, default=200)
+    parser.add_argument("--body-edits", type=int, default=9)
+    parser.add_argument("--against", metavar="DIR", help="also time (c) with the sclint of this checkout")
     asyncio.run(run(parser.parse_args()))
 
 

@@ -27,6 +27,7 @@ from sclint.analyzer import Request, in_scope, plan, report_scope
 from sclint.config import Config, check_selectors, find_config, load_config
 
 if TYPE_CHECKING:
+    from sclint.analyzer.kept import KeptUnits
     from sclint.model import Model
 
 
@@ -107,13 +108,15 @@ def prepare(
     facts: list[str] | tuple[str, ...] = (),
     unsaved: dict[str, str] | None = None,
     precompile: bool = True,
+    kept: KeptUnits | None = None,
 ) -> Session:
     """The session of a command on ``paths``.  ``cache``: read and write the facts
     cache (in ``cache_dir``, else ``$SCLINT_CACHE_DIR``, else ``.sclint_cache``);
     ``facts``: the files of ``sclint facts`` to merge instead of analysing;
     ``unsaved``: an editor's text of files that differ from the disk's;
-    ``tracked_only``: folders give the files git tracks only.
-    ``precompile``: parse with precompiled headers unless the file's ``pch`` is false.
+    ``tracked_only``: folders give the files git tracks only;
+    ``precompile``: parse with precompiled headers unless the file's ``pch`` is false;
+    ``kept``: the editor's kept translation units (``Request.kept``).
 
     Raises a ``UserError`` for a configuration sclint cannot use, and
     ``NothingToAnalyse`` when the configuration excludes every input."""
@@ -135,6 +138,7 @@ def prepare(
         facts=list(facts),
         unsaved=dict(unsaved or {}),
         precompile=precompile and config.pch,
+        kept=kept,
     )
     if config.exclude and not request.facts:  # the shards' files are of the TUs left
         request.exclude = config.excluded

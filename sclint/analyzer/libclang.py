@@ -34,6 +34,9 @@ PARSE_OPTIONS = KEEP_GOING
 #: headers are skipped too, so the extractor says when it met one (and the TU is parsed
 #: again in full): react() bodies and posted events live there.
 SKIP_PREAMBLE_BODIES = 0x40 | 0x800 | 0x04 | 0x100
+#: CXTranslationUnit_PrecompiledPreamble: an open file's unit (kept.py) precompiles its
+#: preamble on its first reparse, and its later reparses reuse it.
+PRECOMPILED_PREAMBLE = 0x04
 #: A precompiled header of system and Boost headers (pch.py): ForSerialization, with
 #: the function bodies, whose instantiation errors a TU's parse reports (bench/RESULTS.md
 #: has what skipping them would save, and why it is not done).

@@ -7,8 +7,12 @@ import os
 from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 from sclint import UserError
+
+if TYPE_CHECKING:
+    from sclint.analyzer.kept import KeptUnits
 
 SOURCE_SUFFIXES = (".cpp", ".cc", ".cxx", ".c++", ".C", ".cp")
 HEADER_SUFFIXES = (".hpp", ".h", ".hh", ".hxx", ".h++", ".ipp", ".inl", ".tpp", ".txx")
@@ -55,6 +59,9 @@ class Request:
     #: only waits for its workers then (the CLI imports the rules and networkx that its
     #: findings need, a good share of a start).  Called once, and only when something is parsed.
     while_parsing: Callable[[], object] | None = field(default=None, repr=False, compare=False)
+    #: The editor's kept translation units (kept.py): the TUs of the paths (the files it has
+    #: open) are parsed there, and reparsed on the next edit; None: every TU in a worker.
+    kept: KeptUnits | None = field(default=None, repr=False, compare=False)
 
 
 def display_path(path: str, root: str) -> str:

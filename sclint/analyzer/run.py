@@ -63,6 +63,8 @@ class Analysis:
 
         commands, unsaved = self.commands, self.request.unsaved
         todo = self.take_from_cache(numbers)
+        if self.request.kept:
+            self.keep_open(numbers)
         self.report_progress()
         # an unsaved TU is always parsed; the pre-filter reads the editor's text of the headers
         screened = [n for n in todo if commands[n].file not in unsaved]
@@ -100,6 +102,17 @@ class Analysis:
                 reached.update((result.file, *result.includes))
         return reached
 
+    def keep_open(self, numbers) -> None:
+        """The editor's kept units: those of files it closed go, and those of open files
+        whose facts came from the cache are parsed in the background, so that an edit
+        reparses them."""
+        kept, commands = self.request.kept, self.commands
+        open_files = {os.path.abspath(path) for path in self.request.paths}
+        kept.keep({commands[n].file for n in numbers} & open_files)
+        for number in self.from_cache:
+            if commands[number].file in open_files:
+                kept.warm(commands[number], self.request.unsaved)
+
     def parse_named_and_skip(self, screening: Screening) -> None:
         """After the pre-filter's TUs: those that name a class of the results (they may post
         its event), then the others are skipped, with no facts."""
@@ -124,9 +137,16 @@ class Analysis:
             # Load the bindings and libclang.so here, once: every worker is forked from this
             # process and inherits them, instead of each paying the import.
             import sclint.analyzer.extract  # noqa: F401
+        kept, open_files = self.request.kept, {os.path.abspath(path) for path in self.request.paths}
+        in_editor = [n for n in numbers if kept and self.commands[n].file in open_files]
+        for number in in_editor:
+            kept.submit(self.commands[number], self.request.unsaved)
+        others = [n for n in numbers if n not in in_editor]
         with contextlib.ExitStack() as folder:
-            headers = self.precompiled(numbers, folder) if self.request.precompile and numbers else {}
-            self.parse_with(numbers, headers)
+            headers = self.precompiled(others, folder) if self.request.precompile and others else {}
+            self.parse_with(others, headers)
+        for number in in_editor:
+            self.took(number, kept.result(self.commands[number], self.request.tu_timeout))
 
     def parse_with(self, numbers: list[int], headers: dict[str, Use]) -> None:
         """Parse the TUs ``numbers``, each with its precompiled header of ``headers``."""

@@ -56,13 +56,18 @@ def interrupts_held():
         signal.pthread_sigmask(signal.SIG_SETMASK, held)
 
 
-def _child(command: Task, analyze_one: Callable, conn: Connection) -> None:
-    # Ctrl-C is the parent's to handle: it stops the children itself; and a crash is
-    # the parent's to report, as a Failure, without a dump from an inherited faulthandler.
+def become_worker() -> None:
+    """A forked worker's signals: Ctrl-C is the parent's to handle (it stops the
+    children itself); and a crash is the parent's to report, as a Failure, without a
+    dump from an inherited faulthandler."""
     signal.signal(signal.SIGINT, signal.SIG_IGN)
     signal.signal(signal.SIGTERM, signal.SIG_DFL)  # not the parent's handler: a TERM ends a worker
     signal.pthread_sigmask(signal.SIG_UNBLOCK, INTERRUPTS)  # held by the parent while it forked
     faulthandler.disable()
+
+
+def _child(command: Task, analyze_one: Callable, conn: Connection) -> None:
+    become_worker()
     try:
         result = analyze_one(command)
     except BaseException as err:  # a bug in sclint must not lose the other TUs either

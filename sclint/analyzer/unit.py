@@ -163,6 +163,51 @@ def refused_flag(args: list[str]) -> str | None:
     return None
 
 
+class KeptParse:
+    """An open file's translation unit, kept between its analyses (kept.py): parsed
+    first as any TU is, then reparsed with libclang's precompiled preamble, which its
+    first reparse builds (``build_preamble``, in the background)."""
+
+    def __init__(self, command: CompileCommand):
+        self.command = command
+        self.tu = None
+        self.flags: Flags | None = None
+        self.preamble_pending = False
+
+    def facts(self, unsaved: dict[str, str]) -> TUFacts | Failure:
+        from sclint.analyzer import libclang
+        from sclint.analyzer.extract import Extractor
+
+        failure = unreadable(self.command, unsaved)
+        if failure:
+            return failure
+        try:
+            if self.tu is None:
+                self.flags = Flags.asked(parse_arguments(self.command))  # a reparse drops clang's word on them
+                options = libclang.PARSE_OPTIONS | libclang.PRECOMPILED_PREAMBLE
+                self.tu = libclang.index().parse(
+                    self.command.file, self.flags.args, unsaved_files=list(unsaved.items()), options=options
+                )
+                self.preamble_pending = True
+            else:
+                self.tu.reparse(list(unsaved.items()))
+                self.preamble_pending = False
+            facts = Extractor(self.tu, unsaved=unsaved).run()
+        except Exception as err:  # libclang reports a failed parse as a bare error
+            self.tu = None
+            return Failure(self.command.file, f"clang could not parse it ({err})")
+        assert self.flags is not None
+        return self.flags.finished(facts, dropped=not self.preamble_pending)
+
+    def build_preamble(self, unsaved: dict[str, str]) -> None:
+        """Reparse now, which builds the preamble, so that the next edit reuses it."""
+        try:
+            self.tu.reparse(list(unsaved.items()))
+        except Exception:  # the next analysis parses anew and says what clang said
+            self.tu = None
+        self.preamble_pending = False
+
+
 def extracted_with(use: Use, file: str, args: list[str], unsaved: dict[str, str] | None) -> tuple[TUFacts | None, str]:
     """(the facts of a parse with the precompiled header, ""), or (None, why not): the
     TU is then parsed without it.  The header's files join the TU's includes, and its

@@ -9,6 +9,7 @@ from dataclasses import dataclass, field
 
 from sclint import UserError, suppress
 from sclint.analyzer import analyze
+from sclint.analyzer.kept import KeptUnits
 from sclint.analyzer.runner import default_jobs
 from sclint.findings import Finding
 from sclint.lint import lint
@@ -71,6 +72,10 @@ def text_of(texts: dict[str, str], path: str) -> str:
     return texts[path] if path in texts else suppress.read_source(path)
 
 
+#: The open files' translation units, kept parsed between edits (analyzer/kept.py).
+KEPT = KeptUnits()
+
+
 def run_analysis(texts: dict[str, str], settings: Settings) -> Snapshot:
     """The model and findings of the open documents, as ``sclint check`` on them would
     give, with the editor's text of those that differ from the file on disk."""
@@ -84,6 +89,7 @@ def run_analysis(texts: dict[str, str], settings: Settings) -> Snapshot:
             extra_args=settings.flags,
             jobs=default_jobs(),
             unsaved=unsaved,
+            kept=KEPT,
         )
         model = analyze(session.request)
         findings = lint(model, session.config, read_source=lambda path: text_of(texts, path))

@@ -1,0 +1,208 @@
+"""Precompiled headers (sclint/analyzer/pch.py): issue 31's targets, with and without
+them, against ``clang++ -fsyntax-only``, in one run.
+
+    python bench/pch.py [--repeat 3] [--lsp-edits 9] [--against DIR] [--per-tu]
+
+Round robin, each figure the median of --repeat rounds (wall and CPU seconds: user +
+system of each process and the children it waited for), the sclint timed being this
+checkout installed as pip installs it for a user (startup.installed):
+
+(1) Boost's 13 example TUs in one compile database: clang on each TU, one after the
+    other; ``sclint check -p DB --no-cache --jobs 1`` with ``--no-pch`` and without.
+(2) the same examples one folder per invocation (7 calls): clang on each source;
+    ``sclint check FOLDER --no-cache --jobs 1`` with ``--no-pch`` and without.
+(3) the mixed project (bench/generate.py --tus 2 --plain 120) and the 2,000-TU one
+    (--tus 20 --plain 1980): clang on the statechart TUs; ``sclint check -p --no-cache
+    --jobs 1`` with ``--no-pch`` and without (the 2,000 one round only); peak RSS of any
+    process of a cold ``--jobs 2`` run with headers.
+(4) the language server: ``bench/lsp.py`` (c), an edit inside a function body, and its
+    first open; with ``--against DIR`` (a checkout before this work, e.g. ``git archive
+    main | tar -x -C DIR``) DIR's server too, in the same run; and (b) over 30 edits,
+    the kept unit's worker's memory.
+
+``--per-tu`` adds, for each example TU in this process, once, what a header of its own saves
+and costs: its parse as sclint makes it without one (``full``), the build of a header
+of its preamble (parse and save) with the function bodies and with them skipped, its
+parse with each, and the header's size.  Benchmarks are not tests: nothing here asserts
+a time.
+"""
+
+from __future__ import annotations
+
+import argparse
+import fnmatch
+import os
+import shutil
+import statistics
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(ROOT))
+
+from run import CPU, database_for_sources, timed  # noqa: E402
+from sclint.analyzer.compdb import load_database  # noqa: E402
+from startup import EXAMPLES, installed  # noqa: E402
+
+SCLINT_CASES = {"no pch": ["--no-pch"], "pch": []}
+
+
+def clang_argvs(project: Path, clang: str, baseline: str) -> list[tuple[list[str], Path]]:
+    return [
+        ([clang, "-fsyntax-only", *c.args, c.file], Path(c.directory))
+        for c in load_database(project / "compile_commands.json")
+        if fnmatch.fnmatch(os.path.basename(c.file), baseline)
+    ]
+
+
+def rounds(runs: dict[str, list[tuple[list[str], Path]]], repeat: int) -> dict[str, tuple[list[float], list[float]]]:
+    """Each named run (a list of commands, timed as one) once a round, round robin:
+    {name: (wall seconds of each round, CPU seconds of each round)}."""
+    times = {name: ([], []) for name in runs}
+    for _ in range(repeat):
+        for name, argvs in runs.items():
+            CPU.clear()
+            times[name][0].append(sum(timed(argv, cwd)[0] for argv, cwd in argvs))
+            times[name][1].append(sum(CPU))
+    return times
+
+
+def table(title: str, times: dict[str, tuple[list[float], list[float]]]) -> None:
+    print(f"\n{title}")
+    print("| run | wall s | ratio | CPU s | ratio | wall of each round |")
+    print("| --- | ---: | ---: | ---: | ---: | --- |")
+    base_wall, base_cpu = (statistics.median(x) for x in times["clang"])
+    for name, (wall, cpu) in times.items():
+        w, c = statistics.median(wall), statistics.median(cpu)
+        each = " / ".join(f"{t:.2f}" for t in wall)
+        print(f"| {name} | {w:.2f} | {w / base_wall:.3f} | {c:.2f} | {c / base_cpu:.3f} | {each} |", flush=True)
+
+
+def database_runs(sclint: Path, project: Path, clang: str, baseline: str) -> dict:
+    check = [str(sclint), "check", "-p", str(project), "--exit-zero", "--no-cache", "--jobs", "1"]
+    runs = {"clang": clang_argvs(project, clang, baseline)}
+    runs.update(
+        {f"sclint check -p --jobs 1, {name}": [([*check, *more], project)] for name, more in SCLINT_CASES.items()}
+    )
+    return runs
+
+
+def folder_runs(sclint: Path, clang: str) -> dict:
+    folders = sorted(p for p in EXAMPLES.iterdir() if p.is_dir() and any(p.glob("*.cpp")))
+    runs = {
+        "clang": [
+            ([clang, "-fsyntax-only", "-std=c++17", str(c)], c.parent) for f in folders for c in sorted(f.glob("*.cpp"))
+        ]
+    }
+    for name, more in SCLINT_CASES.items():
+        check = [str(sclint), "check", "--exit-zero", "--no-cache", "--jobs", "1", *more]
+        runs[f"sclint check FOLDER --jobs 1, {name} (7 calls)"] = [([*check, str(f)], f) for f in folders]
+    return runs
+
+
+def generated(scratch: Path, name: str, tus: int, plain: int) -> Path:
+    project = scratch / name
+    subprocess.run(
+        [sys.executable, str(ROOT / "bench" / "generate.py"), str(project), "--tus", str(tus), "--plain", str(plain)],
+        check=True,
+        capture_output=True,
+    )
+    return project
+
+
+def per_tu(repeat: int) -> None:
+    from sclint.analyzer import Request, libclang, pch, plan
+    from sclint.analyzer.extract import Extractor
+    from sclint.analyzer.flags import parse_arguments
+    from sclint.analyzer.prefilter import Prefilter
+    from sclint.analyzer.unit import analyze_one
+
+    def median_seconds(work, *args) -> float:
+        times = []
+        for _ in range(repeat):
+            started = time.perf_counter()
+            work(*args)
+            times.append(time.perf_counter() - started)
+        return statistics.median(times)
+
+    def build(header: pch.Header, skip_bodies: bool) -> None:
+        options = libclang.PRECOMPILE_OPTIONS | (0x40 if skip_bodies else 0)  # CXTranslationUnit_SkipFunctionBodies
+        sources = [(header.file, header.source)]
+        libclang.index().parse(header.file, list(header.args), unsaved_files=sources, options=options).save(
+            header.output
+        )
+
+    def with_header(command, use: pch.Use) -> None:
+        args = [*parse_arguments(command), "-include-pch", use.header.path]
+        Extractor(libclang.parse(command.file, args, unsaved=dict(use.texts))).run()
+
+    commands = plan(Request(paths=[str(EXAMPLES)]))
+    folder, prefilter = tempfile.mkdtemp(prefix="sclint-bench-pch-"), Prefilter()
+    print(f"\nEach example TU with a header of its own, in this process ({repeat} run each)")
+    print("| TU | full | build, bodies | with it | build, no bodies | with it | header MB |")
+    print("| --- | ---: | ---: | ---: | ---: | ---: | ---: |")
+    for number, command in enumerate(commands):
+        name = os.path.relpath(command.file, EXAMPLES)
+        planned = pch.plan_headers(commands, [number], prefilter, folder)
+        if number not in planned.uses:
+            print(f"| {name} | no header: {planned.none[number]} |")
+            continue
+        header = planned.headers[planned.uses[number]]
+        use = pch.Use(pch.Precompiled(header.output, header.label, frozenset()), planned.texts[number])
+        row = [median_seconds(analyze_one, command, "auto", False)]
+        size = 0.0
+        for skip in (False, True):
+            row.append(median_seconds(build, header, skip))
+            size = size or os.path.getsize(header.output) / 1e6
+            row.append(median_seconds(with_header, command, use))
+        print(f"| {name} | " + " | ".join(f"{value:.2f}" for value in row) + f" | {size:.1f} |", flush=True)
+    shutil.rmtree(folder, ignore_errors=True)
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--repeat", type=int, default=3)
+    parser.add_argument("--lsp-edits", type=int, default=9, help="edits in a function body, for (4)")
+    parser.add_argument("--against", metavar="DIR", help="for (4): also time the language server of this checkout")
+    parser.add_argument("--clang", default=shutil.which("clang++") or "clang++")
+    parser.add_argument("--per-tu", action="store_true", help="also what a header saves and costs each example TU")
+    args = parser.parse_args()
+    scratch = Path(tempfile.mkdtemp(prefix="sclint-bench-pch-"))
+    try:
+        sclint = installed(scratch)
+        examples = database_for_sources(EXAMPLES, scratch / "examples")
+        print(f"load average at the start: {os.getloadavg()[0]:.1f}")
+        table(
+            f"(1) Boost's 13 example TUs, one database (medians of {args.repeat})",
+            rounds(database_runs(sclint, examples, args.clang, "*"), args.repeat),
+        )
+        table(
+            f"(2) the examples one folder per invocation (medians of {args.repeat})",
+            rounds(folder_runs(sclint, args.clang), args.repeat),
+        )
+        for name, tus, plain, repeat in (("mixed", 2, 120, args.repeat), ("p2000", 20, 1980, 1)):
+            project = generated(scratch, name, tus, plain)
+            table(
+                f"(3) {tus + plain} TUs, clang on the {tus} statechart ones (medians of {repeat})",
+                rounds(database_runs(sclint, project, args.clang, "unit_*.cpp"), repeat),
+            )
+            _, peak = timed(
+                [str(sclint), "check", "-p", str(project), "--exit-zero", "--no-cache", "--jobs", "2"], project
+            )
+            print(f"peak RSS of a cold --jobs 2 run with headers: {peak / 1024:.0f} MiB")
+        print("\n(4) the language server (bench/lsp.py)", flush=True)
+        lsp = [sys.executable, str(ROOT / "bench" / "lsp.py"), "--saves", "0", "--edits", "30"]
+        lsp += ["--body-edits", str(args.lsp_edits), *(["--against", args.against] if args.against else [])]
+        subprocess.run(lsp, check=True)
+        if args.per_tu:
+            per_tu(1)
+        print(f"load average at the end: {os.getloadavg()[0]:.1f}")
+    finally:
+        shutil.rmtree(scratch, ignore_errors=True)
+
+
+if __name__ == "__main__":
+    main()

@@ -11,6 +11,7 @@ import ctypes
 import hashlib
 import os
 import sys
+from collections.abc import Mapping
 
 from clang import cindex
 
@@ -64,7 +65,7 @@ def version() -> str:
 
 
 def parse(
-    path: str, args: list[str], skip_preamble_bodies: bool = False, unsaved: dict[str, str] | None = None
+    path: str, args: list[str], skip_preamble_bodies: bool = False, unsaved: Mapping[str, str | bytes] | None = None
 ) -> cindex.TranslationUnit:
     """``unsaved``: the text of files as an editor holds them (by absolute path), read
     by clang instead of the files on disk."""

@@ -49,7 +49,7 @@ from dataclasses import dataclass, field
 
 from sclint import __version__
 from sclint.analyzer import factsdata
-from sclint.analyzer.cache import CacheFolder, analyzer_digest
+from sclint.analyzer.cache import FactsCache, analyzer_digest
 from sclint.analyzer.compdb import CompileCommand
 from sclint.analyzer.factsdata import FactsDataError
 from sclint.analyzer.flags import parse_arguments
@@ -171,25 +171,25 @@ def plan_headers(
         if why:
             plan.none[number] = why
     counts: dict[tuple, int] = {}
-    for args, preamble in preambles.values():
+    for flags, preamble in preambles.values():
         texts = tuple(d.text for d in preamble.directives)
         for end in range(preamble.anchor() or 0, len(texts) + 1):
-            counts[args, texts[:end]] = counts.get((args, texts[:end]), 0) + 1
+            counts[flags, texts[:end]] = counts.get((flags, texts[:end]), 0) + 1
     cwd = os.getcwd()
-    for number, (args, preamble) in preambles.items():
+    for number, (flags, preamble) in preambles.items():
         texts = tuple(d.text for d in preamble.directives)
         ends = [e for e in range(preamble.anchor() or 0, len(texts) + 1) if preamble.directives[e - 1].header]
-        end = max(ends, key=lambda e: (counts[args, texts[:e]], e))
-        if counts[args, texts[:end]] == 1 and not alone:
+        end = max(ends, key=lambda e: (counts[flags, texts[:e]], e))
+        if counts[flags, texts[:end]] == 1 and not alone:
             plan.none[number] = "no other translation unit begins as it does, and with no cache a header is for one run"
             continue
         source = preamble.source(end)
-        key = hashlib.sha256("\0".join((cwd, *args, "")).encode("utf-8", "surrogateescape") + source).hexdigest()
+        key = hashlib.sha256("\0".join((cwd, *flags, "")).encode("utf-8", "surrogateescape") + source).hexdigest()
         if key not in plan.headers:
             included = [d.header for d in preamble.directives[:end] if d.header]
             label = f"<{included[0]}>" + (f" and {len(included) - 1} more #includes" if len(included) > 1 else "")
             file = os.path.join(folder, f"{key[:32]}.hpp")
-            plan.headers[key] = Header(file, key, args, source, label)
+            plan.headers[key] = Header(file, key, flags, source, label)
         plan.uses[number] = key
         plan.texts[number] = preamble.blanked(end)
         plan.shared[key] = plan.shared.get(key, 0) + 1
@@ -293,7 +293,7 @@ class HeaderCache:
     """Precompiled headers kept between runs in the cache folder (see the module's doc):
     ``<key>.json``, the entry, and ``<key>.pch``, the header, side by side."""
 
-    def __init__(self, folder: CacheFolder, key: bytes):
+    def __init__(self, folder: FactsCache, key: bytes):
         from sclint.analyzer.libclang import version
 
         self.folder, self._key = folder, key

@@ -143,7 +143,8 @@ def logical_lines(text: str) -> Iterator[tuple[int, int, int, str, bool]]:
 def _without_comments(line: str, in_comment: bool) -> tuple[str, bool]:
     """``line`` less its comments (each one space, as the preprocessor makes it), and
     whether a block comment is still open at its end."""
-    out, at, quote = [], 0, ""
+    out: list[str] = []
+    at, quote = 0, ""
     while at < len(line):
         if in_comment:
             end = line.find("*/", at)

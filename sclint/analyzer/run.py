@@ -107,6 +107,7 @@ class Analysis:
         whose facts came from the cache are parsed in the background, so that an edit
         reparses them."""
         kept, commands = self.request.kept, self.commands
+        assert kept is not None  # run() calls this for the editor's analyses only
         open_files = {os.path.abspath(path) for path in self.request.paths}
         kept.keep({commands[n].file for n in numbers} & open_files)
         for number in self.from_cache:
@@ -140,12 +141,14 @@ class Analysis:
         kept, open_files = self.request.kept, {os.path.abspath(path) for path in self.request.paths}
         in_editor = [n for n in numbers if kept and self.commands[n].file in open_files]
         for number in in_editor:
+            assert kept is not None  # in_editor is empty without it
             kept.submit(self.commands[number], self.request.unsaved)
         others = [n for n in numbers if n not in in_editor]
         with contextlib.ExitStack() as folder:
             headers = self.precompiled(others, folder) if self.request.precompile and others else {}
             self.parse_with(others, headers)
         for number in in_editor:
+            assert kept is not None  # in_editor is empty without it
             self.took(number, kept.result(self.commands[number], self.request.tu_timeout))
 
     def parse_with(self, numbers: list[int], headers: dict[str, Use]) -> None:

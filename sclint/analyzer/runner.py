@@ -21,7 +21,7 @@ import time
 from collections.abc import Callable, Iterator
 from contextlib import contextmanager
 from multiprocessing.connection import Connection, wait
-from typing import Any, Protocol, TypeVar
+from typing import Any, Generic, Protocol, TypeVar
 
 from sclint.model import Failure
 
@@ -86,8 +86,8 @@ def _signal_name(exitcode: int) -> str:
         return f"signal {-exitcode}"
 
 
-class _Running:
-    def __init__(self, command: Task, analyze_one: Callable):
+class _Running(Generic[T]):
+    def __init__(self, command: T, analyze_one: Callable):
         self.command = command
         self.reader, writer = _CONTEXT.Pipe(duplex=False)
         self.process = _CONTEXT.Process(target=_child, args=(command, analyze_one, writer), daemon=True)
@@ -126,8 +126,8 @@ def run_parallel(
     """Results in completion order; every command gives exactly one.  ``while_waiting``
     is called once, when the first workers have started."""
     pending = list(reversed(commands))
-    running: list[_Running] = []
-    exiting: list[_Running] = []  # results taken
+    running: list[_Running[T]] = []
+    exiting: list[_Running[T]] = []  # results taken
     try:
         while pending or running:
             # those that have exited by now are let go (polled, not waited for): a child

@@ -5,7 +5,7 @@ from __future__ import annotations
 import os
 from collections.abc import Callable
 from dataclasses import dataclass, field, replace
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Any
 
 from sclint.analyzer.compdb import CompileCommand, surely_known, unknown_flags
 from sclint.analyzer.flags import ignored_flag_note, parse_arguments
@@ -170,7 +170,7 @@ class KeptParse:
 
     def __init__(self, command: CompileCommand):
         self.command = command
-        self.tu = None
+        self.tu: Any = None  # a cindex.TranslationUnit once parsed
         self.flags: Flags | None = None
         self.preamble_pending = False
 
@@ -216,7 +216,7 @@ def extracted_with(use: Use, file: str, args: list[str], unsaved: dict[str, str]
     from sclint.analyzer.extract import Extractor
 
     header = use.header
-    texts = {**(unsaved or {}), **use.texts}
+    texts: dict[str, str | bytes] = {**(unsaved or {}), **use.texts}
     try:
         tu = libclang.parse(file, [*args, "-include-pch", header.path], unsaved=texts)
     except libclang.cindex.TranslationUnitLoadError:  # what a header clang cannot read makes of the parse

@@ -9,8 +9,8 @@ one precompiled header of those directives, built once by libclang in a worker a
 parsed before each of them with ``-include-pch``.  With its function bodies: skipping
 them would halve what a TU costs with it, but a TU whose code breaks a Boost template
 then loses clang's errors inside the template's body, which sclint shows
-(bench/RESULTS.md).  A header that one TU alone would use costs more to build than it
-saves in one run: it is built only when it can be kept for the next ones.
+(bench/RESULTS.md).  A header that fewer than three TUs would use costs more to build
+than it saves in one run: it is built only when it can be kept for the next ones.
 
 Never a wrong header.  A TU gets a header only of the very directives it begins with,
 with its own flags: a macro defined before the Boost includes, another ``-std``, a
@@ -141,12 +141,19 @@ def header_args(args: list[str]) -> tuple[str, ...]:
     return ("-x", "c++-header", *kept)
 
 
+#: Without a cache that keeps a header for later runs, building one costs about a parse,
+#: and each TU it serves saves about two thirds of one: it pays from three TUs on
+#: (bench/RESULTS.md, "Precompiled headers": with two, the mixed project was slower).
+SHARED_AT_LEAST = 3
+
+
 def plan_headers(
     commands: list[CompileCommand], numbers: list[int], prefilter, folder: str, unsaved=None, alone: bool = True
 ) -> Plan:
     """The headers for the TUs ``numbers``; ``prefilter``: a pre-filter whose include
     folders and lookups the preamble reader shares; ``folder``: the run's private folder;
-    ``alone``: whether to build a header that one TU alone uses (one that can be kept).
+    ``alone``: whether to build a header that fewer than ``SHARED_AT_LEAST`` TUs use (one
+    that can be kept).
 
     TUs whose flags are the same share the header of the longest run of directives that
     they begin with alike, from the first #include of a machine header on (the one that
@@ -180,8 +187,13 @@ def plan_headers(
         texts = tuple(d.text for d in preamble.directives)
         ends = [e for e in range(preamble.anchor() or 0, len(texts) + 1) if preamble.directives[e - 1].header]
         end = max(ends, key=lambda e: (counts[flags, texts[:e]], e))
-        if counts[flags, texts[:end]] == 1 and not alone:
-            plan.none[number] = "no other translation unit begins as it does, and with no cache a header is for one run"
+        shared = counts[flags, texts[:end]]
+        if shared < SHARED_AT_LEAST and not alone:
+            begin = "begins" if shared == 1 else "begin"
+            plan.none[number] = (
+                f"only {shared} of the run's translation units {begin} as it does; with no cache to keep it,"
+                f" a header pays when {SHARED_AT_LEAST} do"
+            )
             continue
         source = preamble.source(end)
         key = hashlib.sha256("\0".join((cwd, *flags, "")).encode("utf-8", "surrogateescape") + source).hexdigest()

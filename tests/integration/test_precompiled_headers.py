@@ -157,8 +157,9 @@ def project(tmp_path, monkeypatch):
     source = tmp_path / "src" / "machine.cpp"
     source.parent.mkdir()
     source.write_text(MACHINE)
-    # the same preamble: with no cache, a header is built only for two TUs or more
+    # the same preamble: with no cache, a header is built only for three TUs or more
     (tmp_path / "src" / "other.cpp").write_text(MACHINE.replace("Machine", "Other").replace("Idle", "Off"))
+    (tmp_path / "src" / "third.cpp").write_text(MACHINE.replace("Machine", "Third").replace("Idle", "Waiting"))
     return source, ["-isystem", str(boost)], tmp_path / "cache"
 
 
@@ -254,10 +255,22 @@ def test_no_cache_builds_the_headers_in_a_folder_of_the_run_and_removes_it(proje
     model = analysed([source.parent], extra)
     assert [text for _, text in model.precompiled] == [
         "parsed with the precompiled header of <boost/statechart/state_machine.hpp> and 1 more #includes, "
-        "shared by 2 translation units"
-    ] * 2
+        "shared by 3 translation units"
+    ] * 3
     assert list(scratch.iterdir()) == []
     assert not cache.exists()
+
+
+def test_with_no_cache_two_tus_alike_get_no_header(project):
+    """Building a header costs about a parse: with no cache to keep it, two TUs that
+    begin alike are parsed without one, and -v says why."""
+    source, extra, _ = project
+    (source.parent / "third.cpp").unlink()
+    model = analysed([source.parent], extra)
+    assert [text for _, text in model.precompiled] == [
+        "no precompiled header: only 2 of the run's translation units begin as it does; with no cache to keep it,"
+        " a header pays when 3 do"
+    ] * 2
 
 
 def test_a_header_clang_does_not_take_is_parsed_without(project, monkeypatch):
@@ -287,8 +300,8 @@ def test_v_says_which_header_each_tu_used_and_no_pch_or_pch_false_turn_them_off(
     header = "the precompiled header of <boost/statechart/state_machine.hpp> and 1 more #includes"
     said = [line for line in err.splitlines() if "precompiled" in line]
     assert said == [
-        f"sclint: src/{name}: parsed with {header}, shared by 2 translation units"
-        for name in ("machine.cpp", "other.cpp")
+        f"sclint: src/{name}: parsed with {header}, shared by 3 translation units"
+        for name in ("machine.cpp", "other.cpp", "third.cpp")
     ]
     without = (code, out, "\n".join(line for line in err.splitlines() if line not in said) + "\n")
     assert run_cli(capsys, *check, "--no-pch", "--", *extra) == without

@@ -127,6 +127,8 @@ def prepare(
         config.select = check_selectors(select, "--select")
     if ignore is not None:
         config.ignore = check_selectors(ignore, "--ignore")
+    if not precompile:  # in the configuration, so that the findings memo's key has it (-v differs)
+        config.pch = False
     request = Request(
         paths=list(paths),
         build_dir=build_dir or config.compile_commands,
@@ -137,7 +139,7 @@ def prepare(
         cache_dir=(Path(cache_dir) if cache_dir else default_cache_dir()) if cache else None,
         facts=list(facts),
         unsaved=dict(unsaved or {}),
-        precompile=precompile and config.pch,
+        precompile=config.pch,
         kept=kept,
     )
     if config.exclude and not request.facts:  # the shards' files are of the TUs left

@@ -224,6 +224,18 @@ class HandoffFact:
     location: Location
 
 
+@dataclass(frozen=True)
+class HeaderUse:
+    """Whether the TU was parsed with a precompiled header (pch.py), for ``-v``: ``said``
+    says which, or why none; when that is where its leading directives end, ``ended_at``
+    and ``ended_by`` say where and what is there.  Kept with the facts, so that a run
+    that takes them from the cache or a shard says what the run that parsed them did."""
+
+    said: str
+    ended_at: Location | None = None  # line 0: the file as a whole
+    ended_by: str = ""
+
+
 @dataclass
 class TUFacts:
     """Everything one translation unit gave, as plain data: what merge.py joins by USR."""
@@ -244,6 +256,9 @@ class TUFacts:
     #: and the guessed name) -> [scope, name as written], so that merge.py can find
     #: them in another TU by C++ name lookup.
     written_names: dict[str, list[str]] = field(default_factory=dict)
+    #: Whether it was parsed with a precompiled header; None: not asked (--no-pch, the
+    #: editor's kept units) or not parsed (the pre-filter skipped it).
+    precompiled: HeaderUse | None = None
 
     def classes(self) -> list[MachineFact | StateFact | EventFact]:
         """The machine, state and event classes the TU saw, in that order."""

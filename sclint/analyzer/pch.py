@@ -44,13 +44,15 @@ import os
 import shutil
 import stat
 import tempfile
-from collections.abc import Callable, Iterator
-from dataclasses import dataclass, field
+from collections import Counter
+from collections.abc import Callable, Iterable, Iterator
+from dataclasses import dataclass, field, replace
 
 from sclint import __version__
 from sclint.analyzer import factsdata
 from sclint.analyzer.cache import FactsCache, analyzer_digest
 from sclint.analyzer.compdb import CompileCommand
+from sclint.analyzer.facts import HeaderUse
 from sclint.analyzer.factsdata import FactsDataError
 from sclint.analyzer.flags import parse_arguments
 from sclint.analyzer.preamble import Preamble, PreambleReader
@@ -112,8 +114,7 @@ class Plan:
     headers: dict[str, Header] = field(default_factory=dict)  # by key
     uses: dict[int, str] = field(default_factory=dict)  # plan number -> key
     texts: dict[int, dict[str, bytes]] = field(default_factory=dict)  # plan number -> Use.texts
-    none: dict[int, str] = field(default_factory=dict)  # plan number -> why no header
-    shared: dict[str, int] = field(default_factory=dict)  # key -> how many TUs use it
+    none: dict[int, HeaderUse] = field(default_factory=dict)  # plan number -> why no header
 
 
 def language_of(command: CompileCommand) -> str | None:
@@ -148,12 +149,21 @@ SHARED_AT_LEAST = 3
 
 
 def plan_headers(
-    commands: list[CompileCommand], numbers: list[int], prefilter, folder: str, unsaved=None, alone: bool = True
+    commands: list[CompileCommand],
+    numbers: list[int],
+    prefilter,
+    folder: str,
+    unsaved=None,
+    alone: bool = True,
+    among: Iterable[int] = (),
 ) -> Plan:
     """The headers for the TUs ``numbers``; ``prefilter``: a pre-filter whose include
     folders and lookups the preamble reader shares; ``folder``: the run's private folder;
-    ``alone``: whether to build a header that fewer than ``SHARED_AT_LEAST`` TUs use (one
-    that can be kept).
+    ``alone``: whether to build a header that fewer than ``SHARED_AT_LEAST`` of them use
+    (one that can be kept); ``among``: the other TUs whose preambles decide which runs
+    of directives are shared (the whole plan's, so that a TU gets the same header
+    whichever others a run parses with it: a shard, or a run whose others' facts are
+    cached, gets the header kept by the run that parsed them all).
 
     TUs whose flags are the same share the header of the longest run of directives that
     they begin with alike, from the first #include of a machine header on (the one that
@@ -161,38 +171,35 @@ def plan_headers(
     most TUs begin with, then the longest."""
     plan = Plan()
     preambles: dict[int, tuple[tuple[str, ...], Preamble]] = {}
-    for number in numbers:
-        command = commands[number]
-        why = _unfit(command, unsaved)
-        if why is None:
-            args = parse_arguments(command)
-            search = prefilter.search_path(tuple(args))
-            if isinstance(search, str):
-                why = search
-            else:
-                preamble = PreambleReader(search, prefilter.find, unsaved).read(command.file)
-                if preamble.anchor() is None:
-                    why = f"no Boost.Statechart header is among its leading #includes (they end at {preamble.ended})"
-                else:
-                    preambles[number] = (header_args(args), preamble)
-        if why:
-            plan.none[number] = why
-    counts: dict[tuple, int] = {}
+    wanted = set(numbers)
+    for number in dict.fromkeys([*numbers, *among]):
+        found = _preamble_of(commands[number], prefilter, unsaved)
+        if isinstance(found, HeaderUse):
+            if number in wanted:
+                plan.none[number] = found
+        else:
+            preambles[number] = found
+    counts: Counter[tuple] = Counter()
     for flags, preamble in preambles.values():
         texts = tuple(d.text for d in preamble.directives)
-        for end in range(preamble.anchor() or 0, len(texts) + 1):
-            counts[flags, texts[:end]] = counts.get((flags, texts[:end]), 0) + 1
+        counts.update((flags, texts[:end]) for end in range(preamble.anchor() or 0, len(texts) + 1))
+    chosen: dict[int, int] = {}  # plan number -> how many of its directives its header holds
+    for number in numbers:
+        if number in preambles:
+            flags, preamble = preambles[number]
+            texts = tuple(d.text for d in preamble.directives)
+            ends = [e for e in range(preamble.anchor() or 0, len(texts) + 1) if preamble.directives[e - 1].header]
+            chosen[number] = max(ends, key=lambda e: (counts[flags, texts[:e]], e))
+    runs = Counter(_run_of(preambles[number], end) for number, end in chosen.items())
     cwd = os.getcwd()
-    for number, (flags, preamble) in preambles.items():
-        texts = tuple(d.text for d in preamble.directives)
-        ends = [e for e in range(preamble.anchor() or 0, len(texts) + 1) if preamble.directives[e - 1].header]
-        end = max(ends, key=lambda e: (counts[flags, texts[:e]], e))
-        shared = counts[flags, texts[:end]]
+    for number, end in chosen.items():
+        flags, preamble = preambles[number]
+        shared = runs[_run_of(preambles[number], end)]
         if shared < SHARED_AT_LEAST and not alone:
             begin = "begins" if shared == 1 else "begin"
-            plan.none[number] = (
-                f"only {shared} of the run's translation units {begin} as it does; with no cache to keep it,"
-                f" a header pays when {SHARED_AT_LEAST} do"
+            plan.none[number] = HeaderUse(
+                f"no precompiled header: only {shared} of the run's translation units {begin} as it does;"
+                f" with no cache to keep it, a header pays when {SHARED_AT_LEAST} do"
             )
             continue
         source = preamble.source(end)
@@ -204,8 +211,30 @@ def plan_headers(
             plan.headers[key] = Header(file, key, flags, source, label)
         plan.uses[number] = key
         plan.texts[number] = preamble.blanked(end)
-        plan.shared[key] = plan.shared.get(key, 0) + 1
     return plan
+
+
+def _run_of(read: tuple[tuple[str, ...], Preamble], end: int) -> tuple:
+    flags, preamble = read
+    return flags, tuple(d.text for d in preamble.directives[:end])
+
+
+def _preamble_of(command: CompileCommand, prefilter, unsaved) -> tuple[tuple[str, ...], Preamble] | HeaderUse:
+    """(the flags of the TU's header, its preamble), or why it can have none."""
+    why = _unfit(command, unsaved)
+    if why is None:
+        args = parse_arguments(command)
+        search = prefilter.search_path(tuple(args))
+        if isinstance(search, str):
+            why = search
+        else:
+            preamble = PreambleReader(search, prefilter.find, unsaved).read(command.file)
+            if preamble.anchor() is not None:
+                return header_args(args), preamble
+            end = preamble.end and replace(preamble.end, file=os.path.normpath(os.path.abspath(preamble.end.file)))
+            said = "no precompiled header: no Boost.Statechart header is among its leading #includes"
+            return HeaderUse(said, end, preamble.ended)
+    return HeaderUse(f"no precompiled header: {why}")
 
 
 def _unfit(command: CompileCommand, unsaved) -> str | None:

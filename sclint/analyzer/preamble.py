@@ -11,7 +11,8 @@ from dataclasses import dataclass, replace
 
 from sclint.analyzer.compdb import CompileCommand
 from sclint.analyzer.includes import SearchPath, project_sources
-from sclint.analyzer.request import display_path, unsaved_bytes
+from sclint.analyzer.request import unsaved_bytes
+from sclint.model import Location
 
 #: A ``)`` then a ``{`` with no ``;`` between: a function body, give or take a false
 #: alarm (which only costs the speed-up; the extractor still finds real misses).
@@ -63,6 +64,8 @@ MAX_DEPTH = 200
 _DIRECTIVE_LINE = re.compile(r"[ \t]*(?:#|%:)[ \t]*([A-Za-z_]\w*)[ \t]*(.*)", re.S)
 _MACRO = re.compile(r"[A-Za-z_]\w*")
 _NOT_A_NEWLINE = re.compile(rb"[^\r\n]")
+#: Where a preamble ends (line 0: the file as a whole), and why there.
+End = tuple[Location, str]
 
 
 @dataclass(frozen=True)
@@ -83,7 +86,8 @@ class Preamble:
     """A TU's leading directives, and where and why they end (``-v`` says it)."""
 
     directives: tuple[Directive, ...]
-    ended: str
+    end: Location | None  # where they end (line 0: the file as a whole); None: at the TU's end
+    ended: str  # why they end there
     texts: dict[str, bytes]  # the files they are in, as read
 
     def anchor(self) -> int | None:
@@ -190,8 +194,8 @@ class PreambleReader:
 
     def read(self, main: str) -> Preamble:
         scan = _Scan(self, main)
-        ended = scan.walk(main, 0) or "its whole text is directives"
-        return Preamble(tuple(scan.directives), ended, scan.texts)
+        end, ended = scan.walk(main, 0) or (None, "its whole text is directives")
+        return Preamble(tuple(scan.directives), end, ended, scan.texts)
 
 
 class _Scan:
@@ -206,42 +210,41 @@ class _Scan:
         self.undefined: set[str] = set()  # macros #undef'd since they were defined
         self.guarded: set[str] = set()  # project headers with an include guard or #pragma once
 
-    def walk(self, path: str, depth: int) -> str | None:
+    def walk(self, path: str, depth: int) -> End | None:
         """Adds the leading directives of ``path``; None when its whole text is
-        directives (the scan goes on in its includer), else why the preamble ends."""
-        shown = display_path(path, os.getcwd())
+        directives (the scan goes on in its includer), else where and why the preamble ends."""
         data = self.texts.get(path) or unsaved_bytes(self.reader.unsaved, path)
         try:
             if data is None:
                 # not blocking: a named pipe or a device given as a source must not hang the run
                 with open(os.open(path, os.O_RDONLY | os.O_NONBLOCK | os.O_CLOEXEC), "rb") as f:
                     if not stat.S_ISREG(os.fstat(f.fileno()).st_mode):
-                        return f"{shown} is not a regular file"
+                        return Location(path, 0, 0), "not a regular file"
                     data = f.read()
         except OSError:
-            return f"{shown} cannot be read"
+            return Location(path, 0, 0), "it cannot be read"
         self.texts[path] = data
         text = data.decode("latin-1")
         header = path != self.main
         guard = expected = None  # the include guard, once its #define is read; its #ifndef's macro before
         seen_any, closed = False, False
         for number, start, end, code, spanned in logical_lines(text):
-            where = f"{shown}:{number}"
+            where = Location(path, number, 0)
             if not code.strip():
                 continue
             if spanned:
-                return f"{where}: a comment that spans its line's start or end"
+                return where, "a comment that spans its line's start or end"
             if closed:
-                return f"{where}: text after its include guard's #endif"
+                return where, "text after its include guard's #endif"
             found = _DIRECTIVE_LINE.fullmatch(code)
             if found is None:
-                return f"{where}: its code begins"
+                return where, "its code begins"
             name, rest = found[1], found[2].strip()
             macro = _MACRO.match(rest)
             written = Directive(text[start:end], path, start, end)
             if expected:
                 if name != "define" or macro is None or macro[0] != expected:
-                    return f"{where}: a conditional (#ifndef {expected} is no include guard)"
+                    return where, f"a conditional (#ifndef {expected} is no include guard)"
                 guard, expected = expected, None
                 self.guarded.add(path)
                 self.directives.append(replace(written, guard=guard))
@@ -261,25 +264,25 @@ class _Scan:
                 if why:
                     return why
             else:
-                return f"{where}: #{name} {rest}".rstrip()
+                return where, f"#{name} {rest}".rstrip()
             seen_any = True
         if expected or (guard and not closed):
-            return f"{shown}: an #ifndef with no #endif"
+            return Location(path, 0, 0), "an #ifndef with no #endif"
         if guard:
             self.entered[path] = guard
         return None
 
-    def include(self, written: Directive, operand: str, where: str, depth: int) -> str | None:
+    def include(self, written: Directive, operand: str, where: Location, depth: int) -> End | None:
         if operand[:1] == "<" and ">" in operand:
             name, quoted = operand[1 : operand.index(">")], False
         elif operand[:1] == '"' and '"' in operand[1:]:
             name, quoted = operand[1 : operand.index('"', 1)], True
         else:
-            return f"{where}: an #include of a macro"
+            return where, "an #include of a macro"
         reader = self.reader
         found = reader.find(name, reader.search.folders(quoted, os.path.dirname(written.file)))
         if found is None:
-            return f"{where}: '{name}' is in none of its include folders"
+            return where, f"'{name}' is in none of its include folders"
         path, folder = found
         if not reader.is_project(path, folder):
             self.directives.append(replace(written, header=name))
@@ -289,12 +292,12 @@ class _Scan:
             if guard is None or guard not in self.undefined:
                 return None  # its guard (or #pragma once) skips it
         if depth + 1 >= MAX_DEPTH:
-            return f"{where}: #includes nested {MAX_DEPTH} deep"
+            return where, f"#includes nested {MAX_DEPTH} deep"
         before = len(self.directives)
         why = self.walk(path, depth + 1)
         if path not in self.guarded:
             # Its directives are blanked in the TU's text: included again, it would then do
             # nothing where the original did them again.  Only a guarded header is read.
             del self.directives[before:]
-            return f"{where}: {name} has no include guard"
+            return where, f"{name} has no include guard"
         return why

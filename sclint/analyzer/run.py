@@ -14,7 +14,7 @@ from sclint.analyzer.request import Request
 from sclint.model import Failure, Model
 
 if TYPE_CHECKING:  # the facts' classes load with the parse: a run whose findings are reused needs none
-    from sclint.analyzer.facts import TUFacts
+    from sclint.analyzer.facts import HeaderUse, TUFacts
     from sclint.analyzer.pch import Precompiled, Use
     from sclint.analyzer.prefilter import Screening
 
@@ -54,8 +54,8 @@ class Analysis:
         #: Named headers no TU of the database reached, each with the TUs that analysed it.
         self.outside: dict[str, list[CompileCommand]] = {}
         self.left_out: list[str] = []  # sources of folders named that git ignores (plan's ``left_out``)
-        #: Which precompiled header each TU parsed was parsed with, or why none (for -v).
-        self.headers: dict[int, str] = {}
+        #: Which precompiled header each TU parsed is parsed with, or why none: its facts' own.
+        self.headers: dict[int, HeaderUse] = {}
 
     def run(self, numbers, prefilter=None) -> None:
         """Analyse the TUs ``numbers``; ``prefilter``: one that has read their files already."""
@@ -153,6 +153,7 @@ class Analysis:
 
     def parse_with(self, numbers: list[int], headers: dict[str, Use]) -> None:
         """Parse the TUs ``numbers``, each with its precompiled header of ``headers``."""
+        from sclint.analyzer.facts import HeaderUse, TUFacts
         from sclint.analyzer.runner import default_jobs, run_parallel
         from sclint.analyzer.unit import Parsed, analyze_one
 
@@ -172,7 +173,9 @@ class Analysis:
             number = by_command[id(command)]
             result = parsed.result if isinstance(parsed, Parsed) else parsed  # a Failure of the worker itself
             if isinstance(parsed, Parsed) and parsed.rejected:
-                self.headers[number] = f"parsed without its precompiled header: {parsed.rejected}"
+                self.headers[number] = HeaderUse(f"parsed without its precompiled header: {parsed.rejected}")
+            if isinstance(result, TUFacts) and number in self.headers:
+                result.precompiled = self.headers[number]
             self.took(number, result)
 
     def took(self, number: int, result: TUFacts | Failure) -> None:
@@ -186,6 +189,7 @@ class Analysis:
         workers now (pch.py) in a folder of the run's own that ``folder`` removes; what each
         TU is given, or why nothing, goes to ``headers``."""
         from sclint.analyzer import pch
+        from sclint.analyzer.facts import HeaderUse
         from sclint.analyzer.prefilter import Prefilter
         from sclint.analyzer.runner import default_jobs, run_parallel
 
@@ -194,16 +198,15 @@ class Analysis:
         secret = pch.user_key() if cache is not None else None
         kept = pch.HeaderCache(cache, secret) if cache is not None and secret else None
         run_folder = folder.enter_context(pch.run_folder())
-        plan = pch.plan_headers(commands, numbers, prefilter, run_folder, unsaved, alone=kept is not None)
+        everyone = range(len(commands))  # the whole plan's preambles decide which TUs share a header
+        plan = pch.plan_headers(commands, numbers, prefilter, run_folder, unsaved, kept is not None, everyone)
         ready: dict[str, Precompiled] = {}
-        earlier: set[str] = set()  # kept from an earlier run
         unusable: dict[str, str] = {}
         to_build = []
         for key, header in plan.headers.items():
             hit = kept.get(header, kept.folder.still_valid) if kept else None
             if hit:
                 ready[key] = hit
-                earlier.add(key)
             else:
                 to_build.append(header)
         jobs = self.request.jobs or default_jobs()
@@ -220,15 +223,11 @@ class Analysis:
             header, built = plan.headers[key], ready.get(key)
             if built and unsaved.keys().isdisjoint(built.includes):
                 uses[commands[number].file] = pch.Use(built, plan.texts[number])
-                shared = plan.shared[key]
-                by = f", shared by {shared} translation units" if shared > 1 else ""
-                kept_from = " (kept from an earlier run)" if key in earlier else ""
-                self.headers[number] = f"parsed with the precompiled header of {header.label}{kept_from}{by}"
+                self.headers[number] = HeaderUse(f"parsed with the precompiled header of {header.label}")
             else:
                 why = unusable.get(key, "the editor holds unsaved text of a file it would hold")
-                self.headers[number] = f"no precompiled header of {header.label}: {why}"
-        for number, why in plan.none.items():
-            self.headers[number] = f"no precompiled header: {why}"
+                self.headers[number] = HeaderUse(f"no precompiled header of {header.label}: {why}")
+        self.headers.update(plan.none)
         return uses
 
     def model(self) -> Model:
@@ -246,7 +245,12 @@ class Analysis:
                 merger.add(result)
         model = merger.build(failures)
         model.from_cache = sorted(merger.display(self.commands[n].file) for n in self.from_cache)
-        model.precompiled = sorted((merger.display(self.commands[n].file), why) for n, why in self.headers.items())
+        if self.request.precompile:  # as the facts say, wherever they came from
+            model.precompiled = sorted(
+                (merger.display(result.file), said_of(result.precompiled, merger.display))
+                for result in self.results.values()
+                if not isinstance(result, Failure) and result.precompiled
+            )
         if self.screening:
             shown = [merger.display(command.file) for command in self.commands]
             model.skipped = sorted(shown[n] for n in self.screening.skipped)
@@ -270,6 +274,15 @@ class Analysis:
             for header, commands in self.outside.items()
         ]
         return model
+
+
+def said_of(use: HeaderUse, display: Callable[[str], str]) -> str:
+    """What ``-v`` says of a TU's precompiled header."""
+    if not use.ended_by:
+        return use.said
+    at = use.ended_at
+    where = f"they end at {display(at.file)}{f':{at.line}' if at.line else ''}: " if at else ""
+    return f"{use.said} ({where}{use.ended_by})"
 
 
 def project_headers(includes: list[str], display: Callable[[str], str]) -> list[str]:

@@ -414,11 +414,17 @@ def test_a_repository_that_ships_a_planted_cache_runs_none_of_it(case):
     for entry in planted:
         entry.write_bytes(payload)
         entry.with_suffix(".pickle").write_bytes(payload)  # where sclint looked before its entries were JSON
+    headers = sorted((case / ".sclint_cache").glob("*/*.pch"))
+    assert headers  # a precompiled header kept beside the facts (pch.py): clang's own format
+    for header in headers:
+        header.write_bytes(payload)
     again = run_sclint(*args, cwd=case)
     assert not marker.exists()
     assert (again.returncode, error_lines(again.stderr), results(sarif_log(out))) == (clean.returncode, [], expected)
-    # rebuilt as data: the facts entries and the findings memo's (sclint/memo.py)
-    assert {json.loads(entry.read_bytes())["format"] for entry in planted} == {"sclint-cache/1", "sclint-findings/3"}
+    # rebuilt as data: the facts entries, the findings memo's (sclint/memo.py) and the header's
+    formats = {json.loads(entry.read_bytes())["format"] for entry in planted}
+    assert formats == {"sclint-cache/1", "sclint-findings/3", "sclint-pch/1"}
+    assert all(header.read_bytes() != payload for header in headers)  # each built again
 
 
 PLUGIN = """\

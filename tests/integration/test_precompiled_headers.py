@@ -97,10 +97,16 @@ def header_cache(tmp_path_factory):
 
 
 @pytest.fixture(scope="module")
-def examples_with_headers(header_cache, tmp_path_factory):
-    """Boost's examples as one project with headers; a cache of their own, lest the
-    examples' programs alone (``make soak``) read their facts from it."""
-    return analysed([BOOST_EXAMPLES], cache_dir=tmp_path_factory.mktemp("examples-cache"))
+def examples_cache(tmp_path_factory):
+    """The cache of Boost's examples as one project: of their own, lest the examples'
+    programs alone (``make soak``) read their facts from it."""
+    return tmp_path_factory.mktemp("examples-cache")
+
+
+@pytest.fixture(scope="module")
+def examples_with_headers(header_cache, examples_cache):
+    """Boost's examples as one project with headers."""
+    return analysed([BOOST_EXAMPLES], cache_dir=examples_cache)
 
 
 @pytest.mark.parametrize("paths, extra", [c[1:] for c in COMPARED], ids=[c[0] for c in COMPARED])
@@ -121,17 +127,22 @@ def test_precompiled_headers_give_the_model_a_parse_without_them_gives(paths, ex
 
 
 @pytest.mark.skipif(not BOOST_EXAMPLES.is_dir(), reason="Debian's libboost1.74-doc is not installed")
-def test_the_boost_examples_share_their_headers(examples_with_headers):
-    """The Camera TUs share one header, Keyboard's is StopWatch's two's, and the one TU
-    that does not begin with Boost.Statechart says so."""
+def test_the_boost_examples_share_their_headers(examples_with_headers, examples_cache):
+    """The Camera TUs share one header, Keyboard's is StopWatch's two's, PingPong's two
+    TUs share one, and the one TU that does not begin with Boost.Statechart says so."""
     how = {Path(file).name: text for file, text in examples_with_headers.precompiled}
     assert len(how) == 13
-    camera = {"Camera.cpp", "Configuring.cpp", "Main.cpp", "Precompiled.cpp", "Shooting.cpp"}
-    assert all(how[file].endswith("shared by 5 translation units") for file in camera), how
-    assert how["Keyboard.cpp"].endswith("shared by 3 translation units")  # with StopWatch's two
+    groups = [
+        {"Camera.cpp", "Configuring.cpp", "Main.cpp", "Precompiled.cpp", "Shooting.cpp"},
+        {"Keyboard.cpp", "StopWatch.cpp", "StopWatch2.cpp"},
+        {"PingPong.cpp", "Player.cpp"},
+        {"Performance.cpp"},  # each kept for later runs, though alone: a cache is used
+        {"BitMachine.cpp"},
+    ]
+    said = [{how[file] for file in group} for group in groups]
+    assert all(len(texts) == 1 and next(iter(texts)).startswith("parsed with") for texts in said), how
+    assert len(set().union(*said)) == len(groups) == len(list(examples_cache.rglob("*.pch")))  # one header a group
     assert how["Handcrafted.cpp"].startswith("no precompiled header: no Boost")
-    alone = {file for file, text in how.items() if "shared by" not in text} - {"Handcrafted.cpp"}
-    assert alone == {"Performance.cpp", "BitMachine.cpp"}, how  # each kept for later runs: a cache is used
 
 
 # -- the cache ---------------------------------------------------------------------------
@@ -163,6 +174,21 @@ def project(tmp_path, monkeypatch):
     return source, ["-isystem", str(boost)], tmp_path / "cache"
 
 
+@pytest.fixture
+def builds(monkeypatch, tmp_path):
+    """How many headers the runs built so far (each in a worker: counted in a file)."""
+    log = tmp_path / "builds"
+    built = pch.build
+
+    def logged(header):
+        with open(log, "a") as f:
+            f.write(header.key + "\n")
+        return built(header)
+
+    monkeypatch.setattr(pch, "build", logged)
+    return lambda: len(log.read_text().splitlines()) if log.exists() else 0
+
+
 def run(project, touch: bool = False):
     """A run over the project with its cache; ``touch``: the source changed first, so
     that its facts are parsed again (and its header looked for)."""
@@ -174,13 +200,12 @@ def run(project, touch: bool = False):
     return model, how
 
 
-def test_a_header_is_kept_for_the_next_run_and_used_from_a_folder_of_the_run(project):
+def test_a_header_is_kept_for_the_next_run_and_used_from_a_folder_of_the_run(project, builds):
     first, how = run(project)
-    assert how.startswith("parsed with the precompiled header of <boost/statechart/state_machine.hpp>")
-    assert "kept" not in how
+    assert how == "parsed with the precompiled header of <boost/statechart/state_machine.hpp> and 1 more #includes"
     (header,) = project[2].rglob("*.pch")
-    again, how = run(project, touch=True)
-    assert "(kept from an earlier run)" in how
+    again, again_how = run(project, touch=True)
+    assert (builds(), again_how) == (1, how)  # the same header, not built again
     assert everything(again)["machines"] == everything(first)["machines"]
     entry = json.loads(header.with_suffix(".json").read_text())
     assert entry["size"] == header.stat().st_size
@@ -188,7 +213,7 @@ def test_a_header_is_kept_for_the_next_run_and_used_from_a_folder_of_the_run(pro
 
 
 @pytest.mark.parametrize("damage", ["corrupt", "truncated", "planted", "foreign", "symlink"])
-def test_a_corrupt_foreign_or_planted_header_is_a_miss(project, damage, tmp_path, monkeypatch):
+def test_a_corrupt_foreign_or_planted_header_is_a_miss(project, damage, tmp_path, monkeypatch, builds):
     first, _ = run(project)
     (header,) = project[2].rglob("*.pch")
     entry_file = header.with_suffix(".json")
@@ -210,7 +235,7 @@ def test_a_corrupt_foreign_or_planted_header_is_a_miss(project, damage, tmp_path
         header.unlink()
         header.symlink_to(outside)
     again, how = run(project, touch=True)
-    assert "kept" not in how and how.startswith("parsed with the precompiled header")
+    assert builds() == 2 and how.startswith("parsed with the precompiled header")  # built again
     assert everything(again)["machines"] == everything(first)["machines"]
     assert not header.is_symlink()  # replaced by this run's own header, never written through
     assert json.loads(entry_file.read_text())["sha256"] == hashlib.sha256(header.read_bytes()).hexdigest()
@@ -228,35 +253,37 @@ def other_users_mac(entry: dict, tmp_path: Path, monkeypatch) -> str:
     return mac
 
 
-def test_a_header_of_a_changed_boost_header_is_built_again(project):
-    first, _ = run(project)
+def test_a_header_of_a_changed_boost_header_is_built_again(project, builds):
+    run(project)
     simple_state = Path(project[1][1]) / "boost" / "statechart" / "simple_state.hpp"
     simple_state.write_text(simple_state.read_text() + "\n// changed\n")
+    run(project, touch=True)
+    assert builds() == 2
     _, how = run(project, touch=True)
-    assert "kept" not in how
-    _, how = run(project, touch=True)
-    assert "(kept from an earlier run)" in how
+    assert builds() == 2 and how.startswith("parsed with the precompiled header")  # kept
 
 
-def test_without_a_key_only_this_user_can_read_no_header_is_kept(project, tmp_path):
+def test_without_a_key_only_this_user_can_read_no_header_is_kept(project, tmp_path, builds):
     run(project)
     key = tmp_path / "home" / "sclint" / "pch.key"
     key.chmod(0o644)
+    (kept,) = project[2].rglob("*.pch")
+    before = kept.stat()
     _, how = run(project, touch=True)
-    assert "kept" not in how
-    assert list(project[2].rglob("*.pch"))  # the earlier one, left as it was
+    assert builds() == 1 and how.startswith("no precompiled header: only 1 of the run's translation units")
+    assert (kept.stat().st_ino, kept.stat().st_mtime_ns) == (before.st_ino, before.st_mtime_ns)  # left as it was
 
 
-def test_no_cache_builds_the_headers_in_a_folder_of_the_run_and_removes_it(project, tmp_path, monkeypatch):
+def test_no_cache_builds_the_headers_in_a_folder_of_the_run_and_removes_it(project, tmp_path, monkeypatch, builds):
     scratch = tmp_path / "tmp"
     scratch.mkdir()
     monkeypatch.setattr(tempfile, "tempdir", str(scratch))
     source, extra, cache = project
     model = analysed([source.parent], extra)
     assert [text for _, text in model.precompiled] == [
-        "parsed with the precompiled header of <boost/statechart/state_machine.hpp> and 1 more #includes, "
-        "shared by 3 translation units"
+        "parsed with the precompiled header of <boost/statechart/state_machine.hpp> and 1 more #includes"
     ] * 3
+    assert builds() == 1  # one header for the three
     assert list(scratch.iterdir()) == []
     assert not cache.exists()
 
@@ -299,10 +326,7 @@ def test_v_says_which_header_each_tu_used_and_no_pch_or_pch_false_turn_them_off(
     code, out, err = run_cli(capsys, *check, "--", *extra)
     header = "the precompiled header of <boost/statechart/state_machine.hpp> and 1 more #includes"
     said = [line for line in err.splitlines() if "precompiled" in line]
-    assert said == [
-        f"sclint: src/{name}: parsed with {header}, shared by 3 translation units"
-        for name in ("machine.cpp", "other.cpp", "third.cpp")
-    ]
+    assert said == [f"sclint: src/{name}: parsed with {header}" for name in ("machine.cpp", "other.cpp", "third.cpp")]
     without = (code, out, "\n".join(line for line in err.splitlines() if line not in said) + "\n")
     assert run_cli(capsys, *check, "--no-pch", "--", *extra) == without
     (source.parent.parent / ".sclint.toml").write_text("pch = false\n")

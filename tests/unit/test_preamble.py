@@ -8,9 +8,12 @@ from pathlib import Path
 import pytest
 
 from sclint.analyzer.compdb import CompileCommand
+from sclint.analyzer.facts import HeaderUse
 from sclint.analyzer.pch import plan_headers
 from sclint.analyzer.preamble import PreambleReader, logical_lines
 from sclint.analyzer.prefilter import Prefilter
+from sclint.analyzer.run import said_of
+from sclint.model import Location
 
 
 @pytest.fixture
@@ -53,7 +56,7 @@ def test_the_leading_includes_and_defines_until_the_code(tree):
         "#include <sys.h>",
     ]
     assert [d.header for d in preamble.directives] == ["boost/statechart/state_machine.hpp", None, "sys.h"]
-    assert preamble.ended.endswith("main.cpp:6: its code begins")
+    assert (preamble.end, preamble.ended) == (Location(str(main), 6, 0), "its code begins")
     assert preamble.anchor() == 1
     assert preamble.source(2) == b"#include <boost/statechart/state_machine.hpp>\n#define LIMIT 30 // why\n"
 
@@ -69,9 +72,9 @@ def test_the_leading_includes_and_defines_until_the_code(tree):
     ],
 )
 def test_the_preamble_ends_at_what_a_header_cannot_stand_for(tree, line, why):
-    preamble, _ = read(tree, f"#include <boost/statechart/event.hpp>\n{line}\n#include <sys.h>\n")
+    preamble, main = read(tree, f"#include <boost/statechart/event.hpp>\n{line}\n#include <sys.h>\n")
     assert len(preamble.directives) == 1
-    assert preamble.ended.endswith(f"main.cpp:2: {why}")
+    assert (preamble.end, preamble.ended) == (Location(str(main), 2, 0), why)
 
 
 def test_continued_lines_and_comments_are_copied_as_written(tree):
@@ -99,7 +102,7 @@ def test_project_headers_are_read_through_inside_their_include_guard(tree):
         "#include <sys.h>",
     ]
     assert [d.guard for d in preamble.directives] == ["ALL_HPP", None, None, "MACHINE_HPP", None]
-    assert preamble.ended.endswith("machine.hpp:4: its code begins")
+    assert (preamble.end, preamble.ended) == (Location(str(tree / "src" / "machine.hpp"), 4, 0), "its code begins")
     source = preamble.source(5).decode()
     assert source.startswith("#ifdef ALL_HPP\n#error ")  # a guard defined before its header: the TU skips it
     assert source.endswith("#include <sys.h>\n#undef ALL_HPP\n#undef MACHINE_HPP\n")
@@ -118,9 +121,9 @@ def test_the_text_clang_parses_with_the_header_keeps_every_line_and_column(tree)
 
 def test_a_project_header_without_an_include_guard_ends_the_preamble_before_it(tree):
     headers = {"loose.hpp": "#include <sys.h>\n"}
-    preamble, _ = read(tree, '#include <boost/statechart/event.hpp>\n#include "loose.hpp"\n', headers=headers)
+    preamble, main = read(tree, '#include <boost/statechart/event.hpp>\n#include "loose.hpp"\n', headers=headers)
     assert [d.text for d in preamble.directives] == ["#include <boost/statechart/event.hpp>"]
-    assert preamble.ended.endswith("main.cpp:2: loose.hpp has no include guard")
+    assert (preamble.end, preamble.ended) == (Location(str(main), 2, 0), "loose.hpp has no include guard")
 
 
 def test_a_quoted_include_of_a_boost_header_is_kept_as_written(tree):
@@ -157,16 +160,50 @@ def test_tus_share_the_header_of_what_most_of_them_begin_with(tree):
     a, b, c, d, e = (plan.uses.get(n) for n in range(5))
     assert a == b == c  # the two includes all three begin with, not the three that two do
     assert plan.headers[a].source == (EVENT + MACHINE).encode()
-    assert plan.shared[a] == 3
+    assert list(plan.uses.values()).count(a) == 3
     assert len({a, d, e}) == 3  # a macro before the Boost includes, another -std: headers of their own
     assert plan.headers[d].source.startswith(b"#define BOOST_MPL_LIMIT_LIST_SIZE 30\n")
     assert plan.none == {
-        5: "its flags put text before its own (-include)",
-        6: "no Boost.Statechart header is among its leading #includes "
-        f"(they end at {tree / 'src' / 'g.cpp'}:2: its code begins)",
-        7: "it is not parsed as C++",
+        5: HeaderUse("no precompiled header: its flags put text before its own (-include)"),
+        6: HeaderUse(
+            "no precompiled header: no Boost.Statechart header is among its leading #includes",
+            Location(str(tree / "src" / "g.cpp"), 2, 0),
+            "its code begins",
+        ),
+        7: HeaderUse("no precompiled header: it is not parsed as C++"),
     }
     assert plan.headers[a].label == "<boost/statechart/event.hpp> and 1 more #includes"
     assert plan.headers[a].file.startswith(str(tree / "run"))
     blanked = plan.texts[0][commands[0].file]
     assert blanked == b" " * (len(EVENT) - 1) + b"\n" + b" " * (len(MACHINE) - 1) + b"\n#include <sys.h>\nint a;\n"
+
+
+def test_a_tu_parsed_apart_from_the_others_gets_the_header_they_share(tree):
+    """A shard's TU, or the one TU of a run whose others' facts are cached: the whole
+    plan's preambles choose its header, so it is the one a run of them all builds."""
+    commands = [
+        command(tree, "a.cpp", EVENT + MACHINE + "int a;\n"),
+        command(tree, "b.cpp", EVENT + MACHINE + "int b;\n"),
+        command(tree, "c.cpp", EVENT + MACHINE + "#include <sys.h>\nint c;\n"),
+    ]
+    together = plan_headers(commands, [0, 1, 2], Prefilter(compiler=[]), str(tree / "run"))
+    apart = plan_headers(commands, [2], Prefilter(compiler=[]), str(tree / "run"), among=[0, 1, 2])
+    alone = plan_headers(commands, [2], Prefilter(compiler=[]), str(tree / "run"))
+    assert apart.uses == {2: together.uses[2]} and apart.headers[apart.uses[2]].source == (EVENT + MACHINE).encode()
+    assert alone.headers[alone.uses[2]].source == (EVENT + MACHINE + "#include <sys.h>\n").encode()
+    no_cache = plan_headers(commands, [2], Prefilter(compiler=[]), str(tree / "run"), alone=False, among=[0, 1, 2])
+    assert no_cache.uses == {} and "only 1 of the run's translation units begins" in no_cache.none[2].said
+
+
+def test_v_names_where_the_leading_directives_end_as_the_run_shows_files():
+    said = "no precompiled header: no Boost.Statechart header is among its leading #includes"
+    shown = {"/p/a.cpp": "a.cpp"}.get
+    assert said_of(HeaderUse(said, Location("/p/a.cpp", 3, 0), "its code begins"), shown) == (
+        f"{said} (they end at a.cpp:3: its code begins)"
+    )
+    assert said_of(HeaderUse(said, Location("/p/a.cpp", 0, 0), "it cannot be read"), shown) == (
+        f"{said} (they end at a.cpp: it cannot be read)"
+    )
+    assert said_of(HeaderUse(said, None, "its whole text is directives"), shown) == (
+        f"{said} (its whole text is directives)"
+    )

@@ -5,10 +5,11 @@ read and the findings must be the same: in ``make test``, Boost's examples as on
 project (the headers TUs share), the bundled machines (fixtures/document), the door
 project and the patterns of fixtures/real that ``QUICK_REAL`` names; with
 ``SCLINT_SOAK=1`` (``make soak``), every fixture file and folder alone, each pattern of
-fixtures/real and each Boost example program.  The runs with headers keep
-them in a cache folder of this module's own, so that a TU that no other one of its run
-shares a preamble with gets a header too (none would be built for it with no cache),
-and each of them must say it was parsed with one.  Then the cache: a header kept for
+fixtures/real and each Boost example program.  The runs with headers use
+the facts cache the tests share (tests/support/paths.py): most of their TUs are parsed
+with headers by other tests too, and the facts say how each was parsed; with a cache, a
+TU that no other one shares a preamble with gets a header too, and each TU must say it
+was parsed with one.  The side without is parsed here.  Then the cache: a header kept for
 later runs is used only while it is this user's sclint's and whole; a corrupt, foreign
 or planted one is a miss, and a header it holds that changed makes it one too.
 ``--no-cache`` builds the headers in a folder of the run's own and removes it.
@@ -27,9 +28,10 @@ import pytest
 
 from fixture_cases import CASES
 from in_process import run as run_cli
-from paths import BOOST_EXAMPLES, FIXTURES
-from sclint.analyzer import Request, analyze, pch
+from paths import BOOST_EXAMPLES, FACTS_CACHE, FIXTURES
+from sclint.analyzer import Request, analyze, pch, plan
 from sclint.analyzer.flags import BUNDLED_BOOST
+from sclint.analyzer.prefilter import Prefilter
 from sclint.config import Config
 from sclint.lint import lint
 
@@ -86,40 +88,18 @@ def analysed(paths, extra=(), precompile=True, **more):
     return analyze(request)
 
 
-@pytest.fixture(scope="module")
-def header_cache(tmp_path_factory):
-    """A cache folder for the runs with headers, and a user cache folder for its key:
-    headers of the same flags and preamble are built once for the module."""
-    folder = tmp_path_factory.mktemp("pch-cache")
-    with pytest.MonkeyPatch.context() as patch:
-        patch.setenv("XDG_CACHE_HOME", str(folder / "home"))
-        yield folder / "cache"
-
-
-@pytest.fixture(scope="module")
-def examples_cache(tmp_path_factory):
-    """The cache of Boost's examples as one project: of their own, lest the examples'
-    programs alone (``make soak``) read their facts from it."""
-    return tmp_path_factory.mktemp("examples-cache")
-
-
-@pytest.fixture(scope="module")
-def examples_with_headers(header_cache, examples_cache):
-    """Boost's examples as one project with headers."""
-    return analysed([BOOST_EXAMPLES], cache_dir=examples_cache)
-
-
 @pytest.mark.parametrize("paths, extra", [c[1:] for c in COMPARED], ids=[c[0] for c in COMPARED])
-def test_precompiled_headers_give_the_model_a_parse_without_them_gives(paths, extra, header_cache, request):
-    if paths == (BOOST_EXAMPLES,):
-        with_headers = request.getfixturevalue("examples_with_headers")
-    else:
-        with_headers = analysed(paths, extra, cache_dir=header_cache)
-    without = analysed(paths, extra, precompile=False)
+def test_precompiled_headers_give_the_model_a_parse_without_them_gives(paths, extra):
+    """With headers, from the facts cache the tests share (test_prefilter_no_loss.py
+    parses the same files with headers, as these requests do: the facts say which header
+    each TU was parsed with, checked below); without, parsed here.  Without the
+    pre-filter, whose reads count among the files read when it screens a TU, as it does
+    none whose facts are cached."""
+    with_headers = analysed(paths, extra, cache_dir=FACTS_CACHE, prefilter=False)
+    without = analysed(paths, extra, precompile=False, prefilter=False)
     assert everything(with_headers) == everything(without)
     assert lint(with_headers, Config()) == lint(without, Config())
     assert without.precompiled == []
-    assert not with_headers.from_cache  # parsed, each TU in one case alone
     how = dict(with_headers.precompiled)
     assert len(how) == len(with_headers.files)
     # not a vacuous comparison: each TU that begins with Boost.Statechart's headers had one
@@ -127,22 +107,25 @@ def test_precompiled_headers_give_the_model_a_parse_without_them_gives(paths, ex
 
 
 @pytest.mark.skipif(not BOOST_EXAMPLES.is_dir(), reason="Debian's libboost1.74-doc is not installed")
-def test_the_boost_examples_share_their_headers(examples_with_headers, examples_cache):
-    """The Camera TUs share one header, Keyboard's is StopWatch's two's, PingPong's two
-    TUs share one, and the one TU that does not begin with Boost.Statechart says so."""
-    how = {Path(file).name: text for file, text in examples_with_headers.precompiled}
-    assert len(how) == 13
-    groups = [
-        {"Camera.cpp", "Configuring.cpp", "Main.cpp", "Precompiled.cpp", "Shooting.cpp"},
-        {"Keyboard.cpp", "StopWatch.cpp", "StopWatch2.cpp"},
-        {"PingPong.cpp", "Player.cpp"},
-        {"Performance.cpp"},  # each kept for later runs, though alone: a cache is used
-        {"BitMachine.cpp"},
-    ]
-    said = [{how[file] for file in group} for group in groups]
-    assert all(len(texts) == 1 and next(iter(texts)).startswith("parsed with") for texts in said), how
-    assert len(set().union(*said)) == len(groups) == len(list(examples_cache.rglob("*.pch")))  # one header a group
-    assert how["Handcrafted.cpp"].startswith("no precompiled header: no Boost")
+def test_the_boost_examples_share_their_headers(tmp_path):
+    """As one project: the Camera TUs share one header, Keyboard's is StopWatch's two's,
+    PingPong's two TUs share one, and the one TU that does not begin with Boost.Statechart
+    says so (the plan alone: what the comparison above parses)."""
+    commands = plan(Request(paths=[str(BOOST_EXAMPLES)]))
+    headers = pch.plan_headers(commands, list(range(len(commands))), Prefilter(), str(tmp_path))
+    shared: dict[str, set[str]] = {}
+    for number, key in headers.uses.items():
+        shared.setdefault(key, set()).add(Path(commands[number].file).name)
+    assert set(map(frozenset, shared.values())) == {
+        frozenset({"Camera.cpp", "Configuring.cpp", "Main.cpp", "Precompiled.cpp", "Shooting.cpp"}),
+        frozenset({"Keyboard.cpp", "StopWatch.cpp", "StopWatch2.cpp"}),
+        frozenset({"PingPong.cpp", "Player.cpp"}),
+        frozenset({"Performance.cpp"}),  # each built though alone: a cache can keep it
+        frozenset({"BitMachine.cpp"}),
+    }
+    assert {Path(commands[number].file).name: use.said[:32] for number, use in headers.none.items()} == {
+        "Handcrafted.cpp": "no precompiled header: no Boost."
+    }
 
 
 # -- the cache ---------------------------------------------------------------------------

@@ -30,7 +30,17 @@ if TYPE_CHECKING:
     from sclint.rules import Rule
 
 FILE_NAMES = (".sclint.toml", "pyproject.toml")
-KEYS = ("select", "ignore", "severity", "per-file-ignores", "exclude", "compile-commands", "extra-args", "pch")
+KEYS = (
+    "select",
+    "ignore",
+    "severity",
+    "per-file-ignores",
+    "exclude",
+    "compile-commands",
+    "extra-args",
+    "pch",
+    "mermaid-layout",
+)
 
 
 class ConfigError(UserError):
@@ -49,6 +59,7 @@ class Config:
     compile_commands: str | None = None  # a build folder, as -p
     extra_args: list[str] = field(default_factory=list)
     pch: bool = True  # parse with precompiled headers of Boost's headers (false: as --no-pch)
+    mermaid_layout: str = "dagre"  # one of reporters.mermaid.LAYOUTS: what diagram's .mmd asks Mermaid for
     root: str = "."  # the folder the globs are relative to (the configuration file's)
     path: str | None = None  # the configuration file, when there is one
 
@@ -158,6 +169,12 @@ def from_table(table: dict, root: str = ".", path: str | None = None, prefix: st
         if not isinstance(table["pch"], bool):
             raise ConfigError(f"{prefix}pch: expected true or false")
         config.pch = table["pch"]
+    if "mermaid-layout" in table:
+        from sclint.reporters.mermaid import LAYOUTS  # (not at start-up: few runs draw)
+
+        if table["mermaid-layout"] not in LAYOUTS:
+            raise ConfigError(f"{prefix}mermaid-layout: expected one of {', '.join(LAYOUTS)}")
+        config.mermaid_layout = table["mermaid-layout"]
     return config
 
 

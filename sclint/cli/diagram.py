@@ -24,7 +24,7 @@ from sclint.cli.output import links_from, read_bytes, write_output
 from sclint.graphviz import DotError, GraphvizMissing, run_dot
 from sclint.model import Machine, Model
 from sclint.reporters.dot import to_dot
-from sclint.reporters.mermaid import to_mermaid
+from sclint.reporters.mermaid import LAYOUTS, to_mermaid
 from sclint.session import Session
 
 #: Diagram formats by the output's extension; Graphviz renders all but dot and Mermaid.
@@ -53,6 +53,12 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
         metavar="N",
         help="draw a reaction that N or more states of one region share (same event, same target there) "
         "as one arrow through a junction",
+    )
+    parser.add_argument(
+        "--mermaid-layout",
+        choices=LAYOUTS,
+        help="the layout a .mmd asks Mermaid for (default: the configuration's mermaid-layout, else dagre); "
+        "elk needs a Mermaid with ELK registered (mermaid-cli, an editor's preview), not GitHub's",
     )
 
 
@@ -148,7 +154,8 @@ def run(args: argparse.Namespace, extra: list[str]) -> int:
 
     for path, machines in diagram_outputs(drawn_machines(model, session, args.machine), args.output):
         if fmt == "mermaid":
-            emit(path, to_mermaid(model, findings, machines=machines, shared_from=args.group_shared))
+            layout = args.mermaid_layout or session.config.mermaid_layout
+            emit(path, to_mermaid(model, findings, machines=machines, shared_from=args.group_shared, layout=layout))
             continue
         clickable = fmt in ("dot", "svg")  # a PNG's or a PDF's legend does not say "click"
         shared = args.group_shared

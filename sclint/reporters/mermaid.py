@@ -305,19 +305,29 @@ class MachineWriter:
 #: off their bent lines.  A curve through the points (catmullRom) keeps every label in its
 #: place: bench/RESULTS.md.
 FRONT_MATTER = "---\nconfig:\n  flowchart:\n    curve: catmullRom\n---\n"
+#: The front matter of each layout a diagram may ask Mermaid for.  ``elk`` (Mermaid's
+#: ELK layout) puts every label clear of the others and of frames too, but only a Mermaid
+#: that has it registered draws it (mermaid-cli, editors' previews, the live editor):
+#: GitHub's draws "Unknown layout algorithm: elk" instead (bench/RESULTS.md).
+LAYOUTS = {"dagre": FRONT_MATTER, "elk": "---\nconfig:\n  layout: elk\n---\n"}
 
 
 def to_mermaid(
-    model: Model, findings: list[Finding], *, machines: list[str] | None = None, shared_from: int | None = None
+    model: Model,
+    findings: list[Finding],
+    *,
+    machines: list[str] | None = None,
+    shared_from: int | None = None,
+    layout: str = "dagre",
 ) -> str:
-    """``shared_from``: see diagram.MachineDiagram.arrows."""
-    return mermaid_of(diagram(model, findings, machines, shared_from=shared_from))
+    """``shared_from``: see diagram.MachineDiagram.arrows; ``layout``: one of LAYOUTS."""
+    return mermaid_of(diagram(model, findings, machines, shared_from=shared_from), layout)
 
 
-def mermaid_of(chosen: list[MachineDiagram]) -> str:
+def mermaid_of(chosen: list[MachineDiagram], layout: str = "dagre") -> str:
     """The ``stateDiagram-v2`` of these machine diagrams (perhaps marked by a diff), after
-    the front matter."""
-    lines = [FRONT_MATTER + "stateDiagram-v2"]
+    the front matter of ``layout``."""
+    lines = [LAYOUTS[layout] + "stateDiagram-v2"]
     classes: dict[str, list[str]] = {}
     ids = mermaid_ids(chosen)
     for machine in chosen:

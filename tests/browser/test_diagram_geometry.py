@@ -1,11 +1,12 @@
 """Diagrams read at a glance: measured on the picture the real renderer draws.
 
 Every input the tests draw (the bundled machines, Boost's examples, the fixtures) as
-Graphviz draws it, as Mermaid draws it (mermaid-cli's Mermaid) and as the HTML report
-shows it, laid out in Debian's chromium (conftest.pictures): no edge label may overlap
-another label or a state, cross the border of a composite, a region or the machine (or
-lie outside a frame that holds its whole line), or lie farther than renderers.NEAR from
-the line it names.
+Graphviz draws it, as Mermaid draws it (mermaid-cli's Mermaid: with dagre, as sclint
+writes it, and with ELK, as ``--mermaid-layout elk`` asks) and as the HTML report shows
+it, laid out in Debian's chromium (conftest.pictures): no edge label may overlap another
+label or a state, cross the border of a composite, a region or the machine (or lie
+outside a frame that holds its whole line), or lie farther than renderers.NEAR from the
+line it names.
 """
 
 from __future__ import annotations
@@ -43,6 +44,9 @@ DEFECTS: dict[tuple[str, str], str] = {}
     ],
 )
 def test_edge_labels_neither_overlap_nor_cross_frames_nor_stray(pictures, name, renderer):
+    if renderer == "mermaid-elk":  # (the .mmd as written is checked by test_mermaid_render)
+        error = pictures / f"{diagram_name(name)}.elk.error.txt"
+        assert not error.exists(), error.read_text()
     found = measured(pictures / diagram_name(name), renderer)
     assert found.counts() == (0, 0, 0), "\n".join(found.overlaps + found.crossings + found.far)
 

@@ -7,7 +7,7 @@ from sclint.cli import diagram as diagram_command
 from sclint.cli import main
 from sclint.cli.diagram import machine_file_names
 from sclint.model import Location, Machine
-from sclint.reporters.mermaid import FRONT_MATTER
+from sclint.reporters.mermaid import FRONT_MATTER, LAYOUTS
 
 SEVERAL = str(FIXTURES / "constructs" / "several_machines.cpp")
 TRAFFIC = str(FIXTURES / "document" / "traffic_light.cpp")
@@ -114,6 +114,24 @@ def test_diagrams_honour_suppression_comments_and_the_configuration(tmp_path):
     assert 'style="rounded"' in suppressed and "SC101" not in suppressed
     ignored = parked_statement(tmp_path, config='ignore = ["unreachable-state"]\n')
     assert 'style="rounded"' in ignored and "SC101" not in ignored
+
+
+def test_mermaid_layout_is_dagre_unless_the_flag_or_the_configuration_asks_for_elk(tmp_path):
+    """ELK's front matter only on request (GitHub's Mermaid cannot draw it); the flag
+    replaces the configuration's mermaid-layout."""
+    source = tmp_path / "robot.cpp"
+    source.write_text(UNREACHABLE_SOURCE % "")
+    out = tmp_path / "robot.mmd"
+
+    def front_matter(*flags: str) -> str:
+        assert main(["diagram", str(source), "-o", str(out), *flags]) == 0
+        return out.read_text().split("stateDiagram-v2\n")[0]
+
+    assert front_matter() == LAYOUTS["dagre"] == FRONT_MATTER
+    assert front_matter("--mermaid-layout", "elk") == LAYOUTS["elk"] == "---\nconfig:\n  layout: elk\n---\n"
+    (tmp_path / ".sclint.toml").write_text('mermaid-layout = "elk"\n')
+    assert front_matter() == LAYOUTS["elk"]
+    assert front_matter("--mermaid-layout", "dagre") == LAYOUTS["dagre"]
 
 
 def test_machines_named_alike_get_a_file_each_told_apart_by_source_and_the_run_says_so(

@@ -43,10 +43,10 @@ def marked(names: list[str], defects: dict[str, str]) -> list:
     ]
 
 
-def mermaid_of(name: str) -> str:
+def mermaid_of(name: str, layout: str = "dagre") -> str:
     """What ``sclint diagram`` writes to a .mmd file: all machines of the input, with findings."""
     model = model_of(drawn_path(name))
-    return to_mermaid(model, run_all(model))
+    return to_mermaid(model, run_all(model), layout=layout)
 
 
 def picture_of(pictures: Path, name: str) -> MermaidPicture:
@@ -110,10 +110,12 @@ def test_mermaid_draws_every_state_inside_its_parent_and_region(in_root, picture
 
 def test_mmdc_draws_a_diagram_offline_as_the_tests_measure_it(in_root, pictures, tmp_path):
     """mermaid-cli's own command, as a user runs it, with the puppeteer config of tools/:
-    every state where the pictures the tests measure (render-diagrams.mjs) have it."""
+    every state where the pictures the tests measure (render-diagrams.mjs) have it, with
+    each layout (one Markdown file of both drawings: one browser)."""
     require_mermaid()
-    source = tmp_path / "keyboard.mmd"
-    source.write_text(mermaid_of("document/keyboard.cpp"), encoding="utf-8")
+    source = tmp_path / "keyboard.md"
+    blocks = [mermaid_of("document/keyboard.cpp", layout) for layout in ("dagre", "elk")]
+    source.write_text("".join(f"```mermaid\n{block}```\n\n" for block in blocks), encoding="utf-8")
     done = subprocess.run(
         [
             str(TOOLS / "node_modules" / ".bin" / "mmdc"),
@@ -123,16 +125,17 @@ def test_mmdc_draws_a_diagram_offline_as_the_tests_measure_it(in_root, pictures,
             "-i",
             str(source),
             "-o",
-            str(tmp_path / "keyboard.svg"),
+            str(tmp_path / "keyboard.out.md"),
         ],
         capture_output=True,
         text=True,
         timeout=120,
     )
     assert done.returncode == 0, done.stderr
-    svg = (tmp_path / "keyboard.svg").read_text()
-    assert all(f"-state-{state}-" in svg for state in ("NumLockOff", "CapsLockOn", "ScrollLockOff"))
-    assert node_places(svg) == node_places(picture_of(pictures, "document/keyboard.cpp").svg)
+    for number, measured in ((1, "keyboard"), (2, "keyboard.elk")):
+        svg = (tmp_path / f"keyboard.out-{number}.svg").read_text()
+        assert all(f"-state-{state}-" in svg for state in ("NumLockOff", "CapsLockOn", "ScrollLockOff"))
+        assert node_places(svg) == node_places((pictures / "document" / f"{measured}.svg").read_text()), measured
 
 
 def node_places(svg: str) -> list[tuple[str, str]]:

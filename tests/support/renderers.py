@@ -242,14 +242,14 @@ def render_dot(dot_text: str) -> DotPicture:
 # --- Every renderer's pictures ---------------------------------------------------------
 
 #: The pictures write_pictures makes of one input, by renderer: the file names after its stem.
-PICTURES = {"graphviz": ".graphviz.svg", "mermaid": ".svg", "report": ".report.*.svg"}
+PICTURES = {"graphviz": ".graphviz.svg", "mermaid": ".svg", "mermaid-elk": ".elk.svg", "report": ".report.*.svg"}
 
 
 def write_pictures(stem: Path, model, findings) -> None:
     """One input's diagrams as users get them, for render_diagrams to draw and measure:
     STEM.graphviz.svg as ``sclint diagram -o x.svg`` draws it, STEM.mmd as ``-o x.mmd``
-    writes it (Mermaid draws STEM.svg), STEM.report.K.svg each machine's SVG as the HTML
-    report shows it."""
+    writes it (Mermaid draws STEM.svg) and STEM.elk.mmd as ``--mermaid-layout elk`` does,
+    STEM.report.K.svg each machine's SVG as the HTML report shows it."""
     from sclint.graphviz import run_dot
     from sclint.reporters.dot import to_dot
     from sclint.reporters.mermaid import to_mermaid
@@ -257,6 +257,7 @@ def write_pictures(stem: Path, model, findings) -> None:
 
     stem.parent.mkdir(parents=True, exist_ok=True)
     Path(f"{stem}.mmd").write_text(to_mermaid(model, findings), encoding="utf-8")
+    Path(f"{stem}.elk.mmd").write_text(to_mermaid(model, findings, layout="elk"), encoding="utf-8")
     Path(f"{stem}.graphviz.svg").write_bytes(run_dot(to_dot(model, findings), "svg"))
     page = Page(model, findings, ".")
     for index, usr in enumerate(model.machines):

@@ -68,6 +68,7 @@ def test_pyproject_table_is_read_with_paths_relative_to_its_folder(tmp_path):
         ({"per-file-ignores": {"tests/*": ["SC8"]}}, "per-file-ignores.tests/*"),
         ({"per-file-ignores": {"tests/*": "SC1"}}, "per-file-ignores.tests/*"),
         ({"compile-commands": 3}, "compile-commands"),
+        ({"mermaid-layout": "neato"}, "mermaid-layout"),
     ],
 )
 def test_bad_keys_and_values_name_the_key(table, named):

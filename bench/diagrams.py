@@ -50,7 +50,7 @@ def main() -> int:
             for mmd in folder.rglob("*.mmd"):
                 mmd.write_text(args.front_matter.read_text() + mmd.read_text().removeprefix(FRONT_MATTER))
             render_diagrams(folder)
-        print(f"{'renderer':10} {'diagrams':>8} {'overlaps':>8} {'crossings':>9} {'far':>5}")
+        print(f"{'renderer':12} {'diagrams':>8} {'overlaps':>8} {'crossings':>9} {'far':>5}")
         for renderer in PICTURES:
             totals = [0, 0, 0]
             for name in drawn_inputs():
@@ -59,7 +59,7 @@ def main() -> int:
                 if args.list:
                     for line in found.overlaps + found.crossings + found.far:
                         print(f"  {renderer} {name}: {line}")
-            print(f"{renderer:10} {len(drawn_inputs()):8} {totals[0]:8} {totals[1]:9} {totals[2]:5}")
+            print(f"{renderer:12} {len(drawn_inputs()):8} {totals[0]:8} {totals[1]:9} {totals[2]:5}")
     return 0
 
 

@@ -41,6 +41,9 @@ KEYS = (
     "pch",
     "mermaid-layout",
 )
+#: The layouts ``mermaid-layout`` may name: the keys of reporters.mermaid.LAYOUTS (a
+#: test keeps them alike; the configuration does not import the reporters).
+MERMAID_LAYOUTS = ("dagre", "elk")
 
 
 class ConfigError(UserError):
@@ -59,7 +62,7 @@ class Config:
     compile_commands: str | None = None  # a build folder, as -p
     extra_args: list[str] = field(default_factory=list)
     pch: bool = True  # parse with precompiled headers of Boost's headers (false: as --no-pch)
-    mermaid_layout: str = "dagre"  # one of reporters.mermaid.LAYOUTS: what diagram's .mmd asks Mermaid for
+    mermaid_layout: str = "dagre"  # one of MERMAID_LAYOUTS: what diagram's .mmd asks Mermaid for
     root: str = "."  # the folder the globs are relative to (the configuration file's)
     path: str | None = None  # the configuration file, when there is one
 
@@ -170,10 +173,8 @@ def from_table(table: dict, root: str = ".", path: str | None = None, prefix: st
             raise ConfigError(f"{prefix}pch: expected true or false")
         config.pch = table["pch"]
     if "mermaid-layout" in table:
-        from sclint.reporters.mermaid import LAYOUTS  # (not at start-up: few runs draw)
-
-        if table["mermaid-layout"] not in LAYOUTS:
-            raise ConfigError(f"{prefix}mermaid-layout: expected one of {', '.join(LAYOUTS)}")
+        if table["mermaid-layout"] not in MERMAID_LAYOUTS:
+            raise ConfigError(f"{prefix}mermaid-layout: expected one of {', '.join(MERMAID_LAYOUTS)}")
         config.mermaid_layout = table["mermaid-layout"]
     return config
 

@@ -6,7 +6,15 @@ import re
 
 import pytest
 
-from sclint.config import Config, ConfigError, check_selectors, find_config, from_table, load_config
+from sclint.config import (
+    MERMAID_LAYOUTS,
+    Config,
+    ConfigError,
+    check_selectors,
+    find_config,
+    from_table,
+    load_config,
+)
 from sclint.findings import Subject
 from sclint.model import Location
 from sclint.rules import duplicate_reaction, missing_reactions_typedef, unreachable_state
@@ -121,3 +129,10 @@ def test_exclude_globs_match_files_and_the_folders_above_them(tmp_path):
     assert config.excluded(str(tmp_path / "third_party" / "lib" / "a.cpp"))
     assert config.excluded(str(tmp_path / "src" / "door_test.cpp"))
     assert not config.excluded(str(tmp_path / "src" / "door.cpp"))
+
+
+def test_the_mermaid_layouts_are_those_the_mermaid_writer_has():
+    from sclint.reporters.mermaid import LAYOUTS
+
+    assert MERMAID_LAYOUTS == tuple(LAYOUTS)
+    assert from_table({"mermaid-layout": "elk"}).mermaid_layout == "elk" and Config().mermaid_layout == "dagre"

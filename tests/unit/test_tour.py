@@ -74,22 +74,20 @@ def test_what_no_sequence_takes_is_said_with_why():
     assert (found.taken, found.reactions) == (1, 4)
 
 
+def idle_and_busy(results: tuple[Result, ...], ev1_to: str):
+    """Idle, whose react() for Ev0 has ``results`` and whose Ev1 goes to ``ev1_to``; Busy,
+    whose Ev2 goes back to Idle."""
+    return chart_of(
+        "Idle",
+        state("Idle", reactions=[ReactionSpec("custom", "Ev0", results=results), go("Ev1", ev1_to)]),
+        state("Busy", reactions=[go("Ev2", "Idle")]),
+    )
+
+
 def test_a_may_step_keeps_every_outcome_and_is_taken_last_when_a_certain_way_exists():
     """Idle's react() may go to Busy or stay: the check accepts either; the certain
     reaction is taken before the sequence goes through the may step."""
-    _, found = toured(
-        chart_of(
-            "Idle",
-            state(
-                "Idle",
-                reactions=[
-                    ReactionSpec("custom", "Ev0", results=(Result("transit", "Busy"), Result("discard"))),
-                    go("Ev1", "Idle"),
-                ],
-            ),
-            state("Busy", reactions=[go("Ev2", "Idle")]),
-        )
-    )
+    _, found = toured(idle_and_busy((Result("transit", "Busy"), Result("discard")), ev1_to="Idle"))
     [sequence] = found.sequences
     assert [step.edge.event for step in sequence][1] == "t::Ev1"
     may = [step for step in sequence if len(step.outcomes) > 1]
@@ -101,19 +99,7 @@ def test_a_may_step_keeps_every_outcome_and_is_taken_last_when_a_certain_way_exi
 def test_a_step_a_test_cannot_tell_apart_ends_its_sequence():
     """Discard and defer leave the same state active but differ in what is deferred:
     nothing is taken after such a step in the same sequence."""
-    _, found = toured(
-        chart_of(
-            "Idle",
-            state(
-                "Idle",
-                reactions=[
-                    ReactionSpec("custom", "Ev0", results=(Result("discard"), Result("defer"))),
-                    go("Ev1", "Busy"),
-                ],
-            ),
-            state("Busy", reactions=[go("Ev2", "Idle")]),
-        )
-    )
+    _, found = toured(idle_and_busy((Result("discard"), Result("defer")), ev1_to="Busy"))
     for sequence in found.sequences:
         untold = [n for n, step in enumerate(sequence) if step.edge.event == "t::Ev0"]
         assert all(n == len(sequence) - 1 for n in untold)

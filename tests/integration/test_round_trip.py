@@ -8,7 +8,7 @@ action and results.  A sample of batches is also compiled by g++ (with a driver 
 runs every machine, so that Boost's templates and static assertions are instantiated),
 which proves that the generator writes only charts Boost accepts.
 
-``SCLINT_SOAK=1`` (``make soak``) checks twenty times as many charts.
+``SCLINT_SOAK=1`` (``make soak``) checks ten times as many charts.
 """
 
 from __future__ import annotations
@@ -22,10 +22,10 @@ from hypothesis import strategies as st
 
 from charts import Batch, batches, describe, emit, emit_driver, expected_model
 from sclint.analyzer import Request, analyze
-from soak import SOAK
+from soak import sized
 
 CHARTS_PER_BATCH = 25
-MIN_CHARTS = 2_000 if SOAK else 100
+MIN_CHARTS = sized(200)  # issue 7: at least 200 in make test, 2,000 in make soak
 BATCHES = -(-MIN_CHARTS // CHARTS_PER_BATCH)
 COMPILED_BATCHES = 3  # 75 charts through g++ (a compile each; the first batch Hypothesis draws is its simplest)
 SETTINGS = {

@@ -59,8 +59,11 @@ demo: debian-packages $(INSTALLED)
 # --dist worksteal: a worker out of tests takes some of the other's, which may be in a long one.
 # The tests also pip-install sclint into a venv of the oldest and of the newest Python
 # they find (pyenv's, else python3.X on PATH; tests/integration/test_python_versions.py).
+# What the suite needs is installed and checked three at a time (pip, npm and Maven wait
+# on the network more than on a core), each target's output kept together.
 test: PACKAGES = $(TEST_PACKAGES)
-test: debian-packages $(INSTALLED) lint typecheck $(RENDERERS) $(PLANTUML)
+test: debian-packages
+	$(MAKE) --no-print-directory --jobs=3 --output-sync=target lint typecheck $(RENDERERS) $(PLANTUML)
 	$(BIN)/pytest -n $(JOBS) --dist worksteal -q --durations=15
 
 # tests/unit: pure Python, no parse, renderer or browser (the pre-filter's tests read the

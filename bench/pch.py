@@ -1,7 +1,7 @@
 """Precompiled headers (sclint/analyzer/pch.py): issue 31's targets, with and without
 them, against ``clang++ -fsyntax-only``, in one run.
 
-    python bench/pch.py [--repeat 3] [--lsp-edits 9] [--against DIR] [--per-tu]
+    python bench/pch.py [--repeat 3] [--lsp-edits 9] [--against DIR] [--per-tu] [--only PART ...]
 
 Round robin, each figure the median of --repeat rounds (wall and CPU seconds: user +
 system of each process and the children it waited for), the sclint timed being this
@@ -48,6 +48,8 @@ from sclint.analyzer.compdb import load_database  # noqa: E402
 from startup import EXAMPLES, installed  # noqa: E402
 
 SCLINT_CASES = {"no pch": ["--no-pch"], "pch": []}
+#: What ``--only`` chooses among: (1), (2), (3)'s two projects, (4).
+PARTS = ["examples", "folders", "mixed", "p2000", "lsp"]
 
 
 def clang_argvs(project: Path, clang: str, baseline: str) -> list[tuple[list[str], Path]]:
@@ -169,21 +171,26 @@ def main() -> None:
     parser.add_argument("--against", metavar="DIR", help="for (4): also time the language server of this checkout")
     parser.add_argument("--clang", default=shutil.which("clang++") or "clang++")
     parser.add_argument("--per-tu", action="store_true", help="also what a header saves and costs each example TU")
+    parser.add_argument("--only", nargs="+", choices=PARTS, default=PARTS, help="of (1) to (4), these alone")
     args = parser.parse_args()
     scratch = Path(tempfile.mkdtemp(prefix="sclint-bench-pch-"))
     try:
         sclint = installed(scratch)
         examples = database_for_sources(EXAMPLES, scratch / "examples")
         print(f"load average at the start: {os.getloadavg()[0]:.1f}")
-        table(
-            f"(1) Boost's 13 example TUs, one database (medians of {args.repeat})",
-            rounds(database_runs(sclint, examples, args.clang, "*"), args.repeat),
-        )
-        table(
-            f"(2) the examples one folder per invocation (medians of {args.repeat})",
-            rounds(folder_runs(sclint, args.clang), args.repeat),
-        )
+        if "examples" in args.only:
+            table(
+                f"(1) Boost's 13 example TUs, one database (medians of {args.repeat})",
+                rounds(database_runs(sclint, examples, args.clang, "*"), args.repeat),
+            )
+        if "folders" in args.only:
+            table(
+                f"(2) the examples one folder per invocation (medians of {args.repeat})",
+                rounds(folder_runs(sclint, args.clang), args.repeat),
+            )
         for name, tus, plain, repeat in (("mixed", 2, 120, args.repeat), ("p2000", 20, 1980, 1)):
+            if name not in args.only:
+                continue
             project = generated(scratch, name, tus, plain)
             table(
                 f"(3) {tus + plain} TUs, clang on the {tus} statechart ones (medians of {repeat})",
@@ -193,10 +200,11 @@ def main() -> None:
                 [str(sclint), "check", "-p", str(project), "--exit-zero", "--no-cache", "--jobs", "2"], project
             )
             print(f"peak RSS of a cold --jobs 2 run with headers: {peak / 1024:.0f} MiB")
-        print("\n(4) the language server (bench/lsp.py)", flush=True)
-        lsp = [sys.executable, str(ROOT / "bench" / "lsp.py"), "--saves", "0", "--edits", "30"]
-        lsp += ["--body-edits", str(args.lsp_edits), *(["--against", args.against] if args.against else [])]
-        subprocess.run(lsp, check=True)
+        if "lsp" in args.only:
+            print("\n(4) the language server (bench/lsp.py)", flush=True)
+            lsp = [sys.executable, str(ROOT / "bench" / "lsp.py"), "--saves", "0", "--edits", "30"]
+            lsp += ["--body-edits", str(args.lsp_edits), *(["--against", args.against] if args.against else [])]
+            subprocess.run(lsp, check=True)
         if args.per_tu:
             per_tu(1)
         print(f"load average at the end: {os.getloadavg()[0]:.1f}")

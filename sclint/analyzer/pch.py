@@ -9,8 +9,8 @@ one precompiled header of those directives, built once by libclang in a worker a
 parsed before each of them with ``-include-pch``.  With its function bodies: skipping
 them would halve what a TU costs with it, but a TU whose code breaks a Boost template
 then loses clang's errors inside the template's body, which sclint shows
-(bench/RESULTS.md).  A header that fewer than three TUs would use costs more to build
-than it saves in one run: it is built only when it can be kept for the next ones.
+(bench/RESULTS.md).  A header that one TU alone would use costs more to build than it
+saves in one run: it is built only when it can be kept for the next ones.
 
 Never a wrong header.  A TU gets a header only of the very directives it begins with,
 with its own flags: a macro defined before the Boost includes, another ``-std``, a
@@ -143,9 +143,9 @@ def header_args(args: list[str]) -> tuple[str, ...]:
 
 
 #: Without a cache that keeps a header for later runs, building one costs about a parse,
-#: and each TU it serves saves about two thirds of one: it pays from three TUs on
-#: (bench/RESULTS.md, "Precompiled headers": with two, the mixed project was slower).
-SHARED_AT_LEAST = 3
+#: and each TU it serves saves about four fifths of one: it pays from two TUs on
+#: (bench/RESULTS.md, "Precompiled headers": PingPong's and StopWatch's pairs).
+SHARED_AT_LEAST = 2
 
 
 def plan_headers(

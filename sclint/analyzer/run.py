@@ -198,8 +198,7 @@ class Analysis:
         secret = pch.user_key() if cache is not None else None
         kept = pch.HeaderCache(cache, secret) if cache is not None and secret else None
         run_folder = folder.enter_context(pch.run_folder())
-        everyone = range(len(commands))  # the whole plan's preambles decide which TUs share a header
-        plan = pch.plan_headers(commands, numbers, prefilter, run_folder, unsaved, kept is not None, everyone)
+        plan = pch.plan_headers(commands, numbers, prefilter, run_folder, unsaved, kept is not None, self.sharers())
         ready: dict[str, Precompiled] = {}
         unusable: dict[str, str] = {}
         to_build = []
@@ -229,6 +228,23 @@ class Analysis:
                 self.headers[number] = HeaderUse(f"no precompiled header of {header.label}: {why}")
         self.headers.update(plan.none)
         return uses
+
+    def sharers(self) -> list[int]:
+        """The TUs of the plan whose preambles decide which runs of directives TUs share
+        (pch.plan_headers): all but those that cannot begin with Boost.Statechart's headers
+        (the pre-filter skips them; their cached facts include none), whose files need
+        not be read."""
+        from sclint.analyzer.unit import STATECHART_FOLDER
+
+        skipped = set(self.screening.skipped) if self.screening else set()
+
+        def may_begin_with_boost(number: int) -> bool:
+            result = self.results.get(number)
+            if result is None:
+                return number not in skipped
+            return not isinstance(result, Failure) and any(STATECHART_FOLDER in path for path in result.includes)
+
+        return [number for number in range(len(self.commands)) if may_begin_with_boost(number)]
 
     def model(self) -> Model:
         # here, not at the top: planning a run, and a run whose findings are reused, need none of them

@@ -151,7 +151,7 @@ def project(tmp_path, monkeypatch):
     source = tmp_path / "src" / "machine.cpp"
     source.parent.mkdir()
     source.write_text(MACHINE)
-    # the same preamble: with no cache, a header is built only for three TUs or more
+    # the same preamble: with no cache, a header is built only for two TUs or more
     (tmp_path / "src" / "other.cpp").write_text(MACHINE.replace("Machine", "Other").replace("Idle", "Off"))
     (tmp_path / "src" / "third.cpp").write_text(MACHINE.replace("Machine", "Third").replace("Idle", "Waiting"))
     return source, ["-isystem", str(boost)], tmp_path / "cache"
@@ -271,15 +271,16 @@ def test_no_cache_builds_the_headers_in_a_folder_of_the_run_and_removes_it(proje
     assert not cache.exists()
 
 
-def test_with_no_cache_two_tus_alike_get_no_header(project):
-    """Building a header costs about a parse: with no cache to keep it, two TUs that
-    begin alike are parsed without one, and -v says why."""
+def test_with_no_cache_a_tu_alone_gets_no_header(project):
+    """Building a header costs about a parse: with no cache to keep it, a TU that no
+    other of the run begins as it does is parsed without one, and -v says why."""
     source, extra, _ = project
     (source.parent / "third.cpp").unlink()
+    (source.parent / "other.cpp").write_text("#include <boost/statechart/event.hpp>\n" + MACHINE)
     model = analysed([source.parent], extra)
     assert [text for _, text in model.precompiled] == [
-        "no precompiled header: only 2 of the run's translation units begin as it does; with no cache to keep it,"
-        " a header pays when 3 do"
+        "no precompiled header: only 1 of the run's translation units begins as it does; with no cache to keep it,"
+        " a header pays when 2 do"
     ] * 2
 
 

@@ -274,8 +274,9 @@ def build(header: Header) -> Precompiled | Failure:
         return Failure(header.file, f"clang reports an error in its headers: {errors[0].spelling}")
     extracted = Extractor(tu).run()
     for name in sorted(libclang.included_files(tu)):
-        file = tu.get_file(name)
-        if not cindex.SourceLocation.from_position(tu, file, 1, 1).is_in_system_header and not is_boost_header(name):
+        if is_boost_header(name):  # first: asking clang costs more, and most of them are Boost's
+            continue
+        if not cindex.SourceLocation.from_position(tu, tu.get_file(name), 1, 1).is_in_system_header:
             return Failure(header.file, f"it would hold {name}, which is neither a system nor a Boost header")
     try:
         tu.save(header.output)

@@ -2,11 +2,11 @@
 
 Every input the tests draw (the bundled machines, Boost's examples, the fixtures) as
 Graphviz draws it, as Mermaid draws it (mermaid-cli's Mermaid: with dagre, as sclint
-writes it, and with ELK, as ``--mermaid-layout elk`` asks) and as the HTML report shows
-it, laid out in Debian's chromium (conftest.pictures): no edge label may overlap another
-label or a state, cross the border of a composite, a region or the machine (or lie
-outside a frame that holds its whole line), or lie farther than renderers.NEAR from the
-line it names.
+writes it, and with ELK, as ``--mermaid-layout elk`` asks, for the inputs of
+renderers.drawn_with_elk) and as the HTML report shows it, laid out in Debian's chromium
+(conftest.pictures): no edge label may overlap another label or a state, cross the
+border of a composite, a region or the machine (or lie outside a frame that holds its
+whole line), or lie farther than renderers.NEAR from the line it names.
 """
 
 from __future__ import annotations
@@ -24,6 +24,7 @@ from renderers import (
     diagram_name,
     distance,
     drawn_inputs,
+    drawn_with_elk,
     geometry,
     line_of,
     measured,
@@ -40,7 +41,12 @@ DEFECTS: dict[tuple[str, str], str] = {}
     ("name", "renderer"),
     [
         pytest.param(*case, marks=pytest.mark.xfail(strict=True, reason=DEFECTS[case])) if case in DEFECTS else case
-        for case in ((name, renderer) for name in drawn_inputs() for renderer in PICTURES)
+        for case in (
+            (name, renderer)
+            for name in drawn_inputs()
+            for renderer in PICTURES
+            if renderer != "mermaid-elk" or drawn_with_elk(name)
+        )
     ],
 )
 def test_edge_labels_neither_overlap_nor_cross_frames_nor_stray(pictures, name, renderer):

@@ -27,6 +27,7 @@ from typing import NamedTuple
 import pytest
 
 from paths import BOOST_EXAMPLES, FIXTURES, ROOT
+from soak import SOAK
 
 TOOLS = ROOT / "tools"
 #: The one chromium of every test: Debian's (package ``chromium``), never a downloaded one.
@@ -245,11 +246,20 @@ def render_dot(dot_text: str) -> DotPicture:
 PICTURES = {"graphviz": ".graphviz.svg", "mermaid": ".svg", "mermaid-elk": ".elk.svg", "report": ".report.*.svg"}
 
 
-def write_pictures(stem: Path, model, findings) -> None:
+def drawn_with_elk(name: str) -> bool:
+    """Whether an input of drawn_inputs() is drawn with ``--mermaid-layout elk`` too:
+    every one in ``make soak``; in ``make test`` the bundled machines and Boost's
+    examples, the whole machines among them (each picture costs as much as its dagre
+    one, and the option is not the default)."""
+    return SOAK or name.startswith(("document/", "boost:"))
+
+
+def write_pictures(stem: Path, model, findings, elk: bool = True) -> None:
     """One input's diagrams as users get them, for render_diagrams to draw and measure:
     STEM.graphviz.svg as ``sclint diagram -o x.svg`` draws it, STEM.mmd as ``-o x.mmd``
-    writes it (Mermaid draws STEM.svg) and STEM.elk.mmd as ``--mermaid-layout elk`` does,
-    STEM.report.K.svg each machine's SVG as the HTML report shows it."""
+    writes it (Mermaid draws STEM.svg) and, if ``elk``, STEM.elk.mmd as
+    ``--mermaid-layout elk`` does, STEM.report.K.svg each machine's SVG as the HTML
+    report shows it."""
     from sclint.graphviz import run_dot
     from sclint.reporters.dot import to_dot
     from sclint.reporters.mermaid import to_mermaid
@@ -257,7 +267,8 @@ def write_pictures(stem: Path, model, findings) -> None:
 
     stem.parent.mkdir(parents=True, exist_ok=True)
     Path(f"{stem}.mmd").write_text(to_mermaid(model, findings), encoding="utf-8")
-    Path(f"{stem}.elk.mmd").write_text(to_mermaid(model, findings, layout="elk"), encoding="utf-8")
+    if elk:
+        Path(f"{stem}.elk.mmd").write_text(to_mermaid(model, findings, layout="elk"), encoding="utf-8")
     Path(f"{stem}.graphviz.svg").write_bytes(run_dot(to_dot(model, findings), "svg"))
     page = Page(model, findings, ".")
     for index, usr in enumerate(model.machines):
@@ -282,7 +293,7 @@ def _draw_input(folder: Path, name: str) -> None:
     from sclint.rules import run_all
 
     model = model_of(drawn_path(name))
-    write_pictures(folder / diagram_name(name), model, run_all(model))
+    write_pictures(folder / diagram_name(name), model, run_all(model), elk=drawn_with_elk(name))
 
 
 def measured(stem: Path, renderer: str) -> Legibility:

@@ -85,10 +85,11 @@ typecheck: $(INSTALLED)
 # XState and @xstate/graph against the simulator; -rP prints the count each of them
 # checked.  And the recorder built and run at every C++ standard by both compilers, and
 # the comparison with and without precompiled headers over every fixture file and Boost
-# example program alone.
+# example program alone, and every input's Mermaid picture drawn with ELK and measured.
 SOAK_TESTS := tests/integration/test_round_trip.py tests/unit/test_reachability_oracle.py tests/cli/test_fuzz.py \
   tests/integration/test_boost_differential.py tests/integration/test_recorder.py \
-  tests/integration/test_exports_simulated.py tests/integration/test_precompiled_headers.py
+  tests/integration/test_exports_simulated.py tests/integration/test_precompiled_headers.py \
+  tests/browser/test_diagram_geometry.py
 soak: PACKAGES = $(TEST_PACKAGES)
 soak: debian-packages $(INSTALLED)
 	SCLINT_SOAK=1 $(BIN)/pytest -n $(JOBS) -q -rP $(SOAK_TESTS)

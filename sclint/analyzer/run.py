@@ -198,7 +198,11 @@ class Analysis:
         secret = pch.user_key() if cache is not None else None
         kept = pch.HeaderCache(cache, secret) if cache is not None and secret else None
         run_folder = folder.enter_context(pch.run_folder())
-        plan = pch.plan_headers(commands, numbers, prefilter, run_folder, unsaved, kept is not None, self.sharers())
+        # A header for one TU alone pays when the cache keeps it for its next parse; not in
+        # the editor, whose first open would pay the build for TUs it then takes from the
+        # cache (the open files are the kept units', reparsed with a preamble of their own).
+        alone = kept is not None and self.request.kept is None
+        plan = pch.plan_headers(commands, numbers, prefilter, run_folder, unsaved, alone, self.sharers())
         ready: dict[str, Precompiled] = {}
         unusable: dict[str, str] = {}
         to_build = []

@@ -5,7 +5,9 @@ read and the findings must be the same: in ``make test``, Boost's examples as on
 project (the headers TUs share), the bundled machines (fixtures/document), the door
 project and the patterns of fixtures/real that ``QUICK_REAL`` names; with
 ``SCLINT_SOAK=1`` (``make soak``), every fixture file and folder alone, each pattern of
-fixtures/real and each Boost example program.  The runs with headers use
+fixtures/real and each Boost example program.  (In ``make test``, test_skipping.py
+compares every fixture case too, with headers against a parse without them that skips
+the preamble's bodies the other way than predicted.)  The runs with headers use
 the facts cache the tests share (tests/support/paths.py): most of their TUs are parsed
 with headers by other tests too, and the facts say how each was parsed; with a cache, a
 TU that no other one shares a preamble with gets a header too, and each TU must say it

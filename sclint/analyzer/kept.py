@@ -23,13 +23,12 @@ their preambles (bench/RESULTS.md has what one weighs).
 from __future__ import annotations
 
 import os
-import pickle
 import time
 from collections import OrderedDict
 from multiprocessing.connection import Connection
 
 from sclint.analyzer.compdb import CompileCommand
-from sclint.analyzer.runner import _CONTEXT, become_worker, interrupts_held
+from sclint.analyzer.runner import _CONTEXT, become_worker, interrupts_held, receive, send
 from sclint.model import Failure
 
 #: Open files whose units are kept at once.
@@ -49,8 +48,7 @@ class Worker:
         self.unanswered = 0
 
     def ask(self, unsaved: dict[str, str], reply: bool) -> None:
-        # pickle here as in runner.py: both ends of the pipe are this sclint, and it never touches disk
-        self.conn.send_bytes(pickle.dumps((self.command, unsaved, reply), protocol=pickle.HIGHEST_PROTOCOL))
+        send(self.conn, (self.command, unsaved, reply))
         self.unanswered += reply
 
     def answer(self, timeout: float | None):
@@ -62,7 +60,7 @@ class Worker:
             try:
                 if not self.conn.poll(left):
                     return None
-                result = pickle.loads(self.conn.recv_bytes())
+                result = receive(self.conn)
             except (EOFError, OSError):
                 return None
             self.unanswered -= 1
@@ -131,7 +129,7 @@ def _serve(conn: Connection, servers_end: Connection) -> None:
     unit = None
     while True:
         try:
-            command, unsaved, reply = pickle.loads(conn.recv_bytes())
+            command, unsaved, reply = receive(conn)
         except (EOFError, OSError):
             os._exit(0)
         if unit is None:
@@ -141,6 +139,6 @@ def _serve(conn: Connection, servers_end: Connection) -> None:
         except BaseException as err:  # a bug in sclint must not leave the editor without an answer
             result = Failure(command.file, f"internal error: {type(err).__name__}: {err}")
         if reply:
-            conn.send_bytes(pickle.dumps(result, protocol=pickle.HIGHEST_PROTOCOL))
+            send(conn, result)
         if unit.preamble_pending and not conn.poll():
             unit.build_preamble(unsaved)  # before the next edit, which then reparses with it

@@ -66,16 +66,28 @@ def become_worker() -> None:
     faulthandler.disable()
 
 
+# pickle here and only here, for the pipes between sclint and its workers (the batch's
+# and the kept units' of kept.py): a pipe never touches disk, and both of its ends are
+# this sclint (a forked child, its parent), so nothing from the analysed tree is ever
+# unpickled; what is kept on disk is JSON (factsdata.py, cache.py).
+def send(conn: Connection, message: Any) -> None:
+    """``message`` to the other end of a worker's pipe."""
+    conn.send_bytes(pickle.dumps(message, protocol=pickle.HIGHEST_PROTOCOL))
+
+
+def receive(conn: Connection) -> Any:
+    """The next message from the other end of a worker's pipe (EOFError or OSError when
+    that end is closed)."""
+    return pickle.loads(conn.recv_bytes())
+
+
 def _child(command: Task, analyze_one: Callable, conn: Connection) -> None:
     become_worker()
     try:
         result = analyze_one(command)
     except BaseException as err:  # a bug in sclint must not lose the other TUs either
         result = Failure(command.file, f"internal error: {type(err).__name__}: {err}")
-    # pickle here and only here: the pipe never touches disk, and both of its ends are
-    # this sclint (a forked child, its parent), so nothing from the analysed tree is ever
-    # unpickled; what is kept on disk is JSON (factsdata.py, cache.py).
-    conn.send_bytes(pickle.dumps(result, protocol=pickle.HIGHEST_PROTOCOL))
+    send(conn, result)
     conn.close()
 
 
@@ -98,12 +110,11 @@ class _Running(Generic[T]):
     def collect(self) -> Any:
         """The child's result; call when its pipe is readable (data, or closed by its death)."""
         try:
-            data = self.reader.recv_bytes()
+            return receive(self.reader)  # the child is exiting: waited for at the end (see the module's docstring)
         except (EOFError, OSError):
-            data = None
-        self.reader.close()
-        if data is not None:
-            return pickle.loads(data)  # the child is exiting: waited for at the end (see the module's docstring)
+            pass  # closed by its death
+        finally:
+            self.reader.close()
         self.process.join()
         code = self.process.exitcode
         why = f"killed by {_signal_name(code)}" if code is not None and code < 0 else f"exit code {code}"

@@ -41,7 +41,19 @@ def chromium():
 
 
 @pytest.fixture(scope="session")
-def pictures(tmp_path_factory) -> Path:
+def drawn_models(tmp_path_factory) -> None:
+    """Every input of renderers.drawn_inputs() analysed into the facts renderers.drawn_model
+    reads (renderers.parse_drawn_inputs), once a run, whichever test process asks first;
+    the other waits for it rather than parsing the same files beside it."""
+    from renderers import parse_drawn_inputs, shared_between_workers
+
+    with shared_between_workers(tmp_path_factory, "drawn-models") as (_, made):
+        if not made:
+            parse_drawn_inputs()
+
+
+@pytest.fixture(scope="session")
+def pictures(tmp_path_factory, drawn_models) -> Path:
     """The folder where every input of renderers.drawn_inputs() was drawn by every renderer, with its
     findings, and measured in one chromium (renderers.draw_pictures): made once a run,
     whichever test process asks first."""

@@ -12,7 +12,7 @@ import pytest
 
 from models import model_of
 from paths import BOOST_EXAMPLES, FIXTURES
-from renderers import Box, DotPicture, Point, drawn_inputs, drawn_path, render_dot
+from renderers import Box, DotPicture, Point, drawn_inputs, drawn_model, render_dot
 from sclint.findings import Subject
 from sclint.graphviz import run_dot
 from sclint.model import Location, Machine, Model, Reaction, State
@@ -231,11 +231,11 @@ def joined_at_labels(picture: DotPicture) -> list[tuple[Point, Point]]:
         for n in drawn_inputs()
     ],
 )
-def test_graphviz_draws_every_state_in_its_parent_and_every_transition(in_root, name):
+def test_graphviz_draws_every_state_in_its_parent_and_every_transition(in_root, drawn_models, name):
     """Through the real dot: each state a node (a cluster when composite) inside its
     parent's cluster, each transition an arrow from its state to its target, and an
     arrow to a composite ending on its frame (not inside, on its initial bullet)."""
-    model = model_of(drawn_path(name))
+    model = drawn_model(name)
     text = to_dot(model, run_all(model))
     picture = render_dot(text)
     for machine in model.machines.values():
@@ -271,13 +271,13 @@ def test_graphviz_draws_every_state_in_its_parent_and_every_transition(in_root, 
                 assert (reaction.state, head) in drawn, f"no arrow {arrow} ({where})"
 
 
-def test_graphviz_gives_each_part_its_own_id(in_root):
+def test_graphviz_gives_each_part_its_own_id(in_root, drawn_models):
     """An id names one part of the picture (a page finds a state by it).  dot hands a
     cluster's id down to a cluster inside that names none, so a composite's outline and
     its regions name their own."""
     doubled = {}
     for name in drawn_inputs():
-        model = model_of(drawn_path(name))
+        model = drawn_model(name)
         ids = Counter(ident for ident, _, _ in render_dot(to_dot(model, run_all(model))).parts)
         doubled.update({f"{name}: {ident}": n for ident, n in ids.items() if n > 1})
     assert not doubled, f"ids given to more than one part: {sorted(doubled)}"
@@ -346,7 +346,7 @@ def test_a_source_path_holding_markup_still_gives_a_valid_svg(tmp_path):
 def test_graphviz_draws_orthogonal_regions_in_source_order(in_root, name):
     """Issue 30, 4: dot drew Keyboard's regions ScrollLock | CapsLock | NumLock, the
     reverse of the source (Mermaid keeps it): region 0 is leftmost."""
-    model = model_of(drawn_path(name))
+    model = drawn_model(name)
     picture = render_dot(to_dot(model, []))
     checked = 0
     for drawing in diagram(model, []):
@@ -398,7 +398,7 @@ def test_an_unrelated_state_changes_neither_the_rest_of_the_text_nor_its_layout(
     was relative to the others, so that a committed diagram's diff stays small."""
     from sclint.reporters.mermaid import to_mermaid
 
-    model = model_of(drawn_path(name))
+    model = drawn_model(name)
     (machine,) = model.machines.values()
     edited = with_state_beside(model, machine.usr, "Afaraway")
     for write in (lambda m: to_dot(m, [], show_legend=False), lambda m: to_mermaid(m, [])):

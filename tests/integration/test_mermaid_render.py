@@ -15,14 +15,13 @@ from pathlib import Path
 
 import pytest
 
-from models import model_of
 from renderers import (
     TOOLS,
     Box,
     MermaidPicture,
     diagram_name,
     drawn_inputs,
-    drawn_path,
+    drawn_model,
     mermaid_picture,
     require_mermaid,
 )
@@ -45,7 +44,7 @@ def marked(names: list[str], defects: dict[str, str]) -> list:
 
 def mermaid_of(name: str, layout: str = "dagre") -> str:
     """What ``sclint diagram`` writes to a .mmd file: all machines of the input, with findings."""
-    model = model_of(drawn_path(name))
+    model = drawn_model(name)
     return to_mermaid(model, run_all(model), layout=layout)
 
 
@@ -76,7 +75,7 @@ def region_around(picture: MermaidPicture, box: Box, parent: Box) -> int | None:
 @pytest.mark.parametrize("name", marked(drawn_inputs(), DEFECTS))
 def test_mermaid_draws_every_state_inside_its_parent_and_region(in_root, pictures, name):
     picture = picture_of(pictures, name)
-    model = model_of(drawn_path(name))
+    model = drawn_model(name)
     ids = mermaid_ids(diagram(model, []))
     wrong = []
     for machine in model.machines.values():

@@ -13,11 +13,10 @@ from pathlib import Path
 
 import pytest
 
-from models import model_of
 from renderers import (
     PlantumlPicture,
     drawn_inputs,
-    drawn_path,
+    drawn_model,
     plantuml_picture,
     render_plantuml,
     shared_between_workers,
@@ -33,13 +32,13 @@ def file_name(name: str, machine: str) -> str:
 
 
 @pytest.fixture(scope="session")
-def drawn(tmp_path_factory) -> Path:
+def drawn(tmp_path_factory, drawn_models) -> Path:
     """The folder where every machine of drawn_inputs() was drawn (once, whichever worker asks first)."""
     with shared_between_workers(tmp_path_factory, "plantuml") as (folder, made):
         if not made:
             files = []
             for name in drawn_inputs():
-                model = model_of(drawn_path(name))
+                model = drawn_model(name)
                 findings = run_all(model)
                 names = distinct_ids([(usr, file_name(name, m.name)) for usr, m in model.machines.items()], str)
                 for usr in model.machines:
@@ -52,7 +51,7 @@ def drawn(tmp_path_factory) -> Path:
 
 
 def machines_of(name: str) -> list[tuple[str, Machine]]:
-    model = model_of(drawn_path(name))
+    model = drawn_model(name)
     names = distinct_ids([(usr, file_name(name, m.name)) for usr, m in model.machines.items()], str)
     return [(names[usr], machine) for usr, machine in model.machines.items()]
 

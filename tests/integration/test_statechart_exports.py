@@ -15,8 +15,7 @@ from hypothesis import strategies as st
 
 from charts import Chart, ReactionSpec, StateSpec, charts, expected_model
 from interpreters import exported, random_runs, run_interpreters
-from models import model_of
-from renderers import drawn_inputs, drawn_path
+from renderers import drawn_inputs, drawn_model
 
 CHARTS_PER_BATCH = 25
 MIN_CHARTS = 200
@@ -47,10 +46,10 @@ def disagreements(machines, all_runs, scion, xstate) -> list[str]:
     return wrong
 
 
-def test_every_fixture_machine_loads_and_runs_alike_in_scion_and_xstate(in_root):
+def test_every_fixture_machine_loads_and_runs_alike_in_scion_and_xstate(in_root, drawn_models):
     machines = []
     for name in drawn_inputs():
-        model = model_of(drawn_path(name))
+        model = drawn_model(name)
         machines += [exported(model, usr, f"{name}:{m.name}") for usr, m in model.machines.items()]
     rng = random.Random(29)
     runs = [random_runs(machine, rng, runs=3, length=12) for machine in machines]

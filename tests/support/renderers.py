@@ -26,7 +26,7 @@ from typing import NamedTuple
 
 import pytest
 
-from paths import BOOST_EXAMPLES, FIXTURES, ROOT
+from paths import BOOST_EXAMPLES, DRAWN_FACTS, FIXTURES, ROOT
 from soak import SOAK
 
 TOOLS = ROOT / "tools"
@@ -49,6 +49,24 @@ def drawn_inputs() -> list[str]:
 def drawn_path(name: str) -> Path:
     """The file or folder a name of drawn_inputs() stands for."""
     return BOOST_EXAMPLES / name.removeprefix("boost:") if name.startswith("boost:") else FIXTURES / name
+
+
+def parse_drawn_inputs() -> None:
+    """Every input of drawn_inputs() analysed in one run into DRAWN_FACTS: its workers
+    parse on every core, and TUs that begin with the same Boost headers share one
+    precompiled header (a run of TUs alone builds one per TU, or none).  A test that
+    asks drawn_model() then reads facts (conftest.drawn_models makes this once a run)."""
+    from sclint.analyzer import Request, analyze
+
+    analyze(Request(paths=[str(drawn_path(name)) for name in drawn_inputs()], cache_dir=DRAWN_FACTS))
+
+
+def drawn_model(name: str):
+    """The model of one input of drawn_inputs(), alone, as ``sclint`` makes it of that
+    file or folder (with the facts of parse_drawn_inputs, when made)."""
+    from models import model_of
+
+    return model_of(drawn_path(name), cache=DRAWN_FACTS)
 
 
 def diagram_name(name: str) -> str:
@@ -289,10 +307,9 @@ def draw_pictures(folder: Path) -> None:
 
 
 def _draw_input(folder: Path, name: str) -> None:
-    from models import model_of
     from sclint.rules import run_all
 
-    model = model_of(drawn_path(name))
+    model = drawn_model(name)
     write_pictures(folder / diagram_name(name), model, run_all(model), elk=drawn_with_elk(name))
 
 

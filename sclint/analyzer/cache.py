@@ -315,8 +315,12 @@ class CacheFolder:
         self._marked = True
 
     def evict(self) -> None:
-        """Remove least recently used entries until the folder is under its limit."""
-        entries = []
+        """Remove least recently used entries until the folder is under its limit:
+        precompiled headers first.  A header is some 15 to 35 MB and rebuilt by the next
+        parse that wants it; an entry of facts is small and spares a whole parse, so many
+        headers must never push the facts out.  A header goes with its entry, and an
+        entry with its header, so that neither is left without the other."""
+        groups: dict[tuple[str, str], list[tuple[int, int, str]]] = {}  # (folder, key) -> (mtime, size, name)
         try:
             with os.scandir(self.folder) as listing:
                 folders = [
@@ -328,19 +332,26 @@ class CacheFolder:
                         match = ENTRY_NAME.fullmatch(entry.name)
                         if match and match[1] == folder and entry.is_file(follow_symlinks=False):
                             stat = entry.stat(follow_symlinks=False)
-                            entries.append((stat.st_mtime_ns, stat.st_size, folder, entry.name))
+                            key = entry.name.partition(".")[0]
+                            groups.setdefault((folder, key), []).append((stat.st_mtime_ns, stat.st_size, entry.name))
         except OSError:
             return
-        total = sum(size for _, size, _, _ in entries)
-        for _, size, folder, name in sorted(entries):
+        total = sum(size for files in groups.values() for _, size, _ in files)
+
+        def order(group: tuple[tuple[str, str], list[tuple[int, int, str]]]) -> tuple[bool, int]:
+            files = group[1]
+            return not any(name.endswith(".pch") for _, _, name in files), max(mtime for mtime, _, _ in files)
+
+        for (folder, _), files in sorted(groups.items(), key=order):
             if total <= self.limit:
                 break
-            try:
-                with self._subfolder(folder) as sub:
-                    os.unlink(name, dir_fd=sub)
-                total -= size
-            except OSError:
-                pass
+            for _, size, name in files:
+                try:
+                    with self._subfolder(folder) as sub:
+                        os.unlink(name, dir_fd=sub)
+                    total -= size
+                except OSError:
+                    pass
 
 
 class FactsCache(CacheFolder):

@@ -28,7 +28,8 @@ from repository import GIT_IDENTITY, UPSTREAM, working_tree_repository
 from sclint.reporters.report import asset
 
 #: The demo's check, as the Makefile runs it (fixtures/document holds the example machines);
-#: the installed sclint parses every file (a cache would give it this venv's facts).
+#: the installed sclint parses every file, into a cache of its own (the shared one would
+#: give it this venv's facts), which its report then reads.
 DEMO_CHECK = ["check", "--exit-zero", "fixtures/document"]
 PYENV_VERSIONS = Path(os.environ.get("PYENV_ROOT", Path.home() / ".pyenv")) / "versions"
 
@@ -93,12 +94,13 @@ def test_installs_as_the_readme_says_and_runs_the_demo_check(tmp_path, version, 
         done = subprocess.run(shlex.split(line), cwd=work, env=env, capture_output=True, text=True)
         assert done.returncode == 0, f"{line}:\n{done.stdout}{done.stderr}"
         assert "Warning" not in done.stderr, f"{line}: the build warns:\n{done.stderr}"  # e.g. setuptools' banners
-    installed = demo_output([str(venv / "bin" / "sclint")], repo, ["--no-cache"], env)
+    own_cache = ["--cache-dir", str(tmp_path / "cache")]
+    installed = demo_output([str(venv / "bin" / "sclint")], repo, own_cache, env)
     assert installed == demo_output([sys.executable, "-m", "sclint"], ROOT, ["--cache-dir", str(FACTS_CACHE)])
     assert installed[0] == 0 and " warning" in installed[2]
     # the report's style sheet and script are package data: in the installed package too
     report = tmp_path / "report.html"
-    command = [str(venv / "bin" / "sclint"), "report", "--no-cache", "fixtures/document", "-o", str(report)]
+    command = [str(venv / "bin" / "sclint"), "report", *own_cache, "fixtures/document", "-o", str(report)]
     done = subprocess.run(command, cwd=repo, env=env, capture_output=True, text=True)
     assert done.returncode == 0, done.stderr
     assert asset("report.css") in report.read_text() and asset("report.js") in report.read_text()

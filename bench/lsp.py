@@ -1,6 +1,6 @@
 """The language server's latency after a save and after an edit, and its memory over many edits.
 
-    python bench/lsp.py [--saves 7] [--edits 200] [--body-edits 9] [--against DIR]
+    python bench/lsp.py [--saves 7] [--edits 200] [--body-edits 9] [--against DIR ...] [--rounds 1]
 
 On a copy of the door project (fixtures/projects/door, two TUs, a compile database,
 the system's Boost), with ``sclint lsp`` driven over stdio by pytest-lsp's client:
@@ -16,14 +16,16 @@ the system's Boost), with ``sclint lsp`` driven over stdio by pytest-lsp's clien
     (VmRSS of the server process; the batch's parses run in forked workers that exit)
     before, at the largest, and after, and that of the worker keeping the open file's
     translation unit (sclint/analyzer/kept.py) at the largest.
-(c) an edit in a function body: a server with a cold cache opens src/closed.cpp (first
-    open: until its diagnostics), then ``--body-edits`` times a statement is added inside
-    ``Closed::react``'s body, unsaved, each timed from didChange to that file's
-    diagnostics; the first edit apart (the kept unit may still be building its
-    preamble), the median of the others against the median of one analyzer parse of the
-    same text (``analyze_one`` with it unsaved, in this process).  With ``--against DIR``
-    (a checkout of another commit), (c) again with DIR's sclint as the server (its
-    package put first on PYTHONPATH), in the same run.
+(c) the first open and an edit in a function body: a server with a cold cache opens
+    src/closed.cpp (first open: until its diagnostics; its CPU, that of the server and
+    all its processes over that time), then ``--body-edits`` times a statement is added
+    inside ``Closed::react``'s body, unsaved, each timed from didChange to that file's
+    diagnostics; the first edit apart (it may wait for the kept unit's preamble), the
+    median of the others against the median of one analyzer parse of the same text
+    (``analyze_one`` with it unsaved, in this process).  With ``--against DIR`` (a
+    checkout of another commit; more than one may be given), (c) again with DIR's
+    sclint as the server (its package put first on PYTHONPATH), in the same run; with ``--rounds N``, N rounds of (c),
+    the servers taken in turn in each, and the medians of the rounds.
 
 Benchmarks are not tests: nothing here asserts a time.
 """
@@ -32,6 +34,7 @@ from __future__ import annotations
 
 import argparse
 import asyncio
+import contextlib
 import json
 import os
 import shutil
@@ -182,29 +185,59 @@ async def memory_over_edits(project: Path, env: dict, edits: int) -> None:
     )
 
 
-async def body_edits(project: Path, env: dict, edits: int, label: str) -> None:
+def tree_cpu_s(pid: int) -> float:
+    """The CPU seconds (user + system) of ``pid`` and all its processes, those it has
+    waited for included."""
+    with open(f"/proc/{pid}/stat") as stat:
+        fields = stat.read().rsplit(")", 1)[1].split()
+    total = sum(int(ticks) for ticks in fields[11:15]) / os.sysconf("SC_CLK_TCK")
+    for task in os.listdir(f"/proc/{pid}/task"):
+        with contextlib.suppress(FileNotFoundError), open(f"/proc/{pid}/task/{task}/children") as children:
+            for child in children.read().split():
+                with contextlib.suppress(FileNotFoundError, ProcessLookupError):
+                    total += tree_cpu_s(int(child))
+    return total
+
+
+async def body_edits(project: Path, env: dict, edits: int) -> dict[str, float]:
+    """(c) once: the first open's wall and CPU, the first edit's, the median of the next
+    edits, and the median of one analyzer parse."""
     closed = project / "src" / "closed.cpp"
     uri, text = closed.as_uri(), closed.read_text()
     body = "    return transit< Locked >();"
     client = await start_server(project, env, 0)  # every edit analysed
+    pid = client._server.pid
+    before = tree_cpu_s(pid)
     first = await diagnostics_after(client, uri, opened(client, uri, text))
+    opened_cpu = tree_cpu_s(pid)
     [command] = [c for c in plan(Request(build_dir=str(project))) if c.file == str(closed)]
-    latencies, parses = [], []
+    latencies, parses, first_edit_cpu = [], [], 0.0
     for edit in range(edits):
         edited = text.replace(body, f"    int step{edit} = {edit}; (void)step{edit};\n{body}")
         latencies.append(await diagnostics_after(client, uri, changed(client, uri, edit + 2, edited, save=False)))
+        first_edit_cpu = first_edit_cpu or tree_cpu_s(pid) - opened_cpu
         started = time.perf_counter()
         facts = analyze_one(command, unsaved={str(closed): edited})
         assert isinstance(facts, TUFacts) and facts.states, facts
         parses.append(time.perf_counter() - started)
     await client.shutdown_session()
     await client.stop()
-    edit_s, parse_s = statistics.median(latencies[1:]), statistics.median(parses)
-    print(
-        f"(c) {label}: first open {first:.2f} s; first edit in a body {latencies[0]:.2f} s; the next "
-        f"{edits - 1}, median didChange -> diagnostics {edit_s:.3f} s; one analyzer parse {parse_s:.3f} s; "
-        f"ratio {edit_s / parse_s:.2f}x (target <= 0.35x)",
-        flush=True,
+    return {
+        "open": first,
+        "open_cpu": opened_cpu - before,
+        "first_edit": latencies[0],
+        "first_edit_cpu": first_edit_cpu,
+        "edit": statistics.median(latencies[1:]),
+        "parse": statistics.median(parses),
+    }
+
+
+def said(label: str, measures: dict[str, float], edits: int, of: str = "") -> str:
+    return (
+        f"(c) {label}{of}: first open {measures['open']:.2f} s ({measures['open_cpu']:.2f} s CPU); first edit in a "
+        f"body {measures['first_edit']:.2f} s ({measures['first_edit_cpu']:.2f} s CPU); the next {edits - 1}, median "
+        f"didChange -> diagnostics {measures['edit']:.3f} s; one analyzer parse {measures['parse']:.3f} s; ratio "
+        f"{measures['edit'] / measures['parse']:.2f}x (target <= 0.35x)"
     )
 
 
@@ -217,13 +250,22 @@ async def run(args) -> None:
         if args.edits:
             await memory_over_edits(project, env, args.edits)
         servers = {"this checkout": env}
-        if args.against:
-            path = os.pathsep.join(filter(None, [str(Path(args.against).resolve()), env.get("PYTHONPATH")]))
-            servers[args.against] = {**env, "PYTHONPATH": path}
-        for number, (label, server_env) in enumerate(servers.items()):
-            cache = {"SCLINT_CACHE_DIR": str(Path(folder) / f"body-cache-{number}")}  # cold for each
-            project = make_project(Path(folder) / f"body-{number}")
-            await body_edits(project, {**server_env, **cache}, args.body_edits, label)
+        for against in args.against:
+            path = os.pathsep.join(filter(None, [str(Path(against).resolve()), env.get("PYTHONPATH")]))
+            servers[against] = {**env, "PYTHONPATH": path}
+        rounds: dict[str, list[dict[str, float]]] = {label: [] for label in servers}
+        for round_ in range(args.rounds):
+            for number, (label, server_env) in enumerate(servers.items()):
+                where = Path(folder) / f"body-{round_}-{number}"
+                cache = {"SCLINT_CACHE_DIR": str(where / "cache")}  # cold for each
+                measures = await body_edits(make_project(where), {**server_env, **cache}, args.body_edits)
+                rounds[label].append(measures)
+                load = os.getloadavg()[0]
+                print(said(label, measures, args.body_edits, f", round {round_ + 1} (load {load:.1f})"), flush=True)
+        if args.rounds > 1:
+            for label, measured in rounds.items():
+                medians = {key: statistics.median(m[key] for m in measured) for key in measured[0]}
+                print(said(label, medians, args.body_edits, f", medians of {args.rounds} rounds"), flush=True)
 
 
 def main() -> None:
@@ -231,7 +273,10 @@ def main() -> None:
     parser.add_argument("--saves", type=int, default=7)
     parser.add_argument("--edits", type=int, default=200)
     parser.add_argument("--body-edits", type=int, default=9)
-    parser.add_argument("--against", metavar="DIR", help="also time (c) with the sclint of this checkout")
+    parser.add_argument(
+        "--against", metavar="DIR", action="append", default=[], help="also time (c) with the sclint of this checkout"
+    )
+    parser.add_argument("--rounds", type=int, default=1, help="rounds of (c), the servers in turn in each")
     asyncio.run(run(parser.parse_args()))
 
 

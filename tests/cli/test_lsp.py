@@ -9,18 +9,17 @@ from __future__ import annotations
 
 import asyncio
 import json
-import os
 import shutil
-import sys
 import xml.etree.ElementTree as ET
 from pathlib import Path
 
 import pytest
-import pytest_lsp
+import pytest_asyncio
 from lsprotocol import types
-from pytest_lsp import ClientServerConfig, LanguageClient
+from pytest_lsp import LanguageClient
 
 from expect_markers import expected_findings
+from lsp_session import PATIENCE, lsp_session
 from paths import FACTS_CACHE, FIXTURES
 from sclint.analyzer import Request, analyze
 from sclint.config import Config
@@ -34,17 +33,10 @@ pytestmark = pytest.mark.asyncio
 
 LAMP = FIXTURES / "rules" / "custom-reaction-without-react" / "missing_react.cpp"
 DOOR = FIXTURES / "projects" / "door"
-#: What is published within this long, or the test fails (a cold parse takes ~1 s).
-PATIENCE = 90.0
 
 
-@pytest_lsp.fixture(
-    config=ClientServerConfig(
-        server_command=[sys.executable, "-m", "sclint", "lsp"],
-        server_env={**os.environ, "SCLINT_CACHE_DIR": str(FACTS_CACHE)},
-    )
-)
-async def client(lsp_client: LanguageClient, tmp_path):
+@pytest_asyncio.fixture
+async def client(tmp_path):
     workspace = tmp_path / "workspace"
     workspace.mkdir()
     shutil.copy(LAMP, workspace / LAMP.name)
@@ -56,19 +48,15 @@ async def client(lsp_client: LanguageClient, tmp_path):
     (workspace / "broken.cpp").write_text(broken, encoding="utf-8")
     missing = lamp_text.replace("#include <boost/mpl/list.hpp>", '#include <boost/mpl/list.hpp>\n#include "timers.hpp"')
     (workspace / "missing.cpp").write_text(missing, encoding="utf-8")
-    await lsp_client.initialize_session(
-        types.InitializeParams(
-            capabilities=pytest_lsp.client_capabilities("visual-studio-code"),
-            root_uri=workspace.as_uri(),
-            workspace_folders=[types.WorkspaceFolder(workspace.as_uri(), "workspace")],
-            initialization_options={"debounceMs": 50},
-        )
-    )
-    lsp_client.workspace_path = workspace
-    lsp_client.versions, lsp_client.texts = {}, {}  # what the test sent (see open_file)
-    yield
-    if lsp_client._server.returncode is None:  # not ended by the test itself
-        await lsp_client.shutdown_session()
+    async with lsp_session(workspace) as lsp_client:
+        yield on_workspace(lsp_client, workspace)
+
+
+def on_workspace(client: LanguageClient, workspace: Path) -> LanguageClient:
+    """The client, with its workspace and what the test sends it (see open_file)."""
+    client.workspace_path = workspace
+    client.versions, client.texts = {}, {}
+    return client
 
 
 def open_file(client: LanguageClient, path: Path, text: str | None = None) -> str:
@@ -170,8 +158,8 @@ async def test_an_unsaved_edit_that_strands_a_state_publishes_the_new_finding(cl
     assert sorted(f.rule for f in from_disk) == ["SC204"]
 
 
-async def test_a_whole_model_finding_follows_an_edit_into_another_open_file(client: LanguageClient):
-    door = client.workspace_path / "door"
+def with_database(door: Path) -> Path:
+    """The door project, with a compile database of its two sources."""
     flags = ["c++", "-std=c++17", "-Iinclude", "-c"]
     (door / "compile_commands.json").write_text(
         json.dumps(
@@ -182,6 +170,11 @@ async def test_a_whole_model_finding_follows_an_edit_into_another_open_file(clie
         ),
         encoding="utf-8",
     )
+    return door
+
+
+async def test_a_whole_model_finding_follows_an_edit_into_another_open_file(client: LanguageClient):
+    door = with_database(client.workspace_path / "door")
     closed = open_file(client, door / "src" / "closed.cpp")
     locked = open_file(client, door / "include" / "door" / "locked.hpp")
     await published(client, locked, lambda found: not found)

@@ -5,21 +5,19 @@ from __future__ import annotations
 
 import asyncio
 import json
-import os
 import shutil
-import sys
 
 import pytest
-import pytest_lsp
+import pytest_asyncio
 from lsprotocol import types
-from pytest_lsp import ClientServerConfig, LanguageClient
+from pytest_lsp import LanguageClient
 
-from paths import FACTS_CACHE, FIXTURES
+from lsp_session import PATIENCE, lsp_session
+from paths import FIXTURES
 
 pytestmark = pytest.mark.asyncio
 
 LAMP = FIXTURES / "rules" / "custom-reaction-without-react" / "missing_react.cpp"
-PATIENCE = 90.0
 
 
 def record(seq: int, kind: str, states: list[list[str]], event: str | None = None) -> str:
@@ -28,13 +26,8 @@ def record(seq: int, kind: str, states: list[list[str]], event: str | None = Non
     return json.dumps(fields) + "\n"
 
 
-@pytest_lsp.fixture(
-    config=ClientServerConfig(
-        server_command=[sys.executable, "-m", "sclint", "lsp"],
-        server_env={**os.environ, "SCLINT_CACHE_DIR": str(FACTS_CACHE)},
-    )
-)
-async def client(lsp_client: LanguageClient, tmp_path):
+@pytest_asyncio.fixture
+async def client(tmp_path):
     workspace = tmp_path / "workspace"
     workspace.mkdir()
     shutil.copy(LAMP, workspace / LAMP.name)
@@ -46,16 +39,9 @@ async def client(lsp_client: LanguageClient, tmp_path):
     ]
     (workspace / "flips.sctrace").write_text("".join(flips))
     (workspace / "cut.sctrace").write_text(flips[0] + flips[1][:30])
-    await lsp_client.initialize_session(
-        types.InitializeParams(
-            capabilities=pytest_lsp.client_capabilities("visual-studio-code"),
-            root_uri=workspace.as_uri(),
-            initialization_options={"debounceMs": 50, "traces": [str(workspace / "*.sctrace")]},
-        )
-    )
-    lsp_client.workspace_path = workspace
-    yield
-    await lsp_client.shutdown_session()
+    async with lsp_session(workspace, traces=[str(workspace / "*.sctrace")]) as lsp_client:
+        lsp_client.workspace_path = workspace
+        yield lsp_client
 
 
 async def test_the_hover_on_a_state_says_how_often_the_recordings_entered_it(client: LanguageClient):

@@ -36,8 +36,10 @@ PARSE_OPTIONS = KEEP_GOING
 #: again in full): react() bodies and posted events live there.
 SKIP_PREAMBLE_BODIES = 0x40 | 0x800 | 0x04 | 0x100
 #: CXTranslationUnit_PrecompiledPreamble: an open file's unit (kept.py) precompiles its
-#: preamble on its first reparse, and its later reparses reuse it.
+#: preamble on its first reparse, and its later reparses reuse it; with
+#: CXTranslationUnit_CreatePreambleOnFirstParse, on its first parse.
 PRECOMPILED_PREAMBLE = 0x04
+PREAMBLE_ON_FIRST_PARSE = 0x100
 #: A precompiled header of system and Boost headers (pch.py): ForSerialization, with
 #: the function bodies, whose instantiation errors a TU's parse reports (bench/RESULTS.md
 #: has what skipping them would save, and why it is not done).

@@ -5,7 +5,7 @@ from __future__ import annotations
 import os
 from collections.abc import Callable
 from dataclasses import dataclass, field, replace
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING
 
 from sclint.analyzer.compdb import CompileCommand, surely_known, unknown_flags
 from sclint.analyzer.flags import ignored_flag_note, parse_arguments
@@ -161,51 +161,6 @@ def refused_flag(args: list[str]) -> str | None:
                 continue
             return arg
     return None
-
-
-class KeptParse:
-    """An open file's translation unit, kept between its analyses (kept.py): parsed
-    first as any TU is, then reparsed with libclang's precompiled preamble, which its
-    first reparse builds (``build_preamble``, in the background)."""
-
-    def __init__(self, command: CompileCommand):
-        self.command = command
-        self.tu: Any = None  # a cindex.TranslationUnit once parsed
-        self.flags: Flags | None = None
-        self.preamble_pending = False
-
-    def facts(self, unsaved: dict[str, str]) -> TUFacts | Failure:
-        from sclint.analyzer import libclang
-        from sclint.analyzer.extract import Extractor
-
-        failure = unreadable(self.command, unsaved)
-        if failure:
-            return failure
-        try:
-            if self.tu is None:
-                self.flags = Flags.asked(parse_arguments(self.command))  # a reparse drops clang's word on them
-                options = libclang.PARSE_OPTIONS | libclang.PRECOMPILED_PREAMBLE
-                self.tu = libclang.index().parse(
-                    self.command.file, self.flags.args, unsaved_files=list(unsaved.items()), options=options
-                )
-                self.preamble_pending = True
-            else:
-                self.tu.reparse(list(unsaved.items()))
-                self.preamble_pending = False
-            facts = Extractor(self.tu, unsaved=unsaved).run()
-        except Exception as err:  # libclang reports a failed parse as a bare error
-            self.tu = None
-            return Failure(self.command.file, f"clang could not parse it ({err})")
-        assert self.flags is not None
-        return self.flags.finished(facts, dropped=not self.preamble_pending)
-
-    def build_preamble(self, unsaved: dict[str, str]) -> None:
-        """Reparse now, which builds the preamble, so that the next edit reuses it."""
-        try:
-            self.tu.reparse(list(unsaved.items()))
-        except Exception:  # the next analysis parses anew and says what clang said
-            self.tu = None
-        self.preamble_pending = False
 
 
 def extracted_with(use: Use, file: str, args: list[str], unsaved: dict[str, str] | None) -> tuple[TUFacts | None, str]:

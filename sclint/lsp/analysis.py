@@ -61,6 +61,8 @@ class Snapshot:
     problem: str = ""  # why there is no model (a bad configuration or database), else ""
     #: The configured recordings replayed through the model (None: none configured).
     replay: Replay | None = None
+    #: (file, how its kept unit was parsed) of the open files parsed (analyzer/kept.py).
+    kept: list[tuple[str, str]] = field(default_factory=list)
 
     def text_of(self, path: str) -> str:
         return text_of(self.texts, path)
@@ -94,10 +96,20 @@ def run_analysis(texts: dict[str, str], settings: Settings) -> Snapshot:
         model = analyze(session.request)
         findings = lint(model, session.config, read_source=lambda path: text_of(texts, path))
     except UserError as err:  # a configuration, database or input sclint cannot use
-        return Snapshot(Model(), [], texts, problem=str(err))
-    return Snapshot(
-        model, findings, texts, replay=None if settings.traces is None else replayed(model, settings.traces)
-    )
+        return Snapshot(Model(), [], texts, problem=str(err), kept=KEPT.take_said())
+    replay = None if settings.traces is None else replayed(model, settings.traces)
+    return Snapshot(model, findings, texts, replay=replay, kept=KEPT.take_said())
+
+
+def let_go_of_units() -> None:
+    """The kept units go, the editor having closed their files."""
+    KEPT.close()
+
+
+def build_preambles() -> list[str]:
+    """Once an analysis's diagnostics are out, the kept units' preambles are built in
+    the background (analyzer/kept.py); the files whose units build one."""
+    return KEPT.build_preambles()
 
 
 def replayed(model: Model, traces: list[str]) -> Replay:

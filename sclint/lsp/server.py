@@ -15,7 +15,7 @@ from pygls.lsp.server import LanguageServer
 from sclint import __version__
 from sclint.analyzer import HEADER_SUFFIXES, OTHER_CODE_SUFFIXES, SOURCE_SUFFIXES
 from sclint.lsp.actions import code_actions
-from sclint.lsp.analysis import Settings, Snapshot, run_analysis
+from sclint.lsp.analysis import Settings, Snapshot, build_preambles, let_go_of_units, run_analysis
 from sclint.lsp.commands import DIAGRAM_COMMAND, code_lenses, diagram_command
 from sclint.lsp.diagnostics import diagnostics_by_file
 from sclint.lsp.hover import hover
@@ -61,6 +61,8 @@ class SclintServer(LanguageServer):
         one analysis at a time, the latest text when it starts."""
         async with self.lock:
             texts = self.open_texts()
+            if not texts:
+                let_go_of_units()  # else the next analysis would (kept.py): the editor closed every file
             if texts == self.analyzed or not texts:
                 return
             started = time.monotonic()
@@ -76,19 +78,32 @@ class SclintServer(LanguageServer):
                 problem = f"sclint: {snapshot.problem}"
                 self.window_show_message(types.ShowMessageParams(types.MessageType.Error, problem))
             model = snapshot.model
-            self.window_log_message(
-                types.LogMessageParams(
-                    types.MessageType.Log,
-                    f"sclint: analysed {len(model.files)} translation units in {time.monotonic() - started:.2f} s "
-                    f"({len(model.from_cache)} from the cache, {len(model.failures)} failed)",
-                )
+            self.log(
+                f"analysed {len(model.files)} translation units in {time.monotonic() - started:.2f} s "
+                f"({len(model.from_cache)} from the cache, {len(model.failures)} failed)"
             )
+            for path, how in snapshot.kept:
+                self.log(f"{shown(path)}: {how}")
             for path, diagnostics in diagnostics_by_file(snapshot).items():
                 document = self.workspace.text_documents.get(uri_of(path))
                 version = document.version if document is not None and texts[path] == document.source else None
                 self.text_document_publish_diagnostics(
                     types.PublishDiagnosticsParams(uri=uri_of(path), diagnostics=diagnostics, version=version)
                 )
+            # off the way to the diagnostics: the next edit of each file reparses with it
+            building = build_preambles()
+            if building:
+                self.log(f"building the precompiled preamble of {', '.join(map(shown, building))} in the background")
+
+    def log(self, message: str) -> None:
+        """``message`` in the client's log of the server (window/logMessage)."""
+        self.window_log_message(types.LogMessageParams(types.MessageType.Log, f"sclint: {message}"))
+
+
+def shown(path: str) -> str:
+    """A path as the log shows it: relative to the workspace folder when inside it."""
+    relative = os.path.relpath(path)
+    return path if relative.startswith("..") else relative
 
 
 server = SclintServer()

@@ -19,7 +19,7 @@ from lsprotocol import types
 from pytest_lsp import LanguageClient
 
 from expect_markers import expected_findings
-from lsp_session import PATIENCE, lsp_session
+from lsp_session import PATIENCE, logged, lsp_session
 from paths import FACTS_CACHE, FIXTURES
 from sclint.analyzer import Request, analyze
 from sclint.config import Config
@@ -185,6 +185,61 @@ async def test_a_whole_model_finding_follows_an_edit_into_another_open_file(clie
     assert "door::Locked" in next(d for d in diagnostics if d.code == "SC101").message
     change_file(client, closed, text)  # undone: the finding goes, the diagnostics are cleared
     await published(client, locked, lambda found: not found)
+
+
+async def test_the_first_diagnostics_wait_for_one_parse_and_each_preamble_is_built_after_them(tmp_path):
+    """An open file's unit (analyzer/kept.py) is parsed once, without a preamble, for the
+    first diagnostics; the server builds the preamble after publishing them (one reparse),
+    and an edit reparses with it.  A file whose facts came from the cache is parsed after
+    the diagnostics too, with its preamble: its first edit reparses with it.  The
+    preambles are the workers' files, one a unit, and go with their files or the server."""
+    shutil.copytree(DOOR, tmp_path / "door")
+    door = with_database(tmp_path / "door")
+    temporary = tmp_path / "tmp"
+    temporary.mkdir()
+    closed_cpp, main_cpp = door / "src" / "closed.cpp", door / "src" / "main.cpp"
+    body = "return transit< Locked >();"
+    async with lsp_session(door, cache=tmp_path / "cache", env={"TMPDIR": str(temporary)}) as client:
+        on_workspace(client, door)
+        closed = open_file(client, closed_cpp)
+        # the cache is the test's: cold; the open file's unit parsed once, and nothing else parsed it
+        assert "(0 from the cache, 0 failed)" in await logged(client, "analysed 2 translation units in")
+        await logged(client, "src/closed.cpp: parsed, without a precompiled preamble yet (1 parse and 0 reparses by")
+        await published(client, closed, lambda found: not found)
+        await logged(client, "building the precompiled preamble of src/closed.cpp in the background")
+
+        since = len(client.log_messages)
+        change_file(client, closed, client.texts[closed].replace(body, f"(void)1; {body}"))
+        await logged(client, "src/closed.cpp: reparsed with its precompiled preamble (1 parse and 2 reparses", since)
+        (folder,) = temporary.iterdir()  # one unit kept, whose worker's folder holds its preamble
+        assert [path.suffix for path in folder.iterdir()] == [".pch"]
+
+        since = len(client.log_messages)
+        main = open_file(client, main_cpp)  # its facts come from the cache, which the first analysis filled
+        assert "(1 from the cache, 0 failed)" in await logged(client, "analysed 2 translation units in", since)
+        await logged(client, "building the precompiled preamble of src/main.cpp in the background", since)
+        since = len(client.log_messages)
+        change_file(client, main, client.texts[main].replace("return 0;", "(void)2; return 0;"))
+        await logged(client, "src/main.cpp: reparsed with its precompiled preamble (1 parse and 1 reparse by", since)
+        assert len(list(temporary.iterdir())) == 2
+
+        since = len(client.log_messages)
+        client.text_document_did_close(types.DidCloseTextDocumentParams(types.TextDocumentIdentifier(closed)))
+        await logged(client, "src/main.cpp: reparsed with its precompiled preamble", since)
+        assert len(list(temporary.iterdir())) == 1  # a closed file's unit goes, and its preamble
+        client.text_document_did_close(types.DidCloseTextDocumentParams(types.TextDocumentIdentifier(main)))
+        await asyncio.wait_for(gone(temporary), PATIENCE)  # and the last one's, with no analysis to run
+        since = len(client.log_messages)
+        open_file(client, closed_cpp)
+        await logged(client, "building the precompiled preamble of src/closed.cpp in the background", since)
+        await client.shutdown_session()
+    assert list(temporary.iterdir()) == []  # the workers removed their folders as the server ended
+
+
+async def gone(folder: Path) -> None:
+    """Once ``folder`` is empty."""
+    while any(folder.iterdir()):
+        await asyncio.sleep(0.05)
 
 
 async def test_hover_on_a_state_shows_its_place_reactions_and_findings(client: LanguageClient, lamp):

@@ -3,6 +3,7 @@ client, on a workspace folder."""
 
 from __future__ import annotations
 
+import asyncio
 import contextlib
 import os
 import sys
@@ -49,3 +50,18 @@ async def lsp_session(
             await client.shutdown_session()
     finally:
         await client.stop()
+
+
+async def logged(client: LanguageClient, text: str, since: int = 0) -> str:
+    """The first message of the server's log (window/logMessage) that holds ``text``,
+    once it has come; ``since``: of those after the first ``since`` (a length of the
+    client's ``log_messages``, taken before the test did what it waits for)."""
+
+    async def wait():
+        while True:
+            for params in client.log_messages[since:]:
+                if text in params.message:
+                    return params.message
+            await client.wait_for_notification(types.WINDOW_LOG_MESSAGE)
+
+    return await asyncio.wait_for(wait(), PATIENCE)

@@ -167,8 +167,8 @@ class Analysis:
             return Parsed(result, rejected[0] if rejected else None)
 
         jobs = self.request.jobs or default_jobs()
-        while_waiting, self.request.while_parsing = self.request.while_parsing, None
         to_parse = [commands[n] for n in numbers]
+        while_waiting = self.while_waiting(to_parse)
         for command, parsed in run_parallel(to_parse, analyse, jobs, self.request.tu_timeout, while_waiting):
             number = by_command[id(command)]
             result = parsed.result if isinstance(parsed, Parsed) else parsed  # a Failure of the worker itself
@@ -177,6 +177,15 @@ class Analysis:
             if isinstance(result, TUFacts) and number in self.headers:
                 result.precompiled = self.headers[number]
             self.took(number, result)
+
+    def while_waiting(self, tasks: list) -> Callable[[], object] | None:
+        """``request.while_parsing``, taken by the first workers that have ``tasks`` (a run
+        whose headers all come from the cache, or that builds none, has it called by its
+        parses), so that it is called once, while the first workers run."""
+        if not tasks:
+            return None
+        call, self.request.while_parsing = self.request.while_parsing, None
+        return call
 
     def took(self, number: int, result: TUFacts | Failure) -> None:
         self.results[number] = result
@@ -213,7 +222,7 @@ class Analysis:
             else:
                 to_build.append(header)
         jobs = self.request.jobs or default_jobs()
-        while_waiting, self.request.while_parsing = self.request.while_parsing, None
+        while_waiting = self.while_waiting(to_build)
         for header, built in run_parallel(to_build, pch.build, jobs, self.request.tu_timeout, while_waiting):
             if isinstance(built, Failure):
                 unusable[header.key] = built.message

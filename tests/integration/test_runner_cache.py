@@ -117,6 +117,14 @@ def test_an_analysis_calls_while_parsing_only_when_it_parses(project, tmp_path):
     assert calls == [1]
 
 
+def test_while_parsing_is_called_when_no_precompiled_header_is_built(project, tmp_path):
+    # with no cache, a TU alone gets no header: its parse, not the headers' builds, calls it
+    calls = []
+    only = project / "a.cpp"
+    analyze(Request(paths=[str(only)], cache_dir=None, while_parsing=lambda: calls.append(1)))
+    assert calls == [1]
+
+
 def killed_mid_parse(cmd):
     """The real analysis, with SIGALRM (whose default action kills) arriving mid-parse."""
     signal.setitimer(signal.ITIMER_REAL, 0.05)

@@ -78,28 +78,32 @@ def test_a_transition_into_the_reacting_state_exits_it_first():
 
 def test_generated_machines_load_and_run_alike_in_scion_and_xstate():
     """Batches are drawn until MIN_CHARTS machines without Boost-only features (a
-    chart's ``boost_only``) were compared; every machine drawn is loaded and run."""
-    compared = []
+    chart's ``boost_only``) are among them; every machine drawn is loaded and run, all
+    of them in one node process (a start of node, SCION and XState costs a second)."""
+    machines: list = []
+    runs: list = []
+
+    def compared() -> int:
+        return sum(not machine.chart.boost_only for machine in machines)
 
     @settings(max_examples=4 * -(-MIN_CHARTS // CHARTS_PER_BATCH), **SETTINGS)
     @given(
         drawn=st.lists(charts("gen", files=1), min_size=CHARTS_PER_BATCH, max_size=CHARTS_PER_BATCH),
         seed=st.integers(0, 2**16),
     )
-    def alike(drawn, seed):
-        if sum(compared) >= MIN_CHARTS:
+    def draw(drawn, seed):
+        if compared() >= MIN_CHARTS:
             return
-        machines = []
+        rng = random.Random(seed)
+        batch = len(machines) // CHARTS_PER_BATCH
         for number, chart in enumerate(drawn):
             model = expected_model([chart])
             (usr,) = model.machines
-            machines.append(exported(model, usr, f"chart {number}"))
-        rng = random.Random(seed)
-        runs = [random_runs(machine, rng, runs=4, length=15) for machine in machines]
-        scion, xstate = run_interpreters(machines, runs)
-        wrong = disagreements(machines, runs, scion, xstate)
-        assert not wrong, "\n".join(wrong[:3])
-        compared.append(sum(not machine.chart.boost_only for machine in machines))
+            machines.append(exported(model, usr, f"batch {batch} chart {number}"))
+            runs.append(random_runs(machines[-1], rng, runs=4, length=15))
 
-    alike()
-    assert sum(compared) >= MIN_CHARTS
+    draw()
+    scion, xstate = run_interpreters(machines, runs)
+    wrong = disagreements(machines, runs, scion, xstate)
+    assert not wrong, "\n".join(wrong[:3])
+    assert compared() >= MIN_CHARTS

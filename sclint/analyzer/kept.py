@@ -8,21 +8,22 @@ edit reparses it with the editor's text (``clang_reparseTranslationUnit``), as c
 does: while the file's leading #includes and the headers they name are unchanged the
 preamble is reused, so an edit in a function body costs the parse of the file's own code.
 
-The first diagnostics wait for one ordinary parse of the file, no more: opening a file
-costs what it did before units were kept.  The preamble is built after them, when the
-server has published them (``build_preambles``): the worker then reparses the text,
-which builds it, while the editor shows the diagnostics; an edit that comes meanwhile
-waits for the build, then reparses with it.  A file whose facts come from the cache is
-parsed then too, its preamble built by that one parse, so that its first edit is a
-reparse.  A worker is a fork of the server, as the batch's are: a crash or a hang loses
-that file's kept unit only (a Failure, as for any TU; its next analysis starts a new
-worker).  At most ``MAX_KEPT`` units are kept, the least recently analysed going first,
-and a file's unit goes when the editor closes it: the memory is bounded by that many
-units with their preambles (bench/RESULTS.md has what one weighs).
+The first diagnostics of a file wait for no more than one parse, the one ``sclint
+check`` would make (with its precompiled header, run.py), its facts or the cache's:
+opening a file costs no more than it did before units were kept.  Its unit is parsed
+after them, once the server has published them (``build_preambles``), by one parse that
+builds its preamble, while the editor shows the diagnostics; an edit that comes
+meanwhile waits for it, then reparses with the preamble.  A worker is a fork of the
+server, as the batch's are: a crash or a hang loses that file's kept unit only (a
+Failure, as for any TU; its next analysis parses it as any TU, and starts another).  At
+most ``MAX_KEPT`` units are kept, the least recently analysed going first, and a file's
+unit goes when the editor closes it: the memory is bounded by that many units with their
+preambles (bench/RESULTS.md has what one weighs).
 """
 
 from __future__ import annotations
 
+import contextlib
 import os
 import shutil
 import signal
@@ -42,8 +43,8 @@ if TYPE_CHECKING:
 
 #: Open files whose units are kept at once.
 MAX_KEPT = 4
-#: What a worker is asked: the facts of a text (it answers), or to build its preamble now
-#: (it does not).
+#: What a worker is asked: the facts of a text (it answers), or to parse its unit now,
+#: building the preamble (it does not answer).
 FACTS, PREAMBLE = "facts", "preamble"
 
 
@@ -62,15 +63,10 @@ class Worker:
             self.process.start()
         child.close()
         self.unanswered = 0
-        self.unsaved: dict[str, str] = {}  # the text of its last request
-        #: Its last answer came from a unit without a preamble, and no build was asked since.
-        self.needs_preamble = False
 
     def ask(self, what: str, unsaved: dict[str, str]) -> None:
         send(self.conn, (what, self.command, unsaved))
-        self.unsaved = unsaved
         self.unanswered += what == FACTS
-        self.needs_preamble &= what != PREAMBLE
 
     def answer(self, timeout: float | None) -> tuple[TUFacts | Failure, str] | None:
         """(the facts or Failure of the last request, how the unit was parsed); None when
@@ -86,11 +82,7 @@ class Worker:
             except (EOFError, OSError):
                 return None
             self.unanswered -= 1
-        if result is None:
-            return None
-        facts, how, has_preamble = result
-        self.needs_preamble = not has_preamble
-        return facts, how
+        return result
 
     def stop(self) -> None:
         self.process.kill()
@@ -105,14 +97,19 @@ class KeptUnits:
     def __init__(self, limit: int = MAX_KEPT):
         self.limit = limit
         self.workers: OrderedDict[str, Worker] = OrderedDict()
-        #: Files whose facts came from the cache, to be parsed by ``build_preambles``.
+        #: Open files analysed without a kept unit, whose units ``build_preambles`` parses.
         self.to_warm: dict[str, tuple[CompileCommand, dict[str, str]]] = {}
         #: (file, how its unit was parsed) of each result taken since ``take_said``.
         self.said: list[tuple[str, str]] = []
 
+    def holds(self, command: CompileCommand) -> bool:
+        """Whether the file's unit is kept (for this command, in a worker alive)."""
+        worker = self.workers.get(command.file)
+        return worker is not None and worker.command == command and worker.process.is_alive()
+
     def submit(self, command: CompileCommand, unsaved: dict[str, str]) -> None:
-        """Have the file's unit parsed (or reparsed) with ``unsaved``; its facts are then
-        ``result``'s to take."""
+        """Have the file's unit reparsed with ``unsaved`` (parsed, if it is not kept);
+        its facts are then ``result``'s to take."""
         self.to_warm.pop(command.file, None)
         self.worker_for(command).ask(FACTS, unsaved)
 
@@ -129,27 +126,18 @@ class KeptUnits:
         return worker
 
     def warm(self, command: CompileCommand, unsaved: dict[str, str]) -> None:
-        """Have a unit whose facts came from the cache parsed by ``build_preambles``,
-        unless it is kept already."""
-        worker = self.workers.get(command.file)
-        if worker is None or worker.command != command:
+        """Have the unit of an open file analysed without it (its facts parsed as any
+        TU's, or the cache's) parsed by ``build_preambles``, unless it is kept already."""
+        if not self.holds(command):
             self.to_warm[command.file] = (command, unsaved)
 
     def build_preambles(self) -> list[str]:
-        """Once the diagnostics are out: each unit parsed without a preamble builds it, and
-        each unit to warm is parsed with one; the files they are of."""
+        """Once the diagnostics are out: the units to warm are parsed, each by one parse
+        that builds its preamble, in their workers; the files they are of."""
         for command, unsaved in self.to_warm.values():
             self.worker_for(command).ask(PREAMBLE, unsaved)
         files = list(self.to_warm)
         self.to_warm.clear()
-        for file, worker in list(self.workers.items()):
-            if worker.needs_preamble:
-                try:
-                    worker.ask(PREAMBLE, worker.unsaved)
-                except OSError:  # it died: its next analysis starts another
-                    self.workers.pop(file).stop()
-                    continue
-                files.append(file)
         return files
 
     def result(self, command: CompileCommand, timeout: float | None) -> TUFacts | Failure:
@@ -181,16 +169,14 @@ class KeptUnits:
 
 
 class KeptParse:
-    """An open file's translation unit, in its worker: parsed first without a preamble,
-    then reparsed with libclang's precompiled preamble, which ``build_preamble`` builds
-    (or the first reparse, if no build came before it)."""
+    """An open file's translation unit, in its worker: parsed once, which builds its
+    precompiled preamble, then reparsed with it for each analysis."""
 
     def __init__(self, command: CompileCommand):
         self.command = command
         self.tu: Any = None  # a cindex.TranslationUnit once parsed
         self.flags: Flags | None = None
-        self.has_preamble = False
-        self.parses = self.reparses = 0  # libclang's, for what the server logs (``said``)
+        self.parses = self.reparses = 0  # libclang's, for what the server logs
 
     def facts(self, unsaved: dict[str, str]) -> tuple[TUFacts | Failure, str]:
         """(the facts of ``unsaved``'s text, or a Failure; how the unit was parsed)."""
@@ -202,51 +188,32 @@ class KeptParse:
             return failure, "not parsed"
         try:
             if self.tu is None:
-                self.parse(unsaved, preamble=False)
-                how = "parsed, without a precompiled preamble yet"
+                self.parse(unsaved)
+                how = "parsed, building its precompiled preamble"
             else:
-                how = "reparsed with" if self.has_preamble else "reparsed, building"
-                how += " its precompiled preamble"
-                self.reparse(unsaved)
+                self.tu.reparse(list(unsaved.items()))
+                self.reparses += 1
+                how = "reparsed with its precompiled preamble"
             facts = Extractor(self.tu, unsaved=unsaved).run()
         except Exception as err:  # libclang reports a failed parse as a bare error
             self.tu = None
             return Failure(self.command.file, f"clang could not parse it ({err})"), "not parsed"
         assert self.flags is not None
-        # a parse with a preamble drops clang's word on the flags, asked before the first
-        return self.flags.finished(facts, dropped=self.has_preamble), f"{how} ({self.counts()})"
+        # a parse with a preamble drops clang's word on the flags, asked before it
+        return self.flags.finished(facts, dropped=True), f"{how} ({self.counts()})"
 
-    def build_preamble(self, unsaved: dict[str, str]) -> None:
-        """Build the preamble now, with ``unsaved``'s text: a reparse, or the first parse
-        of a unit not parsed yet; the next analysis reparses with it."""
-        if self.has_preamble and self.tu is not None:
-            return
-        try:
-            if self.tu is None:
-                self.parse(unsaved, preamble=True)
-            else:
-                self.reparse(unsaved)
-        except Exception:  # the next analysis parses anew and says what clang said
-            self.tu = None
-
-    def parse(self, unsaved: dict[str, str], preamble: bool) -> None:
+    def parse(self, unsaved: dict[str, str]) -> None:
+        """The unit parsed with ``unsaved``'s text, its preamble built by that parse."""
         from sclint.analyzer import libclang
         from sclint.analyzer.flags import parse_arguments
         from sclint.analyzer.unit import Flags
 
         self.flags = Flags.asked(parse_arguments(self.command))
-        options = libclang.PARSE_OPTIONS | libclang.PRECOMPILED_PREAMBLE
-        options |= libclang.PREAMBLE_ON_FIRST_PARSE if preamble else 0
+        options = libclang.PARSE_OPTIONS | libclang.PRECOMPILED_PREAMBLE | libclang.PREAMBLE_ON_FIRST_PARSE
         self.tu = libclang.index().parse(
             self.command.file, self.flags.args, unsaved_files=list(unsaved.items()), options=options
         )
         self.parses += 1
-        self.has_preamble = preamble
-
-    def reparse(self, unsaved: dict[str, str]) -> None:
-        self.tu.reparse(list(unsaved.items()))
-        self.reparses += 1
-        self.has_preamble = True
 
     def counts(self) -> str:
         parses = "1 parse" if self.parses == 1 else f"{self.parses} parses"
@@ -274,11 +241,11 @@ def _serve(conn: Connection, servers_end: Connection, folder: str) -> None:
         if unit is None:
             unit = KeptParse(command)
         if what == PREAMBLE:
-            if not conn.poll():  # else the waiting edit's reparse builds it
-                unit.build_preamble(unsaved)
+            with contextlib.suppress(Exception):  # else its first analysis parses it and says what clang said
+                unit.parse(unsaved)
             continue
         try:
-            result, how = unit.facts(unsaved)
+            answer = unit.facts(unsaved)
         except BaseException as err:  # a bug in sclint must not leave the editor without an answer
-            result, how = Failure(command.file, f"internal error: {type(err).__name__}: {err}"), "not parsed"
-        send(conn, (result, how, unit.has_preamble and unit.tu is not None))
+            answer = Failure(command.file, f"internal error: {type(err).__name__}: {err}"), "not parsed"
+        send(conn, answer)

@@ -35,9 +35,8 @@ PARSE_OPTIONS = KEEP_GOING
 #: headers are skipped too, so the extractor says when it met one (and the TU is parsed
 #: again in full): react() bodies and posted events live there.
 SKIP_PREAMBLE_BODIES = 0x40 | 0x800 | 0x04 | 0x100
-#: CXTranslationUnit_PrecompiledPreamble: an open file's unit (kept.py) precompiles its
-#: preamble on its first reparse, and its later reparses reuse it; with
-#: CXTranslationUnit_CreatePreambleOnFirstParse, on its first parse.
+#: CXTranslationUnit_PrecompiledPreamble and CreatePreambleOnFirstParse: an open file's
+#: unit (kept.py) precompiles its preamble as it is parsed, and its reparses reuse it.
 PRECOMPILED_PREAMBLE = 0x04
 PREAMBLE_ON_FIRST_PARSE = 0x100
 #: A precompiled header of system and Boost headers (pch.py): ForSerialization, with

@@ -104,7 +104,7 @@ class Analysis:
 
     def keep_open(self, numbers) -> None:
         """The editor's kept units: those of files it closed go, and those of open files
-        whose facts came from the cache are parsed in the background, so that an edit
+        whose facts came from the cache are parsed after the diagnostics, so that an edit
         reparses them."""
         kept, commands = self.request.kept, self.commands
         assert kept is not None  # run() calls this for the editor's analyses only
@@ -138,8 +138,10 @@ class Analysis:
             # Load the bindings and libclang.so here, once: every worker is forked from this
             # process and inherits them, instead of each paying the import.
             import sclint.analyzer.extract  # noqa: F401
+        # The editor's open files whose units are kept are reparsed by them; the others
+        # are parsed as any TU, and their units parsed after the diagnostics (kept.py).
         kept, open_files = self.request.kept, {os.path.abspath(path) for path in self.request.paths}
-        in_editor = [n for n in numbers if kept and self.commands[n].file in open_files]
+        in_editor = [n for n in numbers if kept and kept.holds(self.commands[n])]
         for number in in_editor:
             assert kept is not None  # in_editor is empty without it
             kept.submit(self.commands[number], self.request.unsaved)
@@ -150,6 +152,9 @@ class Analysis:
         for number in in_editor:
             assert kept is not None  # in_editor is empty without it
             self.took(number, kept.result(self.commands[number], self.request.tu_timeout))
+        for number in others:
+            if kept and self.commands[number].file in open_files:
+                kept.warm(self.commands[number], self.request.unsaved)
 
     def parse_with(self, numbers: list[int], headers: dict[str, Use]) -> None:
         """Parse the TUs ``numbers``, each with its precompiled header of ``headers``."""

@@ -107,8 +107,9 @@ def let_go_of_units() -> None:
 
 
 def build_preambles() -> list[str]:
-    """Once an analysis's diagnostics are out, the kept units' preambles are built in
-    the background (analyzer/kept.py); the files whose units build one."""
+    """Once an analysis's diagnostics are out, the units of the open files it analysed
+    without one are parsed in the background, each building its preamble
+    (analyzer/kept.py); the files they are of."""
     return KEPT.build_preambles()
 
 

@@ -90,7 +90,7 @@ class SclintServer(LanguageServer):
                 self.text_document_publish_diagnostics(
                     types.PublishDiagnosticsParams(uri=uri_of(path), diagnostics=diagnostics, version=version)
                 )
-            # off the way to the diagnostics: the next edit of each file reparses with it
+            # off the way to the diagnostics: the next edit of each file reparses its unit
             building = build_preambles()
             if building:
                 self.log(f"building the precompiled preamble of {', '.join(map(shown, building))} in the background")

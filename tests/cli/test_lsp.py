@@ -187,12 +187,12 @@ async def test_a_whole_model_finding_follows_an_edit_into_another_open_file(clie
     await published(client, locked, lambda found: not found)
 
 
-async def test_the_first_diagnostics_wait_for_one_parse_and_each_preamble_is_built_after_them(tmp_path):
-    """An open file's unit (analyzer/kept.py) is parsed once, without a preamble, for the
-    first diagnostics; the server builds the preamble after publishing them (one reparse),
-    and an edit reparses with it.  A file whose facts came from the cache is parsed after
-    the diagnostics too, with its preamble: its first edit reparses with it.  The
-    preambles are the workers' files, one a unit, and go with their files or the server."""
+async def test_the_first_diagnostics_wait_for_one_parse_and_the_kept_unit_is_parsed_after_them(tmp_path):
+    """An open file is parsed for its first diagnostics as any TU is, once; its kept unit
+    (analyzer/kept.py) is parsed after the server has published them, by one parse that
+    builds its preamble, and an edit reparses it with that preamble.  So too for a file
+    whose facts came from the cache.  The preambles are the workers' files, one a unit,
+    and go with their files or the server."""
     shutil.copytree(DOOR, tmp_path / "door")
     door = with_database(tmp_path / "door")
     temporary = tmp_path / "tmp"
@@ -202,21 +202,22 @@ async def test_the_first_diagnostics_wait_for_one_parse_and_each_preamble_is_bui
     async with lsp_session(door, cache=tmp_path / "cache", env={"TMPDIR": str(temporary)}) as client:
         on_workspace(client, door)
         closed = open_file(client, closed_cpp)
-        # the cache is the test's: cold; the open file's unit parsed once, and nothing else parsed it
+        # the cache is the test's: cold; no unit is kept yet, so none parsed on the way
         assert "(0 from the cache, 0 failed)" in await logged(client, "analysed 2 translation units in")
-        await logged(client, "src/closed.cpp: parsed, without a precompiled preamble yet (1 parse and 0 reparses by")
         await published(client, closed, lambda found: not found)
         await logged(client, "building the precompiled preamble of src/closed.cpp in the background")
+        assert not [m for m in client.log_messages if "src/closed.cpp: " in m.message]
 
         since = len(client.log_messages)
         change_file(client, closed, client.texts[closed].replace(body, f"(void)1; {body}"))
-        await logged(client, "src/closed.cpp: reparsed with its precompiled preamble (1 parse and 2 reparses", since)
+        await logged(client, "src/closed.cpp: reparsed with its precompiled preamble (1 parse and 1 reparse by", since)
         (folder,) = temporary.iterdir()  # one unit kept, whose worker's folder holds its preamble
         assert [path.suffix for path in folder.iterdir()] == [".pch"]
 
         since = len(client.log_messages)
         main = open_file(client, main_cpp)  # its facts come from the cache, which the first analysis filled
         assert "(1 from the cache, 0 failed)" in await logged(client, "analysed 2 translation units in", since)
+        await logged(client, "src/closed.cpp: reparsed with its precompiled preamble (1 parse and 2 reparses", since)
         await logged(client, "building the precompiled preamble of src/main.cpp in the background", since)
         since = len(client.log_messages)
         change_file(client, main, client.texts[main].replace("return 0;", "(void)2; return 0;"))

@@ -272,8 +272,8 @@ def build(header: Header) -> Precompiled | Failure:
     errors = [d for d in tu.diagnostics if d.severity >= cindex.Diagnostic.Error]
     if errors:
         return Failure(header.file, f"clang reports an error in its headers: {errors[0].spelling}")
-    extracted = Extractor(tu).run()
-    for name in sorted(libclang.included_files(tu)):
+    included = libclang.included_files(tu)
+    for name in sorted(included):
         if is_boost_header(name):  # first: asking clang costs more, and most of them are Boost's
             continue
         if not cindex.SourceLocation.from_position(tu, tu.get_file(name), 1, 1).is_in_system_header:
@@ -282,8 +282,11 @@ def build(header: Header) -> Precompiled | Failure:
         tu.save(header.output)
     except cindex.TranslationUnitSaveError as err:
         return Failure(header.file, f"clang could not write it ({err})")
-    warnings = [d for d in extracted.diagnostics if d.file != extracted.file]
-    return Precompiled(header.output, header.label, frozenset(extracted.includes), warnings)
+    # its files and clang's warnings, named as a TU's facts name them; not the facts of
+    # its declarations, which are in no project file (checked above): no walk of them
+    extractor = Extractor(tu)
+    warnings = [d for d in extractor.diagnostics() if d.file != extractor.facts.file]
+    return Precompiled(header.output, header.label, frozenset(map(extractor.real_path, included)), warnings)
 
 
 # -- the run's folder and the cache -------------------------------------------------------

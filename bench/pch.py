@@ -11,14 +11,19 @@ checkout installed as pip installs it for a user (startup.installed):
     other; ``sclint check -p DB --no-cache --jobs 1`` with ``--no-pch`` and without.
 (2) the same examples one folder per invocation (7 calls): clang on each source;
     ``sclint check FOLDER --no-cache --jobs 1`` with ``--no-pch`` and without.
+    With ``--against DIR`` (a checkout before this work, e.g. ``git archive main | tar
+    -x -C DIR``), (1) and (2) also time DIR's sclint with headers, in the same rounds.
 (3) the mixed project (bench/generate.py --tus 2 --plain 120) and the 2,000-TU one
     (--tus 20 --plain 1980): clang on the statechart TUs; ``sclint check -p --no-cache
     --jobs 1`` with ``--no-pch`` and without (the 2,000 one round only); peak RSS of any
     process of a cold ``--jobs 2`` run with headers.
 (4) the language server: ``bench/lsp.py`` (c), an edit inside a function body, and its
-    first open; with ``--against DIR`` (a checkout before this work, e.g. ``git archive
-    main | tar -x -C DIR``) DIR's server too, in the same run; and (b) over 30 edits,
+    first open; with ``--against DIR`` DIR's server too, in the same run; and (b) over 30 edits,
     the kept unit's worker's memory.
+
+(5) one TU (Keyboard.cpp): ``clang++ -fsyntax-only`` and the bundled libclang's parse
+    in a new process (as a worker makes it, less the extraction), with ``-std=c++17``
+    and with each one's default standard, and that process without the parse.
 
 ``--per-tu`` adds, for each example TU in this process, once, what a header of its own saves
 and costs: its parse as sclint makes it without one (``full``), the build of a header
@@ -48,8 +53,13 @@ from sclint.analyzer.compdb import load_database  # noqa: E402
 from startup import EXAMPLES, installed  # noqa: E402
 
 SCLINT_CASES = {"no pch": ["--no-pch"], "pch": []}
-#: What ``--only`` chooses among: (1), (2), (3)'s two projects, (4).
-PARTS = ["examples", "folders", "mixed", "p2000", "lsp"]
+#: What ``--only`` chooses among: (1), (2), (3)'s two projects, (4), (5).
+PARTS = ["examples", "folders", "mixed", "p2000", "lsp", "parse"]
+#: (5): one TU parsed by the bindings in a new process with sclint's options
+#: (libclang.parse), and that process without the parse.
+LOAD_ONLY = "import os, sys; from sclint.analyzer import libclang\n"
+PARSE_ONE = LOAD_ONLY + "libclang.parse(sys.argv[1], sys.argv[2:])\nos._exit(0)"
+LOAD_ONLY += "os._exit(0)"
 
 
 def clang_argvs(project: Path, clang: str, baseline: str) -> list[tuple[list[str], Path]]:
@@ -83,25 +93,46 @@ def table(title: str, times: dict[str, tuple[list[float], list[float]]]) -> None
         print(f"| {name} | {w:.2f} | {w / base_wall:.3f} | {c:.2f} | {c / base_cpu:.3f} | {each} |", flush=True)
 
 
-def database_runs(sclint: Path, project: Path, clang: str, baseline: str) -> dict:
-    check = [str(sclint), "check", "-p", str(project), "--exit-zero", "--no-cache", "--jobs", "1"]
+def cases(before: Path | None) -> list[tuple[str, list[str], str]]:
+    """(the row's name, the flags, which sclint: "" this checkout's, " (before)" the
+    --against one's, headers on)."""
+    rows = [(name, more, "") for name, more in SCLINT_CASES.items()]
+    return rows + ([("pch", [], " (before)")] if before else [])
+
+
+def database_runs(scripts: dict[str, Path], project: Path, clang: str, baseline: str) -> dict:
     runs = {"clang": clang_argvs(project, clang, baseline)}
-    runs.update(
-        {f"sclint check -p --jobs 1, {name}": [([*check, *more], project)] for name, more in SCLINT_CASES.items()}
-    )
+    for name, more, which in cases(scripts.get(" (before)")):
+        check = [str(scripts[which]), "check", "-p", str(project), "--exit-zero", "--no-cache", "--jobs", "1"]
+        runs[f"sclint check -p --jobs 1, {name}{which}"] = [([*check, *more], project)]
     return runs
 
 
-def folder_runs(sclint: Path, clang: str) -> dict:
+def folder_runs(scripts: dict[str, Path], clang: str) -> dict:
     folders = sorted(p for p in EXAMPLES.iterdir() if p.is_dir() and any(p.glob("*.cpp")))
     runs = {
         "clang": [
             ([clang, "-fsyntax-only", "-std=c++17", str(c)], c.parent) for f in folders for c in sorted(f.glob("*.cpp"))
         ]
     }
-    for name, more in SCLINT_CASES.items():
-        check = [str(sclint), "check", "--exit-zero", "--no-cache", "--jobs", "1", *more]
-        runs[f"sclint check FOLDER --jobs 1, {name} (7 calls)"] = [([*check, str(f)], f) for f in folders]
+    for name, more, which in cases(scripts.get(" (before)")):
+        check = [str(scripts[which]), "check", "--exit-zero", "--no-cache", "--jobs", "1", *more]
+        runs[f"sclint check FOLDER --jobs 1, {name}{which} (7 calls)"] = [([*check, str(f)], f) for f in folders]
+    return runs
+
+
+def parse_runs(python: Path, clang: str) -> dict:
+    """(5): clang++ and the bundled libclang on one TU, at the standard the bench's
+    databases give (-std=c++17) and at each one's default (none given)."""
+    source = str(EXAMPLES / "Keyboard" / "Keyboard.cpp")
+    here = EXAMPLES / "Keyboard"
+    runs = {"clang": [([clang, "-fsyntax-only", "-std=c++17", source], here)]}
+    runs["clang, no -std (its default)"] = [([clang, "-fsyntax-only", source], here)]
+    parse = [str(python), "-c", PARSE_ONE, source]
+    runs["libclang -std=c++17, in a new process"] = [([*parse, "-std=c++17", "-ferror-limit=0"], here)]
+    runs["libclang, no -std (its default)"] = [([*parse, "-ferror-limit=0"], here)]
+    runs["libclang -std=gnu++14"] = [([*parse, "-std=gnu++14", "-ferror-limit=0"], here)]
+    runs["the process alone, libclang loaded"] = [([str(python), "-c", LOAD_ONLY], here)]
     return runs
 
 
@@ -168,25 +199,31 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--repeat", type=int, default=3)
     parser.add_argument("--lsp-edits", type=int, default=9, help="edits in a function body, for (4)")
-    parser.add_argument("--against", metavar="DIR", help="for (4): also time the language server of this checkout")
+    parser.add_argument(
+        "--against", metavar="DIR", help="also time this checkout: its headers in (1) and (2), its server in (4)"
+    )
     parser.add_argument("--clang", default=shutil.which("clang++") or "clang++")
     parser.add_argument("--per-tu", action="store_true", help="also what a header saves and costs each example TU")
-    parser.add_argument("--only", nargs="+", choices=PARTS, default=PARTS, help="of (1) to (4), these alone")
+    parser.add_argument("--only", nargs="+", choices=PARTS, default=PARTS, help="of (1) to (5), these alone")
     args = parser.parse_args()
     scratch = Path(tempfile.mkdtemp(prefix="sclint-bench-pch-"))
     try:
         sclint = installed(scratch)
+        scripts = {"": sclint}
+        if args.against and {"examples", "folders"} & set(args.only):
+            (scratch / "before").mkdir()
+            scripts[" (before)"] = installed(scratch / "before", Path(args.against))
         examples = database_for_sources(EXAMPLES, scratch / "examples")
         print(f"load average at the start: {os.getloadavg()[0]:.1f}")
         if "examples" in args.only:
             table(
                 f"(1) Boost's 13 example TUs, one database (medians of {args.repeat})",
-                rounds(database_runs(sclint, examples, args.clang, "*"), args.repeat),
+                rounds(database_runs(scripts, examples, args.clang, "*"), args.repeat),
             )
         if "folders" in args.only:
             table(
                 f"(2) the examples one folder per invocation (medians of {args.repeat})",
-                rounds(folder_runs(sclint, args.clang), args.repeat),
+                rounds(folder_runs(scripts, args.clang), args.repeat),
             )
         for name, tus, plain, repeat in (("mixed", 2, 120, args.repeat), ("p2000", 20, 1980, 1)):
             if name not in args.only:
@@ -194,7 +231,7 @@ def main() -> None:
             project = generated(scratch, name, tus, plain)
             table(
                 f"(3) {tus + plain} TUs, clang on the {tus} statechart ones (medians of {repeat})",
-                rounds(database_runs(sclint, project, args.clang, "unit_*.cpp"), repeat),
+                rounds(database_runs({"": sclint}, project, args.clang, "unit_*.cpp"), repeat),
             )
             _, peak = timed(
                 [str(sclint), "check", "-p", str(project), "--exit-zero", "--no-cache", "--jobs", "2"], project
@@ -205,6 +242,11 @@ def main() -> None:
             lsp = [sys.executable, str(ROOT / "bench" / "lsp.py"), "--saves", "0", "--edits", "30"]
             lsp += ["--body-edits", str(args.lsp_edits), *(["--against", args.against] if args.against else [])]
             subprocess.run(lsp, check=True)
+        if "parse" in args.only:
+            table(
+                f"(5) Keyboard.cpp parsed once, clang++ and the bundled libclang (medians of {args.repeat})",
+                rounds(parse_runs(sclint.parent / "python", args.clang), args.repeat),
+            )
         if args.per_tu:
             per_tu(1)
         print(f"load average at the end: {os.getloadavg()[0]:.1f}")

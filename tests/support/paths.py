@@ -13,7 +13,3 @@ BOOST_EXAMPLES = Path("/usr/share/doc/libboost1.74-doc/examples/libs/statechart/
 #: Facts shared by every test process of a run (and by later runs: entries are checked
 #: against the sources, their includes and the analyzer's code, as for users).
 FACTS_CACHE = ROOT / ".pytest_cache" / "sclint-facts"
-#: The facts of the inputs every renderer draws (renderers.drawn_inputs), apart from
-#: FACTS_CACHE: its precompiled headers (some 18 MB each) fill that one's 256 MB within a
-#: run, and its oldest facts go first.
-DRAWN_FACTS = ROOT / ".pytest_cache" / "sclint-drawn-facts"

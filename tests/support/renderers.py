@@ -26,7 +26,7 @@ from typing import NamedTuple
 
 import pytest
 
-from paths import BOOST_EXAMPLES, DRAWN_FACTS, FIXTURES, ROOT
+from paths import BOOST_EXAMPLES, FACTS_CACHE, FIXTURES, ROOT
 from soak import SOAK
 
 TOOLS = ROOT / "tools"
@@ -52,21 +52,22 @@ def drawn_path(name: str) -> Path:
 
 
 def parse_drawn_inputs() -> None:
-    """Every input of drawn_inputs() analysed in one run into DRAWN_FACTS: its workers
-    parse on every core, and TUs that begin with the same Boost headers share one
-    precompiled header (a run of TUs alone builds one per TU, or none).  A test that
-    asks drawn_model() then reads facts (conftest.drawn_models makes this once a run)."""
+    """Every input of drawn_inputs() analysed in one run into the facts cache the tests
+    share: its workers parse on every core, and TUs that begin with the same Boost
+    headers share one precompiled header, where a run of one TU builds one of its own.
+    Whoever asks for a model of one of them next (drawn_model(), or any test of a
+    fixture file) reads facts (conftest.drawn_models makes this once a test run)."""
     from sclint.analyzer import Request, analyze
 
-    analyze(Request(paths=[str(drawn_path(name)) for name in drawn_inputs()], cache_dir=DRAWN_FACTS))
+    analyze(Request(paths=[str(drawn_path(name)) for name in drawn_inputs()], cache_dir=FACTS_CACHE))
 
 
 def drawn_model(name: str):
     """The model of one input of drawn_inputs(), alone, as ``sclint`` makes it of that
-    file or folder (with the facts of parse_drawn_inputs, when made)."""
+    file or folder (cached, as models.model_of)."""
     from models import model_of
 
-    return model_of(drawn_path(name), cache=DRAWN_FACTS)
+    return model_of(drawn_path(name))
 
 
 def diagram_name(name: str) -> str:

@@ -3,6 +3,7 @@ processes, or skipped by the pre-filter, merged into one model."""
 
 from __future__ import annotations
 
+import collections
 import contextlib
 import os
 from collections.abc import Callable
@@ -214,7 +215,7 @@ class Analysis:
         run_folder = folder.enter_context(pch.run_folder())
         # A header for one TU alone pays when the cache keeps it for its next parse; not in
         # the editor, whose first open would pay the build for TUs it then takes from the
-        # cache (the open files are the kept units', reparsed with a preamble of their own).
+        # cache (and reparses the open files with their kept units' own preambles).
         alone = kept is not None and self.request.kept is None
         plan = pch.plan_headers(commands, numbers, prefilter, run_folder, unsaved, alone, self.sharers())
         ready: dict[str, Precompiled] = {}
@@ -227,6 +228,14 @@ class Analysis:
             else:
                 to_build.append(header)
         jobs = self.request.jobs or default_jobs()
+        if self.request.kept is not None:
+            # In the editor, a header is built on the way to the diagnostics only for more
+            # TUs than parse at once: for fewer, its build (about one parse) would come
+            # before parses that run side by side anyway (bench/RESULTS.md).
+            users = collections.Counter(plan.uses.values())
+            for header in [header for header in to_build if users[header.key] <= jobs]:
+                to_build.remove(header)
+                unusable[header.key] = f"the editor builds none for {users[header.key]} TUs, parsed at once"
         while_waiting = self.while_waiting(to_build)
         for header, built in run_parallel(to_build, pch.build, jobs, self.request.tu_timeout, while_waiting):
             if isinstance(built, Failure):

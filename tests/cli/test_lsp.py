@@ -207,6 +207,12 @@ async def test_the_first_diagnostics_wait_for_one_parse_and_the_kept_unit_is_par
         await published(client, closed, lambda found: not found)
         await logged(client, "building the precompiled preamble of src/closed.cpp in the background")
         assert not [m for m in client.log_messages if "src/closed.cpp: " in m.message]
+        # and the two TUs alike were parsed side by side, not after a precompiled header's build
+        cached = analyze(Request(build_dir=str(door), cache_dir=tmp_path / "cache"))
+        assert [Path(file).name for file in cached.from_cache] == ["closed.cpp", "main.cpp"]
+        assert [how.split(": ", 1)[1] for _, how in cached.precompiled] == [
+            "the editor builds none for 2 TUs, parsed at once"
+        ] * 2
 
         since = len(client.log_messages)
         change_file(client, closed, client.texts[closed].replace(body, f"(void)1; {body}"))

@@ -46,9 +46,9 @@ async def lsp_session(
             )
         )
         yield client
-        if client._server.returncode is None:
-            await client.shutdown_session()
     finally:
+        if client._server.returncode is None:  # not ended by the test (the client alone would wait for it)
+            await client.shutdown_session()
         await client.stop()
 
 

@@ -56,7 +56,7 @@ def test_a_reparse_gives_the_facts_of_a_fresh_parse(kept, path, flags):
     command = command_of(path, flags)
     text = path.read_text()
     first = [command.file]
-    for round_ in range(3):  # the first parse, the reparse that builds the preamble, one with it
+    for round_ in range(3):  # the first parse (which builds the preamble), two reparses with it
         unsaved = {command.file: edited(text, round_)} if round_ else {}
         kept.submit(command, unsaved)
         facts = kept.result(command, 300)

@@ -2,13 +2,10 @@
 
     python bench/generate.py /tmp/big --big 1000
     python bench/phases.py /tmp/big/big.cpp -- -I/tmp/big
-    python bench/phases.py --skip-preamble-bodies /tmp/big/big.cpp -- -I/tmp/big
 
 Prints the seconds of libclang's parse, of the fact extraction (the walk over the
 project's cursors), and of what follows the facts: the model (merge), all rules, and
 the dot drawing; and the last three as a total beyond the parse and the extraction.
-The parse is in full, or with ``--skip-preamble-bodies`` without the bodies of the
-preamble (what sclint tries first when ``skipping_preamble_bodies_pays``).
 """
 
 from __future__ import annotations
@@ -30,8 +27,6 @@ def main() -> None:
     argv = sys.argv[1:]
     extra = argv[argv.index("--") + 1 :] if "--" in argv else []
     paths = argv[: argv.index("--")] if "--" in argv else argv
-    skip = "--skip-preamble-bodies" in paths
-    paths = [path for path in paths if path != "--skip-preamble-bodies"]
     (command,) = plan(Request(paths=paths, extra_args=extra, use_database=False))
     phases = {}
 
@@ -41,8 +36,8 @@ def main() -> None:
         phases[name] = time.perf_counter() - start
         return result
 
-    tu = timed("parse", lambda: libclang.parse(command.file, list(command.args), skip_preamble_bodies=skip))
-    facts = timed("extract", lambda: Extractor(tu, bodies_skipped_in_preamble=skip).run())
+    tu = timed("parse", lambda: libclang.parse(command.file, list(command.args)))
+    facts = timed("extract", lambda: Extractor(tu).run())
     tu = None  # free the TU before the model is built, as the analyzer does
     merger = Merger()
     model = timed("model", lambda: (merger.add(facts), merger.build())[1])

@@ -4,8 +4,8 @@
 leaves this package.  This module only re-exports what the rest of sclint uses; the
 work is in its modules: the request (request.py), the plan and the report scope
 (planning.py), include lines and folders (includes.py), the flags of a parse (flags.py),
-the skipping prediction (preamble.py), one translation unit (unit.py) and the run
-(run.py).
+a TU's preamble (preamble.py) and its precompiled header (pch.py), one translation
+unit (unit.py) and the run (run.py).
 """
 
 from typing import TYPE_CHECKING

@@ -18,7 +18,6 @@ from sclint.analyzer.bodies import BodyVisitor
 from sclint.analyzer.classes import ClassVisitor
 from sclint.analyzer.facts import TUFacts
 from sclint.analyzer.recover import Recovery
-from sclint.analyzer.request import unsaved_bytes
 from sclint.analyzer.statechart import is_boost_header
 from sclint.analyzer.templates import CLASS_KINDS, Names, TemplateResolver
 from sclint.model import Diagnostic, Location
@@ -37,19 +36,11 @@ FUNCTION_KINDS = {
 
 
 class Extractor:
-    def __init__(
-        self, tu: ci.TranslationUnit, bodies_skipped_in_preamble: bool = False, unsaved: dict[str, str] | None = None
-    ):
-        """``unsaved``: the editor's text of files the TU was parsed with (Request.unsaved)."""
+    def __init__(self, tu: ci.TranslationUnit):
         self.tu = tu
-        self._unsaved = unsaved or {}
         self.facts = TUFacts(file=os.path.abspath(tu.spelling))
         self._project_cache: dict[int, bool] = {}  # by file handle
-        self._bodies_skipped_in_preamble = bodies_skipped_in_preamble
-        self._sources: dict[str, bytes] = {}
         self._real_folders: dict[str, str] = {}
-        #: A function body in a project header was skipped: these facts are incomplete.
-        self.missed_project_bodies = False
         names = Names(self.facts.names)
         resolver = TemplateResolver(names)
         # Only where clang had errors: a TU it compiled has all its facts in the types.
@@ -114,34 +105,6 @@ class Extractor:
                 if self.recovery is not None:
                     self.recovery.saw_function(cursor)
                 self.bodies.visit_function(cursor)
-            elif kind in FUNCTION_KINDS and self._bodies_skipped_in_preamble and not self.missed_project_bodies:
-                self.missed_project_bodies = self.had_body(cursor)
-
-    def had_body(self, function: ci.Cursor) -> bool:
-        """Whether a function that clang gives no body had one in the source.
-
-        A skipped body leaves the declaration's extent ending at its ``)``: the body is
-        there when a ``{`` follows before any ``;`` (qualifiers, a trailing return type
-        or a constructor's initializers may come between).  A ``{`` in a comment there
-        only costs a second parse."""
-        end = function.extent.end
-        path = end.file.name if end.file else ""
-        absolute = os.path.abspath(path)
-        if absolute == self.facts.file:
-            return False  # the main file is not the preamble: its bodies are all parsed
-        source = self._sources.get(path)
-        if source is None:
-            source = unsaved_bytes(self._unsaved, absolute)  # clang's offsets are into the editor's text
-            if source is None:
-                try:
-                    with open(path, "rb") as f:
-                        source = f.read()
-                except OSError:
-                    return True
-            self._sources[path] = source
-        rest = source[end.offset :]
-        brace, semicolon = rest.find(b"{"), rest.find(b";")
-        return brace != -1 and (semicolon == -1 or brace < semicolon)
 
     def diagnostics(self) -> list[Diagnostic]:
         """clang's warnings and errors, in clang's order, which tells the errors that

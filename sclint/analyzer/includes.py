@@ -2,9 +2,9 @@
 
 The one home of what sclint knows of ``#include`` before clang runs: the directives of
 a file (``include_lines``), the folders a TU's flags search in the preprocessor's order
-(``search_path``), and the three uses of them: the pre-filter's closure (prefilter.py),
-the ``"..."`` headers a TU includes (``project_sources``, for the skipping prediction)
-and, without a compile database, the sources that include a header (``includers``).
+(``search_path``), and their uses: the pre-filter's closure (prefilter.py), the
+preambles precompiled headers stand for (preamble.py) and, without a compile database,
+the sources that include a header (``includers``).
 No preprocessing: every branch of every ``#if`` is followed, which only adds files.
 """
 
@@ -19,8 +19,6 @@ from dataclasses import dataclass
 from typing import NamedTuple
 
 from sclint.analyzer.cache import wheel_native_folders
-from sclint.analyzer.compdb import CompileCommand
-from sclint.analyzer.request import unsaved_bytes
 from sclint.analyzer.statechart import holds_boost_statechart
 
 #: Where clang looks for <...> headers after the flags' folders (under the sysroot, if any).
@@ -166,40 +164,6 @@ def compiler_folders(sysroot: str = "") -> list[str]:
     for root in dict.fromkeys([sysroot, ""]):
         folders += [f"{root}/usr/local/include", *glob.glob(f"{root}/usr/include/*-linux-gnu*"), f"{root}/usr/include"]
     return [f for f in dict.fromkeys(folders) if os.path.isdir(f)]
-
-
-# -- the project's "..." headers of a TU -----------------------------------------------
-
-
-def project_sources(
-    command: CompileCommand, unsaved: dict[str, str] | None = None, limit: int = 200
-) -> Iterator[tuple[str, bytes]]:
-    """(path, text) of the TU's main file and of the headers it includes with ``"..."``
-    from folders that are not system folders, followed through the headers they so
-    include (each once, at most ``limit``); the text of a file of ``unsaved`` is the
-    editor's."""
-    search = search_path(command.args, no_folders)
-    pending, seen = [command.file], {command.file}
-    while pending:
-        path = pending.pop()
-        try:
-            text = unsaved_bytes(unsaved, path)
-            if text is None:
-                with open(path, "rb") as f:
-                    text = f.read()
-        except OSError:
-            continue
-        yield path, text
-        for include in include_lines(text).includes:
-            if not include.quoted or include.directive == "import":
-                continue
-            for folder in search.folders(True, os.path.dirname(path)):
-                candidate = os.path.normpath(os.path.join(folder, include.name))
-                if os.path.isfile(candidate) or candidate in (unsaved or {}):
-                    if folder not in search.system and candidate not in seen and len(seen) < limit:
-                        seen.add(candidate)
-                        pending.append(candidate)
-                    break
 
 
 # -- without a compile database: the sources that include a header ---------------------

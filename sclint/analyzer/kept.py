@@ -194,7 +194,7 @@ class KeptParse:
                 self.tu.reparse(list(unsaved.items()))
                 self.reparses += 1
                 how = "reparsed with its precompiled preamble"
-            facts = Extractor(self.tu, unsaved=unsaved).run()
+            facts = Extractor(self.tu).run()
         except Exception as err:  # libclang reports a failed parse as a bare error
             self.tu = None
             return Failure(self.command.file, f"clang could not parse it ({err})"), "not parsed"

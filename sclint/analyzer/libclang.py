@@ -28,13 +28,6 @@ if cindex.Config.library_file is None and sys.platform.startswith("linux") and o
 #: not stop the parse, so the rest of the file is still analysed.
 KEEP_GOING = 0x200
 PARSE_OPTIONS = KEEP_GOING
-#: Skip the function bodies of the preamble (the #includes heading the main file):
-#: SkipFunctionBodies | LimitSkipFunctionBodiesToPreamble, which needs the preamble
-#: (PrecompiledPreamble | CreatePreambleOnFirstParse). Boost's bodies are then never
-#: parsed nor instantiated; bench/RESULTS.md has what it saves.  The bodies of project
-#: headers are skipped too, so the extractor says when it met one (and the TU is parsed
-#: again in full): react() bodies and posted events live there.
-SKIP_PREAMBLE_BODIES = 0x40 | 0x800 | 0x04 | 0x100
 #: CXTranslationUnit_PrecompiledPreamble and CreatePreambleOnFirstParse: an open file's
 #: unit (kept.py) precompiles its preamble as it is parsed, and its reparses reuse it.
 PRECOMPILED_PREAMBLE = 0x04
@@ -65,13 +58,13 @@ def version() -> str:
     return f"{cindex._CXString.from_result(_clang_version())}, bindings {digest}"
 
 
-def parse(
-    path: str, args: list[str], skip_preamble_bodies: bool = False, unsaved: Mapping[str, str | bytes] | None = None
-) -> cindex.TranslationUnit:
-    """``unsaved``: the text of files as an editor holds them (by absolute path), read
-    by clang instead of the files on disk."""
-    options = PARSE_OPTIONS | (SKIP_PREAMBLE_BODIES if skip_preamble_bodies else 0)
-    return index().parse(path, args, unsaved_files=list((unsaved or {}).items()), options=options)
+def parse(path: str, args: list[str], unsaved: Mapping[str, str | bytes] | None = None) -> cindex.TranslationUnit:
+    """A parse in full: every function body, Boost's too, so that clang's errors in
+    the instantiations of Boost's templates are reported (bench/RESULTS.md has what
+    skipping the preamble's bodies saved, and why it is not done).  ``unsaved``: the
+    text of files as an editor holds them (by absolute path), read by clang instead of
+    the files on disk."""
+    return index().parse(path, args, unsaved_files=list((unsaved or {}).items()), options=PARSE_OPTIONS)
 
 
 #: The name of the empty file that ``parse_flags_alone`` parses.

@@ -9,7 +9,6 @@ from typing import TYPE_CHECKING
 
 from sclint.analyzer.compdb import CompileCommand, surely_known, unknown_flags
 from sclint.analyzer.flags import ignored_flag_note, parse_arguments
-from sclint.analyzer.preamble import skipping_preamble_bodies_pays
 from sclint.model import Diagnostic, Failure
 
 if TYPE_CHECKING:
@@ -46,42 +45,27 @@ class Parsed:
 def analyze_one(
     command: CompileCommand,
     boost_headers: str = "auto",
-    skip_preamble_bodies: bool | None = None,
     unsaved: dict[str, str] | None = None,
     header: Use | None = None,
     rejected: Callable[[str], object] | None = None,
 ) -> TUFacts | Failure:
     """Facts of one translation unit, or a Failure; never raises.  ``boost_headers``:
-    see ``boost_include_flags``; ``skip_preamble_bodies``: whether to try skipping the
-    preamble's bodies first (None: when ``skipping_preamble_bodies_pays``; tests
-    compare both ways); ``unsaved``: see ``Request.unsaved``, whose text the prediction
-    and the extractor's check of a skipped body read instead of the file on disk;
-    ``header``: a precompiled header of the TU's preamble (pch.py) to parse it with,
-    and ``rejected`` is told why, when the TU is parsed without it after all."""
+    see ``boost_include_flags``; ``unsaved``: see ``Request.unsaved``; ``header``: a
+    precompiled header of the TU's preamble (pch.py) to parse it with, and ``rejected``
+    is told why, when the TU is parsed without it after all."""
     failure = unreadable(command, unsaved)
     if failure:
         return failure
     args = parse_arguments(command, boost_headers)
     try:
-        # Without the preamble's function bodies when that pays; again in full when a
-        # project body was among them (see libclang.SKIP_PREAMBLE_BODIES).
-        if header is not None:
-            skip_preamble_bodies = False  # the header's function bodies are skipped already
-        elif skip_preamble_bodies is None:
-            skip_preamble_bodies = skipping_preamble_bodies_pays(command, unsaved)
-        # A parse that builds a preamble drops clang's word on the flags, so it is asked
-        # then anyway; else only when some flag may be one clang does not know.
-        flags = Flags.asked(args) if skip_preamble_bodies or not surely_known(args) else Flags(args)
+        # clang is asked of the flags only when some flag may be one it does not know
+        flags = Flags(args) if surely_known(args) else Flags.asked(args)
         facts, why = extracted_with(header, command.file, flags.args, unsaved) if header else (None, "")
         if why and rejected:
             rejected(why)
-        if facts is not None:
-            missed = False
-        else:
-            facts, missed = extracted(command.file, flags.args, skip_preamble_bodies, unsaved)
-        if missed:  # a project body was among those skipped
-            facts, _ = extracted(command.file, flags.args, False, unsaved)
-        return flags.finished(facts, dropped=skip_preamble_bodies and not missed)
+        if facts is None:
+            facts = extracted(command.file, flags.args, unsaved)
+        return flags.finished(facts, dropped=False)
     except Exception as err:  # libclang reports a failed parse as a bare error
         refused = refused_flag(args)
         if refused is not None:
@@ -179,18 +163,15 @@ def extracted_with(use: Use, file: str, args: list[str], unsaved: dict[str, str]
     for diagnostic in tu.diagnostics:
         if header.path in diagnostic.spelling or "precompiled header" in diagnostic.spelling:
             return None, f"clang did not take it ({diagnostic.spelling})"
-    facts = Extractor(tu, unsaved=unsaved).run()
+    facts = Extractor(tu).run()
     facts.includes = sorted(header.includes.union(facts.includes))
     facts.diagnostics = header.diagnostics + facts.diagnostics
     return facts, ""
 
 
-def extracted(file: str, args: list[str], skip_preamble_bodies: bool, unsaved: dict[str, str] | None):
-    """(the facts of one parse, whether a project body was among the preamble's bodies
-    skipped); the translation unit is freed before this returns."""
+def extracted(file: str, args: list[str], unsaved: dict[str, str] | None) -> TUFacts:
+    """The facts of one parse; the translation unit is freed before this returns."""
     from sclint.analyzer import libclang
     from sclint.analyzer.extract import Extractor
 
-    tu = libclang.parse(file, args, skip_preamble_bodies=skip_preamble_bodies, unsaved=unsaved)
-    extractor = Extractor(tu, bodies_skipped_in_preamble=skip_preamble_bodies, unsaved=unsaved)
-    return extractor.run(), extractor.missed_project_bodies
+    return Extractor(libclang.parse(file, args, unsaved=unsaved)).run()

@@ -70,13 +70,9 @@ def test_only_flags_clang_surely_knows_skip_asking_it():
     assert not surely_known(["-Wall", "-Wlogical-op"])
 
 
-def facts_with(flags: tuple[str, ...], skip: bool):
-    return analyze_one(CompileCommand(str(KETTLE), str(GCC_BUILD), ("-x", "c++", *flags)), skip_preamble_bodies=skip)
-
-
-@pytest.mark.parametrize("skip", [False, True], ids=["full", "preamble-bodies-skipped"])
-def test_a_flag_clang_does_not_know_is_dropped_and_noted_either_way(skip):
-    facts = facts_with(("-std=c++17", "-fipa-pta", "-Wformat-overflow=2", "-Werror"), skip)
+def test_a_flag_clang_does_not_know_is_dropped_and_noted():
+    flags = ("-x", "c++", "-std=c++17", "-fipa-pta", "-Wformat-overflow=2", "-Werror")
+    facts = analyze_one(CompileCommand(str(KETTLE), str(GCC_BUILD), flags))
     assert [d for d in facts.diagnostics if d.severity in ("error", "fatal")] == []
     notes = sorted(d.message for d in facts.diagnostics if d.severity == "note")
     assert notes == [

@@ -60,7 +60,7 @@ def test_a_reparse_gives_the_facts_of_a_fresh_parse(kept, path, flags):
         unsaved = {command.file: edited(text, round_)} if round_ else {}
         kept.submit(command, unsaved)
         facts = kept.result(command, 300)
-        fresh = analyze_one(command, skip_preamble_bodies=False, unsaved=unsaved or None)
+        fresh = analyze_one(command, unsaved=unsaved or None)
         assert not isinstance(facts, Failure), facts
         assert factsdata.to_data(facts) == factsdata.to_data(fresh), round_
         first.append(kept.workers[command.file].process.pid)

@@ -110,6 +110,18 @@ def test_an_error_of_the_code_itself_is_still_its_own_finding(tmp_path):
     ]
 
 
+@pytest.mark.parametrize("name", ["missing_react.cpp", "many_states.cpp"])
+def test_clang_s_errors_in_boost_s_template_bodies_are_shown_whatever_the_chart_s_size(name):
+    """Boost's custom_reaction calls a react() the state lacks: clang's error is in
+    Boost's function template, instantiated from the chart.  A parse that skipped the
+    preamble's function bodies (as sclint once did for charts of 20 states and more, to
+    be faster) lost it without a word."""
+    path = FIXTURES / "rules" / "custom-reaction-without-react" / name
+    model = analyze(Request(paths=[str(path)], precompile=False, use_database=False))
+    errors = [d for d in model.diagnostics if d.severity == "error"]
+    assert [d.message for d in errors if d.message.startswith("no member named 'react'")], errors
+
+
 def run(capsys, *argv) -> tuple[int, str, str]:
     code = cli.main(list(argv))
     out, err = capsys.readouterr()

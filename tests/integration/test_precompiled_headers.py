@@ -1,13 +1,12 @@
 """Precompiled headers (pch.py) change how fast a model comes, never the model.
 
-Analysed with and without precompiled headers, the models, every diagnostic, the files
-read and the findings must be the same: in ``make test``, Boost's examples as one
-project (the headers TUs share), the bundled machines (fixtures/document), the door
-project and the patterns of fixtures/real that ``QUICK_REAL`` names; with
-``SCLINT_SOAK=1`` (``make soak``), every fixture file and folder alone, each pattern of
-fixtures/real and each Boost example program.  (In ``make test``, test_skipping.py
-compares every fixture case too, with headers against a parse without them that skips
-the preamble's bodies the other way than predicted.)  The runs with headers use
+Analysed with and without precompiled headers, the models, every diagnostic (clang's
+errors in the instantiations of Boost's templates too), the files read and the findings
+must be the same: every fixture file and folder alone, each Boost example program, and
+Boost's examples as one project (the headers TUs share), the bundled machines
+(fixtures/document), the door project and the patterns of fixtures/real that
+``QUICK_REAL`` names; with ``SCLINT_SOAK=1`` (``make soak``), each pattern of
+fixtures/real.  The runs with headers use
 the facts cache the tests share (tests/support/paths.py): most of their TUs are parsed
 with headers by other tests too, and the facts say how each was parsed; with a cache, a
 TU that no other one shares a preamble with gets a header too, and each TU must say it
@@ -73,7 +72,9 @@ def quick_cases() -> list[tuple[str, tuple[Path, ...], tuple[str, ...]]]:
     return cases + [c for c in real_cases() if c[0].removeprefix("real/") in QUICK_REAL]
 
 
-COMPARED = (CASES + real_cases()) if SOAK else quick_cases()
+COMPARED = quick_cases() + [c for c in CASES if c[0] != "projects/door"]
+if SOAK:
+    COMPARED += [c for c in real_cases() if c[0].removeprefix("real/") not in QUICK_REAL]
 
 
 def everything(model) -> dict:

@@ -16,7 +16,6 @@ from sclint.analyzer import Request, analyze, plan
 from sclint.analyzer.cache import FactsCache
 from sclint.analyzer.compdb import CompileCommand
 from sclint.analyzer.facts import TUFacts
-from sclint.analyzer.merge import Merger
 from sclint.analyzer.runner import run_parallel
 from sclint.analyzer.unit import analyze_one
 from sclint.model import Failure
@@ -287,91 +286,6 @@ def test_other_flags_are_another_entry(project, tmp_path):
     run_cached(project, cache)
     again = analyze(Request(paths=[str(project)], jobs=2, cache_dir=cache, extra_args=["-DOTHER"]))
     assert again.from_cache == []
-
-
-def test_skipping_is_tried_only_without_quoted_header_bodies_and_with_enough_to_instantiate(tmp_path):
-    """The prediction only spares a parse; either way the facts are whole (the
-    extractor re-parses when a skipped body turns out to be a project's)."""
-    from sclint.analyzer.preamble import SKIPPING_PAYS_FROM, skipping_preamble_bodies_pays
-
-    (tmp_path / "inc").mkdir()
-    (tmp_path / "decls.hpp").write_text('#include "more.hpp"\nstruct S { void f(); };\n')
-    (tmp_path / "inc" / "more.hpp").write_text("struct T { int g() const { return 1; } };\n")
-    main = tmp_path / "main.cpp"
-    command = CompileCommand(str(main), str(tmp_path), (f"-I{tmp_path / 'inc'}",))
-
-    def feeding(events: int) -> str:
-        return '#include "decls.hpp"\nvoid run( M & m ) {\n' + "  m.process_event( Ev() );\n" * events + "}\n"
-
-    main.write_text(feeding(SKIPPING_PAYS_FROM))
-    assert not skipping_preamble_bodies_pays(command)  # more.hpp has a body
-    (tmp_path / "inc" / "more.hpp").write_text("struct T { int g() const; };\n")
-    assert skipping_preamble_bodies_pays(command)
-    main.write_text(feeding(SKIPPING_PAYS_FROM - 1))
-    assert not skipping_preamble_bodies_pays(command)  # too little to instantiate
-
-
-HEADER_WITH_REACT_BODY = """
-#include <boost/statechart/state_machine.hpp>
-#include <boost/statechart/simple_state.hpp>
-#include <boost/statechart/custom_reaction.hpp>
-#include <boost/statechart/event.hpp>
-namespace sc = boost::statechart;
-struct EvGo : sc::event< EvGo > {};
-struct A;
-struct B;
-struct M : sc::state_machine< M, A > {};
-struct B : sc::simple_state< B, M > {};
-struct A : sc::simple_state< A, M > {
-  typedef sc::custom_reaction< EvGo > reactions;
-  sc::result react( const EvGo & ) { return transit< B >(); }
-};
-"""
-
-
-def parsed_through_skipping(folder, monkeypatch, unsaved=None):
-    """analyze_one of a main.cpp that posts enough to make skipping the preamble's
-    bodies pay, with ``-I folder`` (where machine.hpp is): (whether each parse skipped,
-    the one reaction of its facts as (kind, targets, results))."""
-    from sclint.analyzer import libclang
-    from sclint.analyzer.preamble import SKIPPING_PAYS_FROM
-
-    events = "m.process_event( EvGo() ); " * SKIPPING_PAYS_FROM
-    (folder / "main.cpp").write_text(f"#include <machine.hpp>\nvoid run() {{ M m; m.initiate(); {events}}}\n")
-    skipped = []
-    parse = libclang.parse
-
-    def parse_noting_skips(path, args, skip_preamble_bodies=False, unsaved=None):
-        skipped.append(skip_preamble_bodies)
-        return parse(path, args, skip_preamble_bodies, unsaved)
-
-    monkeypatch.setattr(libclang, "parse", parse_noting_skips)
-    (command,) = plan(Request(paths=[str(folder / "main.cpp")], extra_args=[f"-I{folder}"]))
-    merger = Merger()
-    merger.add(analyze_one(command, unsaved=unsaved))
-    model = merger.build()
-    (reaction,) = model.reactions()
-    return skipped, (reaction.kind, [model.name(t) for t in reaction.targets], reaction.results)
-
-
-def test_a_project_header_body_is_never_lost_to_skipping(tmp_path, monkeypatch):
-    """A react() body in a header reached through <...>, which the prediction does not
-    follow: the first parse skips it, the extractor notices, the full parse reads it."""
-    (tmp_path / "machine.hpp").write_text(HEADER_WITH_REACT_BODY)
-    skipped, reaction = parsed_through_skipping(tmp_path, monkeypatch)
-    assert skipped == [True, False]
-    assert reaction == ("custom", ["B"], {"transit"})
-
-
-def test_an_unsaved_header_body_is_never_lost_to_skipping(tmp_path, monkeypatch):
-    """The editor's text of the header holds the react() body; the file on disk only
-    declares it.  The extractor's check of a skipped body reads the editor's text, as
-    clang did: a check of the file on disk would keep the facts of the skipped parse."""
-    header = tmp_path / "machine.hpp"
-    header.write_text(HEADER_WITH_REACT_BODY.replace("{ return transit< B >(); }", ";"))
-    skipped, reaction = parsed_through_skipping(tmp_path, monkeypatch, {str(header): HEADER_WITH_REACT_BODY})
-    assert skipped == [True, False]
-    assert reaction == ("custom", ["B"], {"transit"})
 
 
 # -- entries from a stranger: the cache is data ---------------------------------------

@@ -29,6 +29,10 @@ RENDERERS := tools/node_modules/.installed
 PLANTUML_VERSION := 1.2026.10
 PLANTUML_SHA256 := b0387a5d8edf062a288017fa1b52aa1774ae6f7e90705194eaecff5ab8b80662
 PLANTUML := tools/plantuml/plantuml-mit-$(PLANTUML_VERSION).jar
+# pytest with Python's compiled modules written: where the environment sets
+# PYTHONDONTWRITEBYTECODE, every sclint a test starts compiles its modules again, and
+# each test process rewrites every test module's asserts again.
+PYTEST := env -u PYTHONDONTWRITEBYTECODE $(BIN)/pytest
 
 .PHONY: demo test test-fast lint typecheck soak debian-packages clean
 
@@ -64,13 +68,13 @@ demo: debian-packages $(INSTALLED)
 test: PACKAGES = $(TEST_PACKAGES)
 test: debian-packages
 	$(MAKE) --no-print-directory --jobs=3 --output-sync=target lint typecheck $(RENDERERS) $(PLANTUML)
-	$(BIN)/pytest -n $(JOBS) --dist worksteal -q --durations=15
+	$(PYTEST) -n $(JOBS) --dist worksteal -q --durations=15
 
 # tests/unit: pure Python, no parse, renderer or browser (the pre-filter's tests read the
 # C++ standard library's headers, which libboost-dev brings).
 test-fast: PACKAGES = $(DEMO_PACKAGES)
 test-fast: debian-packages $(INSTALLED)
-	$(BIN)/pytest -q tests/unit
+	$(PYTEST) -q tests/unit
 
 lint: $(INSTALLED)
 	$(BIN)/ruff check .
@@ -92,7 +96,7 @@ SOAK_TESTS := tests/integration/test_round_trip.py tests/unit/test_reachability_
   tests/browser/test_diagram_geometry.py
 soak: PACKAGES = $(TEST_PACKAGES)
 soak: debian-packages $(INSTALLED)
-	SCLINT_SOAK=1 $(BIN)/pytest -n $(JOBS) -q -rP $(SOAK_TESTS)
+	SCLINT_SOAK=1 $(PYTEST) -n $(JOBS) -q -rP $(SOAK_TESTS)
 
 # Installs the missing Debian packages when root, else says exactly what to install.
 debian-packages:

@@ -24,6 +24,15 @@ checkout installed as pip installs it for a user (startup.installed):
 (5) one TU (Keyboard.cpp): ``clang++ -fsyntax-only`` and the bundled libclang's parse
     in a new process (as a worker makes it, less the extraction), with ``-std=c++17``
     and with each one's default standard, and that process without the parse.
+(6) one TU a run, with a cache, as a pre-commit hook or ``sclint check FILE`` runs it,
+    for some of fixtures/ and of Boost's examples (each in a copy of its folder): ``sclint
+    check --cache-dir CACHE FILE`` cold (an empty cache), then again after a comment is
+    appended to FILE (its facts miss; its preamble, so its header, is the same), both
+    with the run's own rule for a header and with ``--no-pch``; and ``--no-cache``.
+    What it says of the header (``-v``) is printed for each, so that a row is known to
+    be what it claims.  Then pairs of files of one folder that begin alike: the second
+    checked with the cache the first's cold run left, against its cold run with
+    ``--no-pch`` (another file of a pre-commit hook's next run).
 
 ``--per-tu`` adds, for each example TU in this process, once, what a header of its own saves
 and costs: its parse as sclint makes it without one (``full``), the build of a header
@@ -53,8 +62,29 @@ from sclint.analyzer.compdb import load_database  # noqa: E402
 from startup import EXAMPLES, installed  # noqa: E402
 
 SCLINT_CASES = {"no pch": ["--no-pch"], "pch": []}
-#: What ``--only`` chooses among: (1), (2), (3)'s two projects, (4), (5).
-PARTS = ["examples", "folders", "mixed", "p2000", "lsp", "parse"]
+#: What ``--only`` chooses among: (1), (2), (3)'s two projects, (4), (5), (6).
+PARTS = ["examples", "folders", "mixed", "p2000", "lsp", "parse", "lone"]
+#: (6): TUs analysed one a run, small and large, of fixtures/ and of Boost's examples.
+LONE = [
+    *(ROOT / "fixtures" / "constructs" / name for name in ("deferral.cpp", "history_deep.cpp", "async_machine.cpp")),
+    *(EXAMPLES / name for name in ("StopWatch/StopWatch.cpp", "Camera/Shooting.cpp", "PingPong/PingPong.cpp")),
+    EXAMPLES / "BitMachine" / "BitMachine.cpp",
+]
+#: (6): (a file, another of its folder that begins alike, checked after it).
+LONE_PAIRS = [
+    (ROOT / "fixtures" / "constructs" / "deferral.cpp", "history_deep.cpp"),
+    (ROOT / "fixtures" / "constructs" / "history_deep.cpp", "orthogonal_regions.cpp"),
+    (EXAMPLES / "StopWatch" / "StopWatch.cpp", "StopWatch2.cpp"),
+]
+#: (6)'s runs of one TU, in the order of a round: (its name, the cache it uses: "" none,
+#: "a" or "b", emptied before the run when it is cold, the flags).
+LONE_RUNS = [
+    ("cold, cache, headers as the run decides", "a", True, []),
+    ("edited, cache, headers as the run decides", "a", False, []),
+    ("cold, cache, --no-pch", "b", True, ["--no-pch"]),
+    ("edited, cache, --no-pch", "b", False, ["--no-pch"]),
+    ("--no-cache", "", True, ["--no-cache"]),
+]
 #: (5): one TU parsed by the bindings in a new process with sclint's options
 #: (libclang.parse), and that process without the parse.
 LOAD_ONLY = "import os, sys; from sclint.analyzer import libclang\n"
@@ -134,6 +164,77 @@ def parse_runs(python: Path, clang: str) -> dict:
     runs["libclang -std=gnu++14"] = [([*parse, "-std=gnu++14", "-ferror-limit=0"], here)]
     runs["the process alone, libclang loaded"] = [([str(python), "-c", LOAD_ONLY], here)]
     return runs
+
+
+def lone(sclint: Path, scratch: Path, repeat: int) -> None:
+    """(6): each TU of LONE analysed alone, LONE_RUNS round robin."""
+    os.environ["XDG_CACHE_HOME"] = str(scratch / "xdg")  # the headers' key, not the user's
+    copies = []
+    for source in LONE:
+        folder = scratch / "lone" / source.parent.name
+        if not folder.exists():
+            shutil.copytree(source.parent, folder)
+        copies.append(folder / source.name)
+    times = {(copy, name): ([], []) for copy in copies for name, *_ in LONE_RUNS}
+    edits = 0
+    for _ in range(repeat):
+        for copy in copies:
+            for name, cache, cold, flags in LONE_RUNS:
+                folder = scratch / "lone-cache" / cache
+                if cold:
+                    shutil.rmtree(folder, ignore_errors=True)
+                else:
+                    edits += 1
+                    with open(copy, "a") as f:
+                        f.write(f"// edit {edits}\n")
+                where = ["--cache-dir", str(folder)] if cache else []
+                CPU.clear()
+                wall, _ = timed([str(sclint), "check", "--exit-zero", *where, *flags, str(copy)], copy.parent)
+                times[copy, name][0].append(wall)
+                times[copy, name][1].append(sum(CPU))
+    print(f"\n(6) one TU a run, with a cache and without (medians of {repeat}; wall s / CPU s)")
+    print("| TU | " + " | ".join(name for name, *_ in LONE_RUNS) + " |")
+    print("| --- |" + " ---: |" * len(LONE_RUNS))
+    for copy in copies:
+        cells = [
+            f"{statistics.median(times[copy, n][0]):.2f} / {statistics.median(times[copy, n][1]):.2f}"
+            for n, *_ in LONE_RUNS
+        ]
+        print(f"| {copy.parent.name}/{copy.name} | " + " | ".join(cells) + " |", flush=True)
+    pairs = {(first.name, second): ([], []) for first, second in LONE_PAIRS}
+    for _ in range(repeat):
+        for first, second in LONE_PAIRS:
+            folder, cwd = scratch / "lone-cache" / "pair", scratch / "lone" / first.parent.name
+            for cache, flags in ((folder, []), (scratch / "lone-cache" / "b", ["--no-pch"])):
+                shutil.rmtree(cache, ignore_errors=True)
+                check = [str(sclint), "check", "--exit-zero", "--cache-dir", str(cache), *flags]
+                timed([*check, first.name], cwd)
+                CPU.clear()
+                wall, _ = timed([*check, second], cwd)
+                pairs[first.name, second][0 if not flags else 1].append((wall, sum(CPU)))
+    print("\nAnother file of the folder, next run: with the cache the first's cold run left, and with --no-pch")
+    print("| first, then | with the cache's header (wall / CPU s) | --no-pch (wall / CPU s) |")
+    print("| --- | ---: | ---: |")
+    for (first, second), runs in pairs.items():
+        cells = [f"{statistics.median(w for w, _ in r):.2f} / {statistics.median(c for _, c in r):.2f}" for r in runs]
+        print(f"| {first}, then {second} | " + " | ".join(cells) + " |", flush=True)
+    print("\nWhat -v says of each TU's header, cold with a cache, then edited:")
+    for copy in copies:
+        folder = scratch / "lone-cache" / "a"
+        shutil.rmtree(folder, ignore_errors=True)
+        for _ in range(2):
+            with open(copy, "a") as f:
+                f.write("// said\n")
+            argv = [str(sclint), "check", "--exit-zero", "-v", "--cache-dir", str(folder), str(copy)]
+            said = subprocess.run(argv, cwd=copy.parent, capture_output=True, text=True).stderr.splitlines()
+            print(f"- {copy.name}: " + "; ".join(line for line in said if "precompiled header" in line))
+    for first, second in LONE_PAIRS:
+        folder, cwd = scratch / "lone-cache" / "pair", scratch / "lone" / first.parent.name
+        shutil.rmtree(folder, ignore_errors=True)
+        for name in (first.name, second):
+            argv = [str(sclint), "check", "--exit-zero", "-v", "--cache-dir", str(folder), name]
+            said = subprocess.run(argv, cwd=cwd, capture_output=True, text=True).stderr.splitlines()
+            print(f"- {name} ({first.name}'s cache): " + "; ".join(line for line in said if "precompiled" in line))
 
 
 def generated(scratch: Path, name: str, tus: int, plain: int) -> Path:
@@ -247,6 +348,8 @@ def main() -> None:
                 f"(5) Keyboard.cpp parsed once, clang++ and the bundled libclang (medians of {args.repeat})",
                 rounds(parse_runs(sclint.parent / "python", args.clang), args.repeat),
             )
+        if "lone" in args.only:
+            lone(sclint, scratch, args.repeat)
         if args.per_tu:
             per_tu(1)
         print(f"load average at the end: {os.getloadavg()[0]:.1f}")

@@ -10,7 +10,11 @@ parsed before each of them with ``-include-pch``.  With its function bodies: ski
 them would halve what a TU costs with it, but a TU whose code breaks a Boost template
 then loses clang's errors inside the template's body, which sclint shows
 (bench/RESULTS.md).  A header that one TU alone would use costs more to build than it
-saves in one run: it is built only when it can be kept for the next ones.
+saves in one run: it is built only when it can be kept for the next ones, which it pays
+back from the first (the TU parsed again after an edit, or another file that begins
+alike), and only when it holds a machine header: one of less saves nothing.  Such a
+header holds the TU's directives up to its first machine header, the run that other
+files most often begin with, so that a later run's TU alone finds it kept.
 
 Never a wrong header.  A TU gets a header only of the very directives it begins with,
 with its own flags: a macro defined before the Boost includes, another ``-std``, a
@@ -55,7 +59,7 @@ from sclint.analyzer.compdb import CompileCommand
 from sclint.analyzer.facts import HeaderUse
 from sclint.analyzer.factsdata import FactsDataError
 from sclint.analyzer.flags import parse_arguments
-from sclint.analyzer.preamble import Preamble, PreambleReader
+from sclint.analyzer.preamble import MACHINE_HEADERS, Preamble, PreambleReader
 from sclint.analyzer.request import SOURCE_SUFFIXES
 from sclint.model import Diagnostic, Failure
 
@@ -160,15 +164,17 @@ def plan_headers(
     """The headers for the TUs ``numbers``; ``prefilter``: a pre-filter whose include
     folders and lookups the preamble reader shares; ``folder``: the run's private folder;
     ``alone``: whether to build a header that fewer than ``SHARED_AT_LEAST`` of them use
-    (one that can be kept); ``among``: the other TUs whose preambles decide which runs
-    of directives are shared (the whole plan's, so that a TU gets the same header
-    whichever others a run parses with it: a shard, or a run whose others' facts are
-    cached, gets the header kept by the run that parsed them all).
+    (one that can be kept: then only one that holds a machine header); ``among``: the
+    other TUs whose preambles decide which runs of directives are shared (the whole
+    plan's, so that a TU gets the same header whichever others a run parses with it: a
+    shard, or a run whose others' facts are cached, gets the header kept by the run that
+    parsed them all).
 
     TUs whose flags are the same share the header of the longest run of directives that
     they begin with alike, from the first #include of a machine header on (the one that
     brings nearly all of Boost.Statechart's): among those runs, each TU takes the one the
-    most TUs begin with, then the longest."""
+    most TUs begin with, then the longest; a TU that no other begins as it does, the
+    shortest (up to its machine header: a later run's TU alone most often begins so)."""
     plan = Plan()
     preambles: dict[int, tuple[tuple[str, ...], Preamble]] = {}
     wanted = set(numbers)
@@ -189,17 +195,28 @@ def plan_headers(
             flags, preamble = preambles[number]
             texts = tuple(d.text for d in preamble.directives)
             ends = [e for e in range(preamble.anchor() or 0, len(texts) + 1) if preamble.directives[e - 1].header]
-            chosen[number] = max(ends, key=lambda e: (counts[flags, texts[:e]], e))
+            if max(counts[flags, texts[:e]] for e in ends) == 1:
+                # no other TU begins as it does: the run up to its machine header, which
+                # the next run's TUs (another file, alone after its edit) most often begin with
+                chosen[number] = ends[0]
+            else:
+                chosen[number] = max(ends, key=lambda e: (counts[flags, texts[:e]], e))
     runs = Counter(_run_of(preambles[number], end) for number, end in chosen.items())
     cwd = os.getcwd()
     for number, end in chosen.items():
         flags, preamble = preambles[number]
         shared = runs[_run_of(preambles[number], end)]
+        begin = "begins" if shared == 1 else "begin"
         if shared < SHARED_AT_LEAST and not alone:
-            begin = "begins" if shared == 1 else "begin"
             plan.none[number] = HeaderUse(
                 f"no precompiled header: only {shared} of the run's translation units {begin} as it does;"
                 f" with no cache to keep it, a header pays when {SHARED_AT_LEAST} do"
+            )
+            continue
+        if shared < SHARED_AT_LEAST and not _holds_machine_header(preamble, end):
+            plan.none[number] = HeaderUse(
+                f"no precompiled header: only {shared} of the run's translation units {begin} as it does, and"
+                " its leading #includes hold no Boost.Statechart machine header: a header of them saves nothing"
             )
             continue
         source = preamble.source(end)
@@ -212,6 +229,13 @@ def plan_headers(
         plan.uses[number] = key
         plan.texts[number] = preamble.blanked(end)
     return plan
+
+
+def _holds_machine_header(preamble: Preamble, end: int) -> bool:
+    """Whether the first ``end`` directives include a machine header (MACHINE_HEADERS),
+    which brings nearly all of Boost.Statechart: a header without one holds too little of
+    a TU's parse to pay for its build (bench/RESULTS.md: BitMachine.cpp's)."""
+    return any(d.header and any(name in d.header for name in MACHINE_HEADERS) for d in preamble.directives[:end])
 
 
 def _run_of(read: tuple[tuple[str, ...], Preamble], end: int) -> tuple:

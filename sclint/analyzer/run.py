@@ -213,9 +213,10 @@ class Analysis:
         secret = pch.user_key() if cache is not None else None
         kept = pch.HeaderCache(cache, secret) if cache is not None and secret else None
         run_folder = folder.enter_context(pch.run_folder())
-        # A header for one TU alone pays when the cache keeps it for its next parse; not in
-        # the editor, whose first open would pay the build for TUs it then takes from the
-        # cache (and reparses the open files with their kept units' own preambles).
+        # A header for one TU alone pays when the cache keeps it for its next parse (or for
+        # another file's that begins alike), and holds a machine header (pch.plan_headers);
+        # not in the editor, whose first open would pay the build for TUs it then takes
+        # from the cache (and reparses the open files with their kept units' own preambles).
         alone = kept is not None and self.request.kept is None
         plan = pch.plan_headers(commands, numbers, prefilter, run_folder, unsaved, alone, self.sharers())
         ready: dict[str, Precompiled] = {}

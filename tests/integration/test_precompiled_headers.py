@@ -112,8 +112,10 @@ def test_precompiled_headers_give_the_model_a_parse_without_them_gives(paths, ex
 @pytest.mark.skipif(not BOOST_EXAMPLES.is_dir(), reason="Debian's libboost1.74-doc is not installed")
 def test_the_boost_examples_share_their_headers(tmp_path):
     """As one project: the Camera TUs share one header, Keyboard's is StopWatch's two's,
-    PingPong's two TUs share one, and the one TU that does not begin with Boost.Statechart
-    says so (the plan alone: what the comparison above parses)."""
+    PingPong's two TUs share one, Performance, alone, gets one of its own (a cache can
+    keep it), and BitMachine, alone and with no machine header among its leading
+    #includes, and the one TU that does not begin with Boost.Statechart say why they get
+    none (the plan alone: what the comparison above parses)."""
     commands = plan(Request(paths=[str(BOOST_EXAMPLES)]))
     headers = pch.plan_headers(commands, list(range(len(commands))), Prefilter(), str(tmp_path))
     shared: dict[str, set[str]] = {}
@@ -123,11 +125,12 @@ def test_the_boost_examples_share_their_headers(tmp_path):
         frozenset({"Camera.cpp", "Configuring.cpp", "Main.cpp", "Precompiled.cpp", "Shooting.cpp"}),
         frozenset({"Keyboard.cpp", "StopWatch.cpp", "StopWatch2.cpp"}),
         frozenset({"PingPong.cpp", "Player.cpp"}),
-        frozenset({"Performance.cpp"}),  # each built though alone: a cache can keep it
-        frozenset({"BitMachine.cpp"}),
+        frozenset({"Performance.cpp"}),  # built though alone: a cache can keep it
     }
-    assert {Path(commands[number].file).name: use.said[:32] for number, use in headers.none.items()} == {
-        "Handcrafted.cpp": "no precompiled header: no Boost."
+    assert {Path(commands[number].file).name: use.said for number, use in headers.none.items()} == {
+        "Handcrafted.cpp": "no precompiled header: no Boost.Statechart header is among its leading #includes",
+        "BitMachine.cpp": "no precompiled header: only 1 of the run's translation units begins as it does, and its"
+        " leading #includes hold no Boost.Statechart machine header: a header of them saves nothing",
     }
 
 
@@ -188,7 +191,8 @@ def run(project, touch: bool = False):
 
 def test_a_header_is_kept_for_the_next_run_and_used_from_a_folder_of_the_run(project, builds):
     first, how = run(project)
-    assert how == "parsed with the precompiled header of <boost/statechart/state_machine.hpp> and 1 more #includes"
+    # alone: its #includes up to its machine header, which other files most often begin with
+    assert how == "parsed with the precompiled header of <boost/statechart/state_machine.hpp>"
     (header,) = project[2].rglob("*.pch")
     again, again_how = run(project, touch=True)
     assert (builds(), again_how) == (1, how)  # the same header, not built again
@@ -196,6 +200,34 @@ def test_a_header_is_kept_for_the_next_run_and_used_from_a_folder_of_the_run(pro
     entry = json.loads(header.with_suffix(".json").read_text())
     assert entry["size"] == header.stat().st_size
     assert str(project[1][1]) in " ".join(entry["inputs"]["path"])  # it stamps the Boost headers it holds
+
+
+def test_a_header_kept_for_one_file_alone_serves_another_that_begins_alike(project, builds):
+    """A TU alone, with a cache (a pre-commit hook's run of one changed file): its header
+    holds its #includes up to its machine header, so that the next run's file, which
+    goes on with other #includes, is parsed with that header, not one of its own."""
+    source, extra, cache = project
+    run(project)
+    other = source.parent / "other.cpp"
+    other.write_text("#include <boost/statechart/state_machine.hpp>\n#include <boost/statechart/transition.hpp>\n")
+    model = analysed([other], extra, cache_dir=cache)
+    assert [text for _, text in model.precompiled] == [
+        "parsed with the precompiled header of <boost/statechart/state_machine.hpp>"
+    ]
+    assert builds() == 1 and len(list(cache.rglob("*.pch"))) == 1
+
+
+def test_a_tu_alone_with_no_machine_header_among_its_leading_includes_gets_none(project, builds):
+    """Its header would hold too little of its parse to pay for its build, even kept
+    (bench/RESULTS.md: BitMachine.cpp): none is built, and -v says why."""
+    source, extra, cache = project
+    source.write_text("#include <boost/statechart/event.hpp>\nstruct Early {};\n" + MACHINE)
+    model = analysed([source], extra, cache_dir=cache)
+    assert [text for _, text in model.precompiled] == [
+        "no precompiled header: only 1 of the run's translation units begins as it does, and its leading #includes"
+        " hold no Boost.Statechart machine header: a header of them saves nothing"
+    ]
+    assert builds() == 0 and list(cache.rglob("*.pch")) == []
 
 
 @pytest.mark.parametrize("damage", ["corrupt", "truncated", "planted", "foreign", "symlink"])
@@ -241,8 +273,8 @@ def other_users_mac(entry: dict, tmp_path: Path, monkeypatch) -> str:
 
 def test_a_header_of_a_changed_boost_header_is_built_again(project, builds):
     run(project)
-    simple_state = Path(project[1][1]) / "boost" / "statechart" / "simple_state.hpp"
-    simple_state.write_text(simple_state.read_text() + "\n// changed\n")
+    machine = Path(project[1][1]) / "boost" / "statechart" / "state_machine.hpp"  # a header the header holds
+    machine.write_text(machine.read_text() + "\n// changed\n")
     run(project, touch=True)
     assert builds() == 2
     _, how = run(project, touch=True)

@@ -190,7 +190,8 @@ def test_a_tu_parsed_apart_from_the_others_gets_the_header_they_share(tree):
     apart = plan_headers(commands, [2], Prefilter(compiler=[]), str(tree / "run"), among=[0, 1, 2])
     alone = plan_headers(commands, [2], Prefilter(compiler=[]), str(tree / "run"))
     assert apart.uses == {2: together.uses[2]} and apart.headers[apart.uses[2]].source == (EVENT + MACHINE).encode()
-    assert alone.headers[alone.uses[2]].source == (EVENT + MACHINE + "#include <sys.h>\n").encode()
+    # alone, no other TU to share with: up to its machine header, what another file most often begins with
+    assert alone.headers[alone.uses[2]].source == (EVENT + MACHINE).encode()
     no_cache = plan_headers(commands, [2], Prefilter(compiler=[]), str(tree / "run"), alone=False, among=[0, 1, 2])
     assert no_cache.uses == {} and "only 1 of the run's translation units begins" in no_cache.none[2].said
 

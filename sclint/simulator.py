@@ -63,6 +63,7 @@ deferring has no end of them).
 
 from __future__ import annotations
 
+from bisect import bisect_left
 from collections import deque
 from collections.abc import Callable, Iterable
 from dataclasses import dataclass, field, replace
@@ -157,8 +158,11 @@ class _Run:
 
     def __init__(self, configuration: Configuration):
         self.leaves = list(configuration.leaves)
-        self.shallow = {(outer, region): inner for outer, region, inner in configuration.shallow}
-        self.deep = {(outer, region): path for outer, region, path in configuration.deep}
+        # the histories in the configuration's shape, kept sorted as they change: every
+        # outcome of a step that forks is a copy, so copying them and giving them to
+        # the outcome's configuration are plain list copies, never a sort
+        self.shallow = _histories(configuration.shallow)
+        self.deep = _histories(configuration.deep)
         self.deferring = set(configuration.deferring)
         self.deferred = list(configuration.deferred)
         self.queue: deque[tuple[str, str, Post | None]] = deque()  # (event, origin, post)
@@ -175,7 +179,7 @@ class _Run:
 
     def copy(self) -> _Run:
         other = _Run.__new__(_Run)
-        other.leaves, other.shallow, other.deep = list(self.leaves), dict(self.shallow), dict(self.deep)
+        other.leaves, other.shallow, other.deep = list(self.leaves), list(self.shallow), list(self.deep)
         other.deferring, other.deferred, other.queue = set(self.deferring), list(self.deferred), deque(self.queue)
         other.dispatches, other.choices, other.made = list(self.dispatches), list(self.choices), list(self.made)
         other.posts, other.limit, other.offered = self.posts, self.limit, self.offered
@@ -186,8 +190,8 @@ class _Run:
     def configuration(self) -> Configuration:
         return Configuration(
             tuple(self.leaves),
-            tuple(sorted((o, r, i) for (o, r), i in self.shallow.items())),
-            tuple(sorted((o, r, p) for (o, r), p in self.deep.items())),
+            tuple(self.shallow),
+            tuple(self.deep),
             frozenset(self.deferring),
             tuple(self.deferred),
             tuple(sorted(self.timers)),
@@ -195,6 +199,30 @@ class _Run:
 
     def outcome(self) -> Outcome:
         return Outcome(self.configuration(), tuple(self.dispatches), tuple(self.choices), self.limit)
+
+
+def _histories(stored: Iterable[tuple]) -> list[tuple]:
+    """(outer state, region, what is stored) entries, one per region (the last given),
+    sorted by outer state and region."""
+    by_region = {(outer, region): value for outer, region, value in stored}
+    return [(outer, region, value) for (outer, region), value in sorted(by_region.items())]
+
+
+def _stored(histories: list[tuple], outer: str, region: int):
+    """What ``histories`` (sorted, see _histories) hold for the region; None: nothing."""
+    at = bisect_left(histories, (outer, region))  # a pair sorts before its entries
+    if at < len(histories) and histories[at][0] == outer and histories[at][1] == region:
+        return histories[at][2]
+    return None
+
+
+def _store(histories: list[tuple], outer: str, region: int, value) -> None:
+    """``value`` stored for the region in ``histories``, which stay sorted."""
+    at = bisect_left(histories, (outer, region))
+    if at < len(histories) and histories[at][0] == outer and histories[at][1] == region:
+        histories[at] = (outer, region, value)
+    else:
+        histories.insert(at, (outer, region, value))
 
 
 class Simulator:
@@ -211,6 +239,10 @@ class Simulator:
         for usr, state in self.states.items():
             self._inner.setdefault(state.parent, []).append(usr)
         self._active: dict[tuple[str, ...], frozenset[str]] = {}
+        #: What exiting a state stores, by state (see _stores), and what a transition
+        #: exits and enters, by source and target (see _route): each the same every time.
+        self._storing: dict[str, tuple[tuple[str, int] | None, list[tuple[str, int, tuple[str, ...]]]]] = {}
+        self._routes: dict[tuple[str, str], tuple[str, list[str]]] = {}
         self._keep: Keep | None = None  # the step's, see step()
         self.timers = machine.timers
         #: The timers it follows, by the code that arms them: (context, state, react event).
@@ -413,8 +445,8 @@ class Simulator:
         if run.limit is not None:
             return [run]
         forked = []
-        for result, transit in alternatives:
-            chosen = run.copy() if len(alternatives) > 1 else run
+        for number, (result, transit) in enumerate(alternatives, 1):
+            chosen = run.copy() if number < len(alternatives) else run  # the last: no other needs it
             if len(alternatives) > 1:
                 chosen.choices.append(Choice(reaction.location, result, transit))
                 if not self._kept(chosen):
@@ -461,6 +493,9 @@ class Simulator:
         sometimes doubles the runs: with it and without it."""
         done = []
         for run in runs:
+            if not run.made:
+                done.append(run)
+                continue
             made, run.made = run.made, []
             forks = [run]
             for post in made:
@@ -513,15 +548,24 @@ class Simulator:
             name = self.model.name(target)
             run.limit = f"a transition of '{self.states[source].name}' leaves the machine for '{name}'"
             return
-        source_outers = self.machine.ancestors(source) + [None]
-        target_chain = [target, *self.machine.ancestors(target), None]
-        common = next(c for c in source_outers if c in target_chain[1:])
-        exiting = ([source] + source_outers)[source_outers.index(common)]
-        assert exiting is not None  # the source or an outer state of it, never the machine
+        exiting, path = self._route(source, target)
         self._exit_tree(run, exiting)
         self._run_action(run, transit.action)
-        path = [usr for usr in reversed(target_chain[: target_chain.index(common)]) if usr is not None]
         self._enter_path(run, path, transit.history)
+
+    def _route(self, source: str, target: str) -> tuple[str, list[str]]:
+        """(the state a transition from ``source`` to ``target`` exits, the states it
+        enters down to the target, outermost first)."""
+        known = self._routes.get((source, target))
+        if known is None:
+            source_outers = self.machine.ancestors(source) + [None]
+            target_chain = [target, *self.machine.ancestors(target), None]
+            common = next(c for c in source_outers if c in target_chain[1:])
+            exiting = ([source] + source_outers)[source_outers.index(common)]
+            assert exiting is not None  # the source or an outer state of it, never the machine
+            path = [usr for usr in reversed(target_chain[: target_chain.index(common)]) if usr is not None]
+            known = self._routes[(source, target)] = (exiting, path)
+        return known
 
     def _terminate(self, run: _Run, usr: str) -> None:
         """terminate(): the state and its inner states, then each outer state that is
@@ -563,26 +607,44 @@ class Simulator:
     def _exit_one(self, run: _Run, usr: str) -> None:
         """exit(), the histories it stores, then the destructor, which posts the
         deferred events again when the state deferred one (~simple_state)."""
-        state = self.states[usr]
         run.exited.append(usr)
         run.made += self._posts.get(("exit", usr, None), [])
         self._arm(run, ("exit", usr, None))
         if run.timers:
             run.timers = {i for i in run.timers if not (self.timers[i].state == usr and self.timers[i].ends_with_state)}
-        outer = self.outer(usr)
-        if outer is not None and self.states[outer].history in ("shallow", "full"):
-            run.shallow[(outer, state.region)] = usr
-        if not state.initial:
-            path = [usr]
-            while outer is not None:
-                if self.states[outer].history in ("deep", "full"):
-                    run.deep[(outer, self.states[path[0]].region)] = tuple(path)
-                path.insert(0, outer)
-                outer = self.outer(outer)
+        shallow, deep = self._stores(usr)
+        if shallow is not None:
+            _store(run.shallow, *shallow, usr)
+        for outer, region, path in deep:
+            _store(run.deep, outer, region, path)
         if usr in run.deferring:
             run.deferring.discard(usr)
             run.queue.extendleft((event, "released", None) for event in reversed(run.deferred))
             run.deferred.clear()
+
+    def _stores(self, usr: str) -> tuple[tuple[str, int] | None, list[tuple[str, int, tuple[str, ...]]]]:
+        """What exiting ``usr`` stores: (its outer state, region) when that keeps a shallow
+        history, and for an innermost state (each outer state with deep history, the
+        region, the states from below it down to ``usr``)."""
+        known = self._storing.get(usr)
+        if known is None:
+            state = self.states[usr]
+            outer = self.outer(usr)
+            shallow = (
+                (outer, state.region)
+                if outer is not None and self.states[outer].history in ("shallow", "full")
+                else None
+            )
+            deep = []
+            if not state.initial:
+                path = [usr]
+                while outer is not None:
+                    if self.states[outer].history in ("deep", "full"):
+                        deep.append((outer, self.states[path[0]].region, tuple(path)))
+                    path.insert(0, outer)
+                    outer = self.outer(outer)
+            known = self._storing[usr] = (shallow, deep)
+        return known
 
     def _enter(self, run: _Run, usr: str) -> None:
         """deep_construct: the state, then its regions' initial states, in order."""
@@ -635,13 +697,15 @@ class Simulator:
 
     def _restore(self, run: _Run, default: str, history: str) -> None:
         """construct_with_shallow_history / _deep_history: what was stored, else ``default``."""
-        key = (self.outer(default), self.states[default].region)
-        if history == "shallow" and key in run.shallow:
-            self._enter(run, run.shallow[key])
-        elif history == "deep" and key in run.deep:
-            self._enter_path(run, list(run.deep[key]), None)
-        else:
+        outer, region = self.outer(default), self.states[default].region
+        histories = run.shallow if history == "shallow" else run.deep if history == "deep" else []
+        stored = None if outer is None else _stored(histories, outer, region)
+        if stored is None:
             self._enter(run, default)
+        elif history == "shallow":
+            self._enter(run, stored)
+        else:
+            self._enter_path(run, list(stored), None)
 
 
 def _followed(machine: Machine, timer: Timer) -> bool:

@@ -274,3 +274,34 @@ def test_exploration_finds_a_shortest_path_and_says_when_a_bound_stops_it():
     everything = explore(simulator, max_deferred=2)
     assert everything.bounds == ["a configuration with more than 2 deferred events is not explored"]
     assert explore(simulator, max_configurations=2).bounds == ["more than 2 configurations"]
+
+
+def test_histories_stored_in_any_order_are_sorted_and_each_outcome_keeps_its_own():
+    """Exiting Both stores Zeta's histories (the last region first), then Alpha's: the
+    configuration holds them sorted; the react() that transits or discards forks the
+    run, and what the transit stored is not in the discard's configuration."""
+    _, _, simulator = simulated(
+        chart_of(
+            "Both",
+            state(
+                "Both",
+                initial=["Alpha", "Zeta"],
+                history="deep",
+                reactions=[ReactionSpec("custom", "Ev0", results=(Result("transit", "Off"), Result("discard")))],
+            ),
+            state("Alpha", parent="Both", region=0, initial=["A"], history="shallow"),
+            state("A", parent="Alpha"),
+            state("Zeta", parent="Both", region=1, initial=["Z"], history="shallow"),
+            state("Z", parent="Zeta"),
+            state("Off", reactions=[ReactionSpec("transition", "Ev1", target="Both")]),
+        )
+    )
+    [start] = simulator.initiate()
+    outcomes = simulator.step(start.configuration, "t::Ev0")
+    transit, discard = sorted(outcomes, key=lambda o: o.choices[0].result, reverse=True)
+    assert names(transit.dispatches[0].exited) == ["Z", "Zeta", "A", "Alpha", "Both"]
+    assert transit.configuration.shallow == (("t::Alpha", 0, "t::A"), ("t::Zeta", 0, "t::Z"))
+    assert transit.configuration.deep == (("t::Both", 0, ("t::Alpha", "t::A")), ("t::Both", 1, ("t::Zeta", "t::Z")))
+    assert discard.configuration.shallow == discard.configuration.deep == ()
+    again = simulator.step(transit.configuration, "t::Ev1")[0].configuration
+    assert (again.shallow, again.deep) == (transit.configuration.shallow, transit.configuration.deep)

@@ -22,12 +22,13 @@ import os
 import shutil
 import time
 from collections import Counter
+from dataclasses import replace
 
 import pytest
-from hypothesis import HealthCheck, given, settings
+from hypothesis import HealthCheck, given, seed, settings
 
 from boost_run import Replay, build, run
-from charts import Batch, batches
+from charts import Batch, Chart, batches
 from planted import PLANTED
 from sclint.analyzer import Request, analyze
 from sclint.simulator import Simulator
@@ -38,27 +39,38 @@ MIN_CHARTS = sized(300)
 PROGRAMS = -(-MIN_CHARTS // CHARTS_PER_PROGRAM)
 
 
-def drawn(count: int) -> list[Batch]:
-    """``count`` batches of one-file charts with posts, the same ones every run (in
-    ``make soak``, new ones)."""
+def drawn_batches(count: int, round_: int) -> list[Batch]:
+    """``count`` batches of one-file charts with posts, as Hypothesis draws them with the
+    seed ``round_``: the same ones every run (in ``make soak``, new ones)."""
     found: list[Batch] = []
 
-    @settings(
-        max_examples=count,
-        deadline=None,
-        database=None,
-        derandomize=not SOAK,
-        suppress_health_check=list(HealthCheck),
-    )
+    @settings(max_examples=count, deadline=None, database=None, suppress_health_check=list(HealthCheck))
     @given(batch=batches(CHARTS_PER_PROGRAM, files=1, posting=True))
     def draw(batch: Batch):
         found.append(batch)
 
-    draw()
-    for number, batch in enumerate(found[-count:]):  # one model holds them all: names of their own
-        for chart in batch.charts:
-            chart.namespace = f"b{number}{chart.namespace}"
-    return found[-count:]
+    (draw if SOAK else seed(round_)(draw))()
+    return found
+
+
+def drawn(count: int) -> list[Batch]:
+    """``count`` batches of charts, no two alike.  About a quarter of the charts
+    Hypothesis draws are copies of its simplest (one state): a copy would count as a
+    chart and test nothing more, so only the first of charts alike is kept, and more are
+    drawn until there are enough."""
+    wanted, round_ = count * CHARTS_PER_PROGRAM, 0
+    distinct: dict[str, Chart] = {}
+    while len(distinct) < wanted:
+        missing = -(-(wanted - len(distinct)) // CHARTS_PER_PROGRAM)
+        for batch in drawn_batches(missing + missing // 3 + 1, round_):
+            for chart in batch.charts:
+                detail = chart.namespace.endswith("::detail")
+                distinct.setdefault(f"{detail} {replace(chart, namespace='')!r}", chart)
+        round_ += 1
+    charts = list(distinct.values())[:wanted]
+    for number, chart in enumerate(charts):  # one model holds them all: names of their own
+        chart.namespace = f"c{number}" + ("::detail" if chart.namespace.endswith("::detail") else "")
+    return [Batch(1, charts[at : at + CHARTS_PER_PROGRAM]) for at in range(0, wanted, CHARTS_PER_PROGRAM)]
 
 
 class Cost:

@@ -12,6 +12,7 @@ from xml.etree import ElementTree
 
 import pytest
 
+from paths import FACTS_CACHE
 from renderers import assert_mermaid_draws, mermaid_blocks
 from sclint.analyzer import Request, analyze
 from sclint.cli import main
@@ -83,14 +84,16 @@ def write(repo: Path, files: dict[str, str | None]) -> None:
             path.write_text(text)
 
 
-def diff(capsys, tmp_path, *args: str) -> tuple[int, str, str]:
-    code = main(["diff", "--cache-dir", str(tmp_path / "cache"), *args])
+def diff(capsys, *args: str) -> tuple[int, str, str]:
+    """The command's exit code, output and errors; its cache is the run's shared one, rooted
+    at each side's checkout, so the door most tests begin with is parsed once a run."""
+    code = main(["diff", "--cache-dir", str(FACTS_CACHE), *args])
     out, err = capsys.readouterr()
     return code, out, err
 
 
-def diff_json(capsys, tmp_path, *args: str) -> dict:
-    code, out, err = diff(capsys, tmp_path, "--format", "json", *args)
+def diff_json(capsys, *args: str) -> dict:
+    code, out, err = diff(capsys, "--format", "json", *args)
     assert code == 0, err
     data = json.loads(out)
     assert data["schema"] == "sclint-diff/2"
@@ -106,7 +109,7 @@ def reaction(state, event, targets, kind="transition", action=None) -> dict:
     return {"state": state, "kind": kind, "event": event, "targets": targets, "action": action}
 
 
-def test_a_state_and_its_transitions_added(repo, capsys, tmp_path):
+def test_a_state_and_its_transitions_added(repo, capsys):
     commit(repo, {"door.cpp": DOOR})
     locked = DOOR.replace("struct Opened;", "struct Opened;\nstruct Locked;\nstruct EvLock : sc::event< EvLock > {};")
     locked = locked.replace(
@@ -116,7 +119,7 @@ def test_a_state_and_its_transitions_added(repo, capsys, tmp_path):
     locked += "struct Locked : sc::simple_state< Locked, Door > {\n"
     locked += "  typedef sc::transition< EvLock, Closed > reactions;\n};\n"
     write(repo, {"door.cpp": locked})
-    data = diff_json(capsys, tmp_path, "--base", "HEAD")
+    data = diff_json(capsys, "--base", "HEAD")
     assert (data["base"], data["head"]) == ("HEAD", "working tree")
     machine = only_machine(data)
     assert (machine["name"], machine["change"]) == ("Door", "changed")
@@ -129,13 +132,13 @@ def test_a_state_and_its_transitions_added(repo, capsys, tmp_path):
     assert machine["findings"] == {"new": [], "fixed": []}
 
 
-def test_a_transition_removed_and_the_state_it_made_reachable(repo, capsys, tmp_path):
+def test_a_transition_removed_and_the_state_it_made_reachable(repo, capsys):
     commit(repo, {"door.cpp": DOOR})
     write(repo, {"door.cpp": DOOR.replace("typedef sc::transition< EvOpen, Opened > reactions;", "")})
-    code, out, err = diff(capsys, tmp_path, "--base", "HEAD")
+    code, out, err = diff(capsys, "--base", "HEAD")
     assert code == 0, err
     assert "  - reaction Closed: transition EvOpen -> Opened" in out.splitlines()
-    machine = only_machine(diff_json(capsys, tmp_path, "--base", "HEAD"))
+    machine = only_machine(diff_json(capsys, "--base", "HEAD"))
     assert machine["reactions"]["removed"] == [reaction("Closed", "EvOpen", ["Opened"])]
     assert machine["reactions"]["added"] == machine["reactions"]["changed"] == []
     # what the removal did: Opened is unreachable now, and Closed reacts to nothing
@@ -144,14 +147,14 @@ def test_a_transition_removed_and_the_state_it_made_reachable(repo, capsys, tmp_
     assert machine["findings"]["fixed"] == []
 
 
-def test_a_renamed_state_is_renamed_and_the_reactions_that_name_it_are_unchanged(repo, capsys, tmp_path):
+def test_a_renamed_state_is_renamed_and_the_reactions_that_name_it_are_unchanged(repo, capsys):
     commit(repo, {"door.cpp": DOOR})
     write(repo, {"door.cpp": DOOR.replace("Opened", "Ajar")})
-    machine = only_machine(diff_json(capsys, tmp_path, "--base", "HEAD"))
+    machine = only_machine(diff_json(capsys, "--base", "HEAD"))
     renamed = [{"base": "Opened", "head": "Ajar"}]
     assert machine["states"] == {"added": [], "removed": [], "renamed": renamed, "changed": []}
     assert machine["reactions"] == {"added": [], "removed": [], "changed": []}
-    code, out, err = diff(capsys, tmp_path, "--base", "HEAD")
+    code, out, err = diff(capsys, "--base", "HEAD")
     assert out.splitlines() == [
         "sclint diff HEAD -> working tree: 1 machine differs (1 changed)",
         "Door (changed)",
@@ -159,13 +162,13 @@ def test_a_renamed_state_is_renamed_and_the_reactions_that_name_it_are_unchanged
     ]
 
 
-def test_a_renamed_state_whose_reactions_changed_too_is_removed_and_added(repo, capsys, tmp_path):
+def test_a_renamed_state_whose_reactions_changed_too_is_removed_and_added(repo, capsys):
     commit(repo, {"door.cpp": DOOR})
     renamed = DOOR.replace("Opened", "Ajar").replace(
         "sc::transition< EvClose, Closed >", "sc::transition< EvOpen, Closed >"
     )
     write(repo, {"door.cpp": renamed})
-    machine = only_machine(diff_json(capsys, tmp_path, "--base", "HEAD"))
+    machine = only_machine(diff_json(capsys, "--base", "HEAD"))
     assert machine["states"] == {"added": ["Ajar"], "removed": ["Opened"], "renamed": [], "changed": []}
     assert machine["reactions"]["added"] == [
         reaction("Ajar", "EvOpen", ["Closed"]),
@@ -177,7 +180,7 @@ def test_a_renamed_state_whose_reactions_changed_too_is_removed_and_added(repo, 
     ]
 
 
-def test_a_renamed_state_with_an_action_and_a_plain_twin_of_one_reaction(repo, capsys, tmp_path):
+def test_a_renamed_state_with_an_action_and_a_plain_twin_of_one_reaction(repo, capsys):
     """One event, one target, with and without an action: told apart by the action alone
     (the property test of test_diff_model.py found no action beside one crashing)."""
     chimes = DOOR.replace(
@@ -190,11 +193,11 @@ def test_a_renamed_state_with_an_action_and_a_plain_twin_of_one_reaction(repo, c
     )
     commit(repo, {"door.cpp": chimes})
     write(repo, {"door.cpp": chimes.replace("Opened", "Ajar")})
-    machine = only_machine(diff_json(capsys, tmp_path, "--base", "HEAD"))
+    machine = only_machine(diff_json(capsys, "--base", "HEAD"))
     assert machine["states"]["renamed"] == [{"base": "Opened", "head": "Ajar"}]
 
 
-def test_two_states_that_could_each_be_the_renamed_one_stay_removed_and_added(repo, capsys, tmp_path):
+def test_two_states_that_could_each_be_the_renamed_one_stay_removed_and_added(repo, capsys):
     twins = DOOR.replace(
         "struct Door : sc::state_machine< Door, Closed > {};",
         "struct Door : sc::state_machine< Door, Closed > {};\n"
@@ -202,7 +205,7 @@ def test_two_states_that_could_each_be_the_renamed_one_stay_removed_and_added(re
     )
     commit(repo, {"door.cpp": twins})
     write(repo, {"door.cpp": twins.replace("Spare", "Extra").replace("Other", "Another")})
-    machine = only_machine(diff_json(capsys, tmp_path, "--base", "HEAD"))
+    machine = only_machine(diff_json(capsys, "--base", "HEAD"))
     assert machine["states"] == {
         "added": ["Another", "Extra"],
         "removed": ["Other", "Spare"],
@@ -211,17 +214,17 @@ def test_two_states_that_could_each_be_the_renamed_one_stay_removed_and_added(re
     }
 
 
-def test_a_reaction_whose_target_changed(repo, capsys, tmp_path):
+def test_a_reaction_whose_target_changed(repo, capsys):
     commit(repo, {"door.cpp": DOOR})
     write(repo, {"door.cpp": DOOR.replace("sc::transition< EvOpen, Opened >", "sc::transition< EvOpen, Closed >")})
-    machine = only_machine(diff_json(capsys, tmp_path, "--base", "HEAD"))
+    machine = only_machine(diff_json(capsys, "--base", "HEAD"))
     # the targets are part of what a reaction is: another target, another reaction
     assert machine["reactions"]["removed"] == [reaction("Closed", "EvOpen", ["Opened"])]
     assert machine["reactions"]["added"] == [reaction("Closed", "EvOpen", ["Closed"])]
     assert [f["subject"] for f in machine["findings"]["new"] if f["rule"] == "SC101"] == ["Opened"]
 
 
-def test_a_changed_action_and_list_order_change_the_reaction(repo, capsys, tmp_path):
+def test_a_changed_action_and_list_order_change_the_reaction(repo, capsys):
     two = DOOR.replace(
         "typedef sc::transition< EvOpen, Opened > reactions;",
         "void ring( const EvOpen & ) {}\n  void knock( const EvOpen & ) {}\n"
@@ -230,7 +233,7 @@ def test_a_changed_action_and_list_order_change_the_reaction(repo, capsys, tmp_p
     )
     commit(repo, {"door.cpp": two})
     write(repo, {"door.cpp": two.replace("&Closed::ring", "&Closed::knock")})
-    machine = only_machine(diff_json(capsys, tmp_path, "--base", "HEAD"))
+    machine = only_machine(diff_json(capsys, "--base", "HEAD"))
     assert machine["reactions"]["added"] == machine["reactions"]["removed"] == []
     [changed] = machine["reactions"]["changed"]
     assert (changed["state"], changed["event"], changed["action"]) == ("Closed", "EvOpen", "Closed::knock")
@@ -241,48 +244,48 @@ def test_a_changed_action_and_list_order_change_the_reaction(repo, capsys, tmp_p
         "sc::transition< EvClose, Opened >, sc::transition< EvOpen, Opened, Closed, &Closed::ring >",
     )
     write(repo, {"door.cpp": reordered})
-    machine = only_machine(diff_json(capsys, tmp_path, "--base", "HEAD"))
+    machine = only_machine(diff_json(capsys, "--base", "HEAD"))
     moved = {(r["event"], r["base"]["position"], r["position"]) for r in machine["reactions"]["changed"]}
     assert moved == {("EvOpen", 0, 1), ("EvClose", 1, 0)}
 
 
-def test_a_machine_added(repo, capsys, tmp_path):
+def test_a_machine_added(repo, capsys):
     commit(repo, {"door.cpp": DOOR})
     write(repo, {"lamp.cpp": DOOR.replace("Door", "Lamp").replace("Ev", "Lamp")})
-    machine = only_machine(diff_json(capsys, tmp_path, "--base", "HEAD"))
+    machine = only_machine(diff_json(capsys, "--base", "HEAD"))
     assert (machine["name"], machine["change"]) == ("Lamp", "added")
     assert machine["states"]["added"] == ["Closed", "Opened"]
     assert len(machine["reactions"]["added"]) == 2
 
 
-def test_a_machine_deleted(repo, capsys, tmp_path):
+def test_a_machine_deleted(repo, capsys):
     commit(repo, {"door.cpp": DOOR, "lamp.cpp": DOOR.replace("Door", "Lamp").replace("Ev", "Lamp")})
     write(repo, {"lamp.cpp": None})
-    code, out, err = diff(capsys, tmp_path, "--base", "HEAD")
+    code, out, err = diff(capsys, "--base", "HEAD")
     assert code == 0, err
     assert out.splitlines()[:2] == ["sclint diff HEAD -> working tree: 1 machine differs (1 removed)", "Lamp (removed)"]
-    machine = only_machine(diff_json(capsys, tmp_path, "--base", "HEAD"))
+    machine = only_machine(diff_json(capsys, "--base", "HEAD"))
     assert (machine["name"], machine["change"]) == ("Lamp", "removed")
     assert machine["states"]["removed"] == ["Closed", "Opened"]
 
 
-def test_a_change_only_in_comments_is_an_empty_diff(repo, capsys, tmp_path):
+def test_a_change_only_in_comments_is_an_empty_diff(repo, capsys):
     commit(repo, {"door.cpp": DOOR})
     write(
         repo, {"door.cpp": "// the front door\n" + DOOR.replace("struct Closed;", "struct Closed;  // locked at night")}
     )
-    code, out, err = diff(capsys, tmp_path, "--base", "HEAD")
+    code, out, err = diff(capsys, "--base", "HEAD")
     assert (code, out) == (0, "sclint diff HEAD -> working tree: no machine changed\n"), err
-    assert diff_json(capsys, tmp_path, "--base", "HEAD")["machines"] == []
+    assert diff_json(capsys, "--base", "HEAD")["machines"] == []
 
 
-def test_a_machine_moved_to_another_file_is_unchanged(repo, capsys, tmp_path):
+def test_a_machine_moved_to_another_file_is_unchanged(repo, capsys):
     commit(repo, {"door.cpp": DOOR})
     write(repo, {"door.cpp": None, "src/entrance.cpp": "\n\n" + DOOR})
-    assert diff_json(capsys, tmp_path, "--base", "HEAD")["machines"] == []
+    assert diff_json(capsys, "--base", "HEAD")["machines"] == []
 
 
-def test_a_header_change_that_two_translation_units_see(repo, capsys, tmp_path):
+def test_a_header_change_that_two_translation_units_see(repo, capsys):
     """Through a compile database outside git (build/ is ignored): its paths name the
     working tree, and the base is analysed with them moved onto its checkout."""
     uses = "#include <door/door.hpp>\nvoid {}() {{}}\n"  # found only through the database's -I
@@ -308,38 +311,38 @@ def test_a_header_change_that_two_translation_units_see(repo, capsys, tmp_path):
             + DOOR.replace("sc::transition< EvClose, Closed >", "sc::transition< EvOpen, Closed >")
         },
     )
-    machine = only_machine(diff_json(capsys, tmp_path, "--base", "HEAD", "-p", "build"))
+    machine = only_machine(diff_json(capsys, "--base", "HEAD", "-p", "build"))
     # one machine, seen by both TUs, changed once
     assert machine["reactions"]["removed"] == [reaction("Opened", "EvClose", ["Closed"])]
     assert machine["reactions"]["added"] == [reaction("Opened", "EvOpen", ["Closed"])]
     assert machine["findings"] == {"new": [], "fixed": []}
 
 
-def test_a_change_in_a_namespace(repo, capsys, tmp_path):
+def test_a_change_in_a_namespace(repo, capsys):
     spaced = DOOR.replace("struct EvOpen", "namespace house {\nstruct EvOpen") + "}  // namespace house\n"
     commit(repo, {"door.cpp": spaced})
     write(repo, {"door.cpp": spaced.replace("sc::transition< EvClose, Closed >", "sc::transition< EvClose, Opened >")})
-    machine = only_machine(diff_json(capsys, tmp_path, "--base", "HEAD"))
+    machine = only_machine(diff_json(capsys, "--base", "HEAD"))
     assert machine["name"] == "house::Door"
     assert machine["reactions"]["removed"] == [reaction("house::Opened", "house::EvClose", ["house::Closed"])]
     assert machine["reactions"]["added"] == [reaction("house::Opened", "house::EvClose", ["house::Opened"])]
 
 
-def test_a_revision_where_a_translation_unit_fails_to_parse(repo, capsys, tmp_path):
+def test_a_revision_where_a_translation_unit_fails_to_parse(repo, capsys):
     broken = commit(repo, {"door.cpp": DOOR.replace("struct Closed;", "struct Closed : {")}, "broken")
     write(repo, {"door.cpp": DOOR})
-    code, out, err = diff(capsys, tmp_path, "--base", broken[:10])
+    code, out, err = diff(capsys, "--base", broken[:10])
     assert (code, out) == (2, "")
     lines = err.splitlines()
     assert re.match(rf"sclint: error: base \({broken[:10]}\): door\.cpp:\d+:\d+: clang error: ", lines[0])
     assert lines[-1] == f"sclint: error: base ({broken[:10]}): 1 file could not be analysed whole; no diff made"
     # the same revision as the head: said of the head
     fixed = commit(repo, {}, "fixed")
-    code, out, err = diff(capsys, tmp_path, "--base", fixed, "--head", broken)
+    code, out, err = diff(capsys, "--base", fixed, "--head", broken)
     assert code == 2 and err.splitlines()[-1].startswith(f"sclint: error: head ({broken}): 1 file")
 
 
-def test_a_side_s_errors_are_said_at_their_lines_and_a_boost_header_s_at_the_line_of_yours(repo, capsys, tmp_path):
+def test_a_side_s_errors_are_said_at_their_lines_and_a_boost_header_s_at_the_line_of_yours(repo, capsys):
     commit(repo, {"door.cpp": DOOR})
     # a type nobody declared, and a custom reaction without its react(): an error in Boost's header
     broken = DOOR.replace(
@@ -348,7 +351,7 @@ def test_a_side_s_errors_are_said_at_their_lines_and_a_boost_header_s_at_the_lin
     )
     broken = broken.replace("sc::transition< EvClose, Closed >", "sc::custom_reaction< EvClose >")
     write(repo, {"door.cpp": broken + "void run() { Door door; door.initiate(); }\n"})
-    code, out, err = diff(capsys, tmp_path, "--base", "HEAD")
+    code, out, err = diff(capsys, "--base", "HEAD")
     assert (code, out) == (2, "")
     lines = err.splitlines()
     at = broken.splitlines().index("  Ajar ajar;") + 1
@@ -360,25 +363,25 @@ def test_a_side_s_errors_are_said_at_their_lines_and_a_boost_header_s_at_the_lin
     assert lines[-1] == "sclint: error: working tree: 1 file could not be analysed whole; no diff made"
 
 
-def test_a_diff_of_two_revisions_names_files_as_the_working_tree_s_does(repo, capsys, tmp_path):
+def test_a_diff_of_two_revisions_names_files_as_the_working_tree_s_does(repo, capsys):
     first = commit(repo, {"door.cpp": DOOR})
     second = commit(repo, {"door.cpp": DOOR.replace("Opened", "Ajar")})
-    code, out, err = diff(capsys, tmp_path, "--base", first, "--head", second, "--format", "markdown")
+    code, out, err = diff(capsys, "--base", first, "--head", second, "--format", "markdown")
     assert code == 0, err
     comments = [line.strip() for line in out.splitlines() if line.strip().startswith("%% machine")]
     assert comments and all(re.fullmatch(r"%% machine Door \(door\.cpp:\d+\)", c) for c in comments), comments
 
 
-def test_two_revisions_with_head(repo, capsys, tmp_path):
+def test_two_revisions_with_head(repo, capsys):
     first = commit(repo, {"door.cpp": DOOR})
     second = commit(repo, {"door.cpp": DOOR.replace("Opened", "Ajar")})
     write(repo, {"door.cpp": None})  # the working tree is not looked at
-    data = diff_json(capsys, tmp_path, "--base", first, "--head", second)
+    data = diff_json(capsys, "--base", first, "--head", second)
     assert (data["base"], data["head"]) == (first, second)
     assert only_machine(data)["states"]["renamed"] == [{"base": "Opened", "head": "Ajar"}]
 
 
-def test_a_state_moved_into_a_composite_is_a_changed_state(repo, capsys, tmp_path):
+def test_a_state_moved_into_a_composite_is_a_changed_state(repo, capsys):
     commit(repo, {"door.cpp": DOOR})
     nested = DOOR.replace(
         "struct Door : sc::state_machine< Door, Closed > {};",
@@ -386,9 +389,9 @@ def test_a_state_moved_into_a_composite_is_a_changed_state(repo, capsys, tmp_pat
         "struct Frame : sc::simple_state< Frame, Door, Closed > {};",
     ).replace("sc::simple_state< Closed, Door >", "sc::simple_state< Closed, Frame >")
     write(repo, {"door.cpp": nested})
-    machine = only_machine(diff_json(capsys, tmp_path, "--base", "HEAD"))
+    machine = only_machine(diff_json(capsys, "--base", "HEAD"))
     assert machine["initial"] == {"base": ["Closed"], "head": ["Frame"]}
-    code, out, err = diff(capsys, tmp_path, "--base", "HEAD")
+    code, out, err = diff(capsys, "--base", "HEAD")
     assert out.splitlines()[1:5] == [
         "Door (changed)",
         "  ~ initial Closed -> Frame",
@@ -406,9 +409,9 @@ def test_a_state_moved_into_a_composite_is_a_changed_state(repo, capsys, tmp_pat
         (["--base", "HEAD", "--head", "v9"], "unknown revision 'v9'"),
     ],
 )
-def test_an_unknown_revision(repo, capsys, tmp_path, args, why):
+def test_an_unknown_revision(repo, capsys, args, why):
     commit(repo, {"door.cpp": DOOR})
-    assert diff(capsys, tmp_path, *args) == (2, "", f"sclint: error: {why}\n")
+    assert diff(capsys, *args) == (2, "", f"sclint: error: {why}\n")
 
 
 def test_not_a_git_repository(tmp_path, monkeypatch, capsys):
@@ -416,14 +419,14 @@ def test_not_a_git_repository(tmp_path, monkeypatch, capsys):
     outside.mkdir()
     monkeypatch.chdir(outside)
     monkeypatch.setenv("GIT_CEILING_DIRECTORIES", str(tmp_path))
-    assert diff(capsys, tmp_path, "--base", "HEAD") == (2, "", f"sclint: error: {outside} is not in a git repository\n")
+    assert diff(capsys, "--base", "HEAD") == (2, "", f"sclint: error: {outside} is not in a git repository\n")
 
 
-def test_the_checkout_leaves_the_repository_as_it_was(repo, capsys, tmp_path):
+def test_the_checkout_leaves_the_repository_as_it_was(repo, capsys):
     commit(repo, {"door.cpp": DOOR})
     write(repo, {"door.cpp": DOOR.replace("Opened", "Ajar")})
     before = (git(repo, "status", "--porcelain"), git(repo, "worktree", "list"), git(repo, "stash", "list"))
-    assert diff(capsys, tmp_path, "--base", "HEAD")[0] == 0
+    assert diff(capsys, "--base", "HEAD")[0] == 0
     assert (git(repo, "status", "--porcelain"), git(repo, "worktree", "list"), git(repo, "stash", "list")) == before
 
 
@@ -464,7 +467,7 @@ def renamed_door(repo: Path) -> None:
 def test_markdown_summarises_and_draws_each_changed_machine(repo, capsys, tmp_path):
     renamed_door(repo)
     write(repo, {"lamp.cpp": DOOR.replace("Door", "Lamp").replace("Ev", "Lamp")})
-    code, out, err = diff(capsys, tmp_path, "--base", "HEAD", "--format", "markdown")
+    code, out, err = diff(capsys, "--base", "HEAD", "--format", "markdown")
     assert code == 0, err
     lines = out.splitlines()
     assert lines[0] == "<!-- sclint-diff -->"  # what CI finds its comment by
@@ -481,9 +484,9 @@ def test_markdown_summarises_and_draws_each_changed_machine(repo, capsys, tmp_pa
     assert_mermaid_draws(blocks, tmp_path / "pictures")
 
 
-def test_markdown_of_an_empty_diff(repo, capsys, tmp_path):
+def test_markdown_of_an_empty_diff(repo, capsys):
     commit(repo, {"door.cpp": DOOR})
-    code, out, err = diff(capsys, tmp_path, "--base", "HEAD", "--format", "markdown")
+    code, out, err = diff(capsys, "--base", "HEAD", "--format", "markdown")
     assert (code, out.splitlines()[-1]) == (0, "No state machine changed."), err
     assert "```mermaid" not in out
 
@@ -494,7 +497,7 @@ def test_svg_through_real_dot_draws_added_green_and_removed_red_and_struck_throu
     (issue 30, 6); a removed state's name is struck through."""
     renamed_door(repo)
     picture = tmp_path / "diff.svg"
-    code, out, err = diff(capsys, tmp_path, "--base", "HEAD", "--format", "svg", "-o", str(picture))
+    code, out, err = diff(capsys, "--base", "HEAD", "--format", "svg", "-o", str(picture))
     assert (code, out) == (0, ""), err
     svg = ElementTree.parse(picture).getroot()
     groups = {g.get("id"): g for g in svg.iter(f"{SVG}g") if g.get("class") == "edge"}
@@ -526,10 +529,10 @@ def title(group) -> str:
 
 def test_png_and_dot(repo, capsys, tmp_path):
     renamed_door(repo)
-    code, out, err = diff(capsys, tmp_path, "--base", "HEAD", "--format", "png", "-o", str(tmp_path / "diff.png"))
+    code, out, err = diff(capsys, "--base", "HEAD", "--format", "png", "-o", str(tmp_path / "diff.png"))
     assert code == 0, err
     assert (tmp_path / "diff.png").read_bytes().startswith(b"\x89PNG\r\n\x1a\n")
-    code, out, err = diff(capsys, tmp_path, "--base", "HEAD", "--format", "dot")
+    code, out, err = diff(capsys, "--base", "HEAD", "--format", "dot")
     assert code == 0, err
     assert out.startswith("digraph statechart {") and 'color="green4"' in out and 'color="red"' in out
     subprocess.run(["dot", "-Tsvg", "-o", os.devnull], input=out, text=True, check=True)
@@ -584,10 +587,10 @@ def test_a_removed_composite_is_drawn_with_its_states_and_history(repo, capsys, 
         "  typedef sc::transition< EvBack, Outside > reactions;\n};\n"
     )
     write(repo, {"house.cpp": flat})
-    machine = only_machine(diff_json(capsys, tmp_path, "--base", "HEAD"))
+    machine = only_machine(diff_json(capsys, "--base", "HEAD"))
     assert machine["states"]["removed"] == ["Closed", "Frame", "Opened"]
     assert machine["initial"] == {"base": ["Frame"], "head": ["Outside"]}
-    code, out, err = diff(capsys, tmp_path, "--base", "HEAD", "--format", "markdown")
+    code, out, err = diff(capsys, "--base", "HEAD", "--format", "markdown")
     assert code == 0, err
     [block] = mermaid_blocks(out)
     assert '    state "Frame (removed)" as Frame {' in block.splitlines()
@@ -595,7 +598,7 @@ def test_a_removed_composite_is_drawn_with_its_states_and_history(repo, capsys, 
     assert "    Outside --> Frame : EvBack (H*) (to Closed) (removed)" in block.splitlines()
     assert_mermaid_draws([block], tmp_path / "pictures")
     picture = tmp_path / "house.svg"
-    code, out, err = diff(capsys, tmp_path, "--base", "HEAD", "--format", "svg", "-o", str(picture))
+    code, out, err = diff(capsys, "--base", "HEAD", "--format", "svg", "-o", str(picture))
     assert code == 0, err
     svg = ElementTree.parse(picture).getroot()
     frame = [g for g in svg.iter(f"{SVG}g") if g.get("class") == "cluster" and "Frame" in title(g)]
@@ -606,11 +609,11 @@ def test_a_removed_composite_is_drawn_with_its_states_and_history(repo, capsys, 
     assert len(removed) == 4  # Frame -> Outside, Closed <-> Opened, Outside -> Frame's history
 
 
-def test_files_marked_export_ignore_are_in_the_base(repo, capsys, tmp_path):
+def test_files_marked_export_ignore_are_in_the_base(repo, capsys):
     """git archive would leave them out, and the machine would look added."""
     commit(repo, {".gitattributes": "door.cpp export-ignore\n", "door.cpp": DOOR})
     write(repo, {"door.cpp": DOOR.replace("Opened", "Ajar")})
-    machine = only_machine(diff_json(capsys, tmp_path, "--base", "HEAD"))
+    machine = only_machine(diff_json(capsys, "--base", "HEAD"))
     assert (machine["change"], machine["states"]["renamed"]) == ("changed", [{"base": "Opened", "head": "Ajar"}])
 
 
@@ -625,7 +628,7 @@ def test_markdown_mermaid_blocks_render_with_the_real_mermaid(repo, capsys, tmp_
         "house.cpp": FRAMED.replace("Opened", "Ajar"),
     }
     write(repo, changes)
-    code, out, err = diff(capsys, tmp_path, "--base", "HEAD", "--format", "markdown")
+    code, out, err = diff(capsys, "--base", "HEAD", "--format", "markdown")
     assert code == 0, err
     blocks = mermaid_blocks(out)
     assert len(blocks) == 3  # Door and House changed, Lamp removed

@@ -181,7 +181,8 @@ class KeptParse:
     def facts(self, unsaved: dict[str, str]) -> tuple[TUFacts | Failure, str]:
         """(the facts of ``unsaved``'s text, or a Failure; how the unit was parsed)."""
         from sclint.analyzer.extract import Extractor
-        from sclint.analyzer.unit import unreadable
+        from sclint.analyzer.flags import parse_arguments
+        from sclint.analyzer.unit import failed_parse, unreadable
 
         failure = unreadable(self.command, unsaved)
         if failure:
@@ -197,7 +198,7 @@ class KeptParse:
             facts = Extractor(self.tu).run()
         except Exception as err:  # libclang reports a failed parse as a bare error
             self.tu = None
-            return Failure(self.command.file, f"clang could not parse it ({err})"), "not parsed"
+            return failed_parse(self.command.file, parse_arguments(self.command), err), "not parsed"
         assert self.flags is not None
         # a parse with a preamble drops clang's word on the flags, asked before it
         return self.flags.finished(facts, dropped=True), f"{how} ({self.counts()})"

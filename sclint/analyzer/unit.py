@@ -67,10 +67,15 @@ def analyze_one(
             facts = extracted(command.file, flags.args, unsaved)
         return flags.finished(facts, dropped=False)
     except Exception as err:  # libclang reports a failed parse as a bare error
-        refused = refused_flag(args)
-        if refused is not None:
-            return Failure(command.file, f"clang refuses the flag {refused} (the parse succeeds without it)")
-        return Failure(command.file, f"clang could not parse it, and libclang gives no reason ({err})")
+        return failed_parse(command.file, args, err)
+
+
+def failed_parse(file: str, args: list[str], err: Exception) -> Failure:
+    """What to say of a parse of ``file`` with ``args`` that libclang failed with ``err``."""
+    refused = refused_flag(args)
+    if refused is not None:
+        return Failure(file, f"clang refuses the flag {refused} (the parse succeeds without it)")
+    return Failure(file, f"clang could not parse it, and libclang gives no reason ({err})")
 
 
 def unreadable(command: CompileCommand, unsaved: dict[str, str] | None) -> Failure | None:

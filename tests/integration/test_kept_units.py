@@ -67,6 +67,17 @@ def test_a_reparse_gives_the_facts_of_a_fresh_parse(kept, path, flags):
     assert len(set(first[1:])) == 1  # one worker kept the unit throughout
 
 
+def test_a_flag_clang_refuses_is_named_as_a_batch_parse_names_it(kept, tmp_path):
+    source = tmp_path / "m.cpp"
+    source.write_text("int x;\n")
+    command = command_of(source, ["-std=c++99"])
+    kept.submit(command, {})
+    failure = kept.result(command, 300)
+    assert isinstance(failure, Failure)
+    assert failure.message == "clang refuses the flag -std=c++99 (the parse succeeds without it)"
+    assert failure.message == analyze_one(command).message
+
+
 def test_a_crashed_worker_is_one_failure_and_the_next_analysis_starts_another(kept):
     command = command_of(*UNITS[0])
     kept.submit(command, {})

@@ -18,14 +18,15 @@ the system's Boost), with ``sclint lsp`` driven over stdio by pytest-lsp's clien
     translation unit (sclint/analyzer/kept.py) at the largest.
 (c) the first open and an edit in a function body: a server with a cold cache opens
     src/closed.cpp (first open: until its diagnostics; its CPU, that of the server and
-    all its processes over that time), then ``--body-edits`` times a statement is added
-    inside ``Closed::react``'s body, unsaved, each timed from didChange to that file's
-    diagnostics; the first edit apart (it may wait for the kept unit's preamble), the
-    median of the others against the median of one analyzer parse of the same text
-    (``analyze_one`` with it unsaved, in this process).  With ``--against DIR`` (a
-    checkout of another commit; more than one may be given), (c) again with DIR's
-    sclint as the server (its package put first on PYTHONPATH), in the same run; with ``--rounds N``, N rounds of (c),
-    the servers taken in turn in each, and the medians of the rounds.
+    all its processes over that time, and the server's own without them), then
+    ``--body-edits`` times a statement is added inside ``Closed::react``'s body, unsaved,
+    each timed from didChange to that file's diagnostics; the first edit apart (it may wait
+    for the kept unit's preamble), the median of the others against the median of one
+    analyzer parse of the same text (``analyze_one`` with it unsaved, in this process).
+    With ``--against DIR`` (a checkout of another commit; more than one may be given),
+    (c) again with DIR's sclint as the server (its package put first on PYTHONPATH), in
+    the same run; with ``--rounds N``, N rounds of (c), the servers taken in turn in
+    each, and the medians of the rounds.
 
 Benchmarks are not tests: nothing here asserts a time.
 """
@@ -185,6 +186,14 @@ async def memory_over_edits(project: Path, env: dict, edits: int) -> None:
     )
 
 
+def own_cpu_s(pid: int) -> float:
+    """The CPU seconds of ``pid`` itself (user + system), without its processes: the
+    server's own work, the parses of the batch's workers and the kept units aside."""
+    with open(f"/proc/{pid}/stat") as stat:
+        fields = stat.read().rsplit(")", 1)[1].split()
+    return sum(int(ticks) for ticks in fields[11:13]) / os.sysconf("SC_CLK_TCK")
+
+
 def tree_cpu_s(pid: int) -> float:
     """The CPU seconds (user + system) of ``pid`` and all its processes, those it has
     waited for included."""
@@ -207,9 +216,9 @@ async def body_edits(project: Path, env: dict, edits: int) -> dict[str, float]:
     body = "    return transit< Locked >();"
     client = await start_server(project, env, 0)  # every edit analysed
     pid = client._server.pid
-    before = tree_cpu_s(pid)
+    before, own_before = tree_cpu_s(pid), own_cpu_s(pid)
     first = await diagnostics_after(client, uri, opened(client, uri, text))
-    opened_cpu = tree_cpu_s(pid)
+    opened_cpu, opened_own = tree_cpu_s(pid), own_cpu_s(pid)
     [command] = [c for c in plan(Request(build_dir=str(project))) if c.file == str(closed)]
     latencies, parses, first_edit_cpu = [], [], 0.0
     for edit in range(edits):
@@ -225,6 +234,7 @@ async def body_edits(project: Path, env: dict, edits: int) -> dict[str, float]:
     return {
         "open": first,
         "open_cpu": opened_cpu - before,
+        "open_own": opened_own - own_before,
         "first_edit": latencies[0],
         "first_edit_cpu": first_edit_cpu,
         "edit": statistics.median(latencies[1:]),
@@ -234,14 +244,25 @@ async def body_edits(project: Path, env: dict, edits: int) -> dict[str, float]:
 
 def said(label: str, measures: dict[str, float], edits: int, of: str = "") -> str:
     return (
-        f"(c) {label}{of}: first open {measures['open']:.2f} s ({measures['open_cpu']:.2f} s CPU); first edit in a "
+        f"(c) {label}{of}: first open {measures['open']:.2f} s ({measures['open_cpu']:.2f} s CPU, the server's own "
+        f"{measures['open_own']:.2f} s); first edit in a "
         f"body {measures['first_edit']:.2f} s ({measures['first_edit_cpu']:.2f} s CPU); the next {edits - 1}, median "
         f"didChange -> diagnostics {measures['edit']:.3f} s; one analyzer parse {measures['parse']:.3f} s; ratio "
         f"{measures['edit'] / measures['parse']:.2f}x (target <= 0.35x)"
     )
 
 
+def compiled(checkout: Path) -> None:
+    """The checkout's sclint package compiled to bytecode beside its sources, as pip
+    installs it for a user: a server started with PYTHONDONTWRITEBYTECODE (as this
+    machine's shells have it) would otherwise compile every module it imports, on the
+    way to its first diagnostics, and more for code that imports more."""
+    subprocess.run([sys.executable, "-m", "compileall", "-q", str(checkout / "sclint")], check=True)
+
+
 async def run(args) -> None:
+    for checkout in (ROOT, *map(Path, args.against)):
+        compiled(checkout)
     with tempfile.TemporaryDirectory() as folder:
         project = make_project(Path(folder))
         env = {**os.environ, "SCLINT_CACHE_DIR": str(Path(folder) / "cache")}

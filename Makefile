@@ -31,8 +31,10 @@ PLANTUML_SHA256 := b0387a5d8edf062a288017fa1b52aa1774ae6f7e90705194eaecff5ab8b80
 PLANTUML := tools/plantuml/plantuml-mit-$(PLANTUML_VERSION).jar
 # pytest with Python's compiled modules written: where the environment sets
 # PYTHONDONTWRITEBYTECODE, every sclint a test starts compiles its modules again, and
-# each test process rewrites every test module's asserts again.
-PYTEST := env -u PYTHONDONTWRITEBYTECODE $(BIN)/pytest
+# each test process rewrites every test module's asserts again.  And the venvs the tests
+# install into (the README's install, pre-commit's hooks) are not compiled ahead by pip:
+# of every module installed, Python compiles the few a run imports, as it imports them.
+PYTEST := env -u PYTHONDONTWRITEBYTECODE PIP_NO_COMPILE=1 $(BIN)/pytest
 
 .PHONY: demo test test-fast lint typecheck soak debian-packages clean
 

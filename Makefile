@@ -116,10 +116,12 @@ debian-packages:
 # requirements.lock: the versions of everything pip installs, pyproject.toml's pins and what they pull in.
 # The editable install is a path in a .pth file (compat): setuptools' default finder prints
 # a banner on every install and is imported by every start of the venv's Python.
+# --no-compile: of the modules installed (mypy's, networkx's, ...) Python compiles those a
+# run imports, as it first imports them, rather than pip every one of them ahead.
 $(INSTALLED): pyproject.toml requirements.lock
 	$(PYTHON) -m venv $(VENV)
 	$(BIN)/pip install -q -c requirements.lock --upgrade pip
-	$(BIN)/pip install -q -c requirements.lock -e '.[test]' --config-settings editable_mode=compat
+	$(BIN)/pip install -q --no-compile -c requirements.lock -e '.[test]' --config-settings editable_mode=compat
 	@touch $@
 
 # Puppeteer would download a browser of its own: there is none to download here, and

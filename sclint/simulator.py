@@ -54,7 +54,10 @@ Boost (``tests/integration/test_boost_differential.py``):
   could not resolve) the outcome stops there and says why (``Outcome.limit``).
 
 Bounds (each reached bound is said, never silent): one step processes at most
-``max_posts`` posted events and gives at most ``max_outcomes`` outcomes; ``explore``
+``max_posts`` posted events; once it has more than ``max_outcomes`` ways under way,
+each stops there (``Outcome.limit``) or ends if it has no events left, and a post that
+runs only sometimes no longer doubles a way with events queued (with the post or
+without, it stops with the same dispatches); ``explore``
 visits at most ``max_configurations`` configurations and expands none whose deferred
 queue holds more than ``max_deferred`` events (the configurations are the active
 states, the stored histories and the deferred events, so a machine that keeps
@@ -166,8 +169,9 @@ class _Run:
         self.deferring = set(configuration.deferring)
         self.deferred = list(configuration.deferred)
         self.queue: deque[tuple[str, str, Post | None]] = deque()  # (event, origin, post)
-        self.dispatches: list[Dispatch] = []
-        self.choices: list[Choice] = []
+        # only ever added to: tuples, which a copy shares
+        self.dispatches: tuple[Dispatch, ...] = ()
+        self.choices: tuple[Choice, ...] = ()
         self.posts = 0  # events posted so far in this step
         self.made: list[Post] = []  # posts made by the reaction being applied, in order
         self.limit: str | None = None
@@ -181,7 +185,7 @@ class _Run:
         other = _Run.__new__(_Run)
         other.leaves, other.shallow, other.deep = list(self.leaves), list(self.shallow), list(self.deep)
         other.deferring, other.deferred, other.queue = set(self.deferring), list(self.deferred), deque(self.queue)
-        other.dispatches, other.choices, other.made = list(self.dispatches), list(self.choices), list(self.made)
+        other.dispatches, other.choices, other.made = self.dispatches, self.choices, list(self.made)
         other.posts, other.limit, other.offered = self.posts, self.limit, self.offered
         other.exited, other.entered = list(self.exited), list(self.entered)
         other.timers, other.expired = set(self.timers), self.expired
@@ -198,7 +202,7 @@ class _Run:
         )
 
     def outcome(self) -> Outcome:
-        return Outcome(self.configuration(), tuple(self.dispatches), tuple(self.choices), self.limit)
+        return Outcome(self.configuration(), self.dispatches, self.choices, self.limit)
 
 
 def _histories(stored: Iterable[tuple]) -> list[tuple]:
@@ -244,6 +248,9 @@ class Simulator:
         self._storing: dict[str, tuple[tuple[str, int] | None, list[tuple[str, int, tuple[str, ...]]]]] = {}
         self._routes: dict[tuple[str, str], tuple[str, list[str]]] = {}
         self._keep: Keep | None = None  # the step's, see step()
+        #: The forks the dispatch under way may still make before its step is certain
+        #: to end past ``max_outcomes`` (see _settle and _with_posts).
+        self._spare = max_outcomes
         self.timers = machine.timers
         #: The timers it follows, by the code that arms them: (context, state, react event).
         self._arming: dict[tuple[str, str, str | None], list[int]] = {}
@@ -259,6 +266,7 @@ class Simulator:
                 for stop in timer.stops if timer.api == "runTimer" or timer.checks_error else ():
                     code = stop.function if stop.context == "function" else stop.state or ""
                     self._stopping.setdefault((stop.context, code, stop.react_event), set()).add(timer.timer)
+        self._timed = bool(self._arming or self._stopping)  # some code arms or stops a timer followed
         self._timer_only = _timer_only_events(model, machine, [self.timers[i] for i in self._followed()])
         handlers = {d.location for m in model.machines.values() for t in m.timers for d in t.deliveries}
         # the posts each piece of code makes, in source order
@@ -322,13 +330,13 @@ class Simulator:
     def initiate(self, keep: Keep | None = None) -> list[Outcome]:
         """What ``initiate()`` gives: the initial states entered, then the events their
         constructors posted processed (``keep``: see step)."""
-        self._keep = keep
+        self._keep, self._spare = keep, self.max_outcomes
         run = _Run(Configuration(()))
         if not self.machine.initial or self.machine.initial[0] not in self.states:
             run.limit = f"the initial state of '{self.machine.name}' is not a state sclint knows"
             return [run.outcome()]
         self._enter(run, self.machine.initial[0])
-        run.dispatches.append(Dispatch(None, "initiate", "initiate", entered=tuple(run.entered)))
+        run.dispatches += (Dispatch(None, "initiate", "initiate", entered=tuple(run.entered)),)
         return self._settle(self._with_posts([run]))
 
     def step(self, configuration: Configuration, event: str, keep: Keep | None = None) -> list[Outcome]:
@@ -358,13 +366,15 @@ class Simulator:
     def fire(self, configuration: Configuration, state: str, reaction: Reaction, event: str) -> list[Outcome]:
         """What ``reaction`` of ``state`` does with ``event`` when the dispatch reaches it,
         then the events it posted: a forward result offers the event to no one else."""
-        self._keep = None
+        self._keep, self._spare = None, self.max_outcomes
         run = _Run(configuration)
         run.offered = configuration.leaves
         return self._settle(self._react(run, event, ("sent", None), 0, state, reaction, forwarding=False))
 
     def _settle(self, runs: list[_Run]) -> list[Outcome]:
-        """Each run's queue processed to its end (Boost's process_queued_events)."""
+        """Each run's queue processed to its end (Boost's process_queued_events).  Once
+        the step has more than ``max_outcomes`` runs, none is dispatched again: each
+        stops with its events left, or ends if it has none."""
         done: list[_Run] = []
         work = deque(runs)
         while work:
@@ -377,6 +387,7 @@ class Simulator:
                 done.append(run)
                 continue
             event, origin, post = run.queue.popleft()
+            self._spare = self.max_outcomes - len(done) - len(work)
             work.extend(self._dispatch(run, event, (origin, post)))
         return [run.outcome() for run in done]
 
@@ -446,9 +457,9 @@ class Simulator:
             return [run]
         forked = []
         for number, (result, transit) in enumerate(alternatives, 1):
-            chosen = run.copy() if number < len(alternatives) else run  # the last: no other needs it
+            chosen = self._fork(run) if number < len(alternatives) else run  # the last: no other needs it
             if len(alternatives) > 1:
-                chosen.choices.append(Choice(reaction.location, result, transit))
+                chosen.choices += (Choice(reaction.location, result, transit),)
                 if not self._kept(chosen):
                     continue
             chosen.made += [post for post in posts if not post.always and _may_precede(post, result, transit)]
@@ -485,12 +496,18 @@ class Simulator:
             run.deferred.append(event)
         timer = run.expired if source == "timer" else None
         exited, entered = tuple(run.exited), tuple(run.entered)
-        run.dispatches.append(Dispatch(event, source, result, reaction, usr, post, run.offered, exited, entered, timer))
+        run.dispatches += (Dispatch(event, source, result, reaction, usr, post, run.offered, exited, entered, timer),)
         return run
 
     def _with_posts(self, runs: list[_Run]) -> list[_Run]:
         """Each run with the posts its last reaction made queued; a post that runs only
-        sometimes doubles the runs: with it and without it."""
+        sometimes doubles the runs: with it and without it.
+
+        Once the step is certain to end past its bound (this dispatch has forked
+        ``_spare`` runs, and _settle dispatches none after it), a run with an event
+        queued already does not double: with the post and without it, it would stop
+        there with the same dispatches, the one without the post first, which stands
+        for both."""
         done = []
         for run in runs:
             if not run.made:
@@ -504,10 +521,14 @@ class Simulator:
                     if fork.limit is not None:  # a stopped run posts no more
                         following.append(fork)
                         continue
+                    if not post.always and fork.queue and self._spare <= 0 and self._keep is None:
+                        fork.choices += (Choice(post.location, "not posted"),)
+                        following.append(fork)
+                        continue
                     if not post.always:
-                        skipped = fork.copy()
-                        skipped.choices.append(Choice(post.location, "not posted"))
-                        fork.choices.append(Choice(post.location, "posted"))
+                        skipped = self._fork(fork)
+                        skipped.choices += (Choice(post.location, "not posted"),)
+                        fork.choices += (Choice(post.location, "posted"),)
                         following += [skipped] if self._kept(skipped) else []
                         if not self._kept(fork):
                             continue
@@ -520,14 +541,21 @@ class Simulator:
             done += forks
         return done
 
+    def _fork(self, run: _Run) -> _Run:
+        """A copy of ``run`` to go another way, counted against the step's bound."""
+        self._spare -= 1
+        return run.copy()
+
     def _kept(self, run: _Run) -> bool:
-        return self._keep is None or self._keep(tuple(run.choices))
+        return self._keep is None or self._keep(run.choices)
 
     # -- entering and leaving -----------------------------------------------------------
 
     def _arm(self, run: _Run, code: tuple[str, str, str | None]) -> None:
         """The timers that code stops stop, then those it arms start running, each
         replacing the same timer's pending expiry."""
+        if not self._timed:
+            return
         stopped = self._stopping.get(code)
         if stopped and run.timers:
             run.timers = {i for i in run.timers if self.timers[i].timer not in stopped}

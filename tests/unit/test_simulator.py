@@ -305,3 +305,33 @@ def test_histories_stored_in_any_order_are_sorted_and_each_outcome_keeps_its_own
     assert discard.configuration.shallow == discard.configuration.deep == ()
     again = simulator.step(transit.configuration, "t::Ev1")[0].configuration
     assert (again.shallow, again.deep) == (transit.configuration.shallow, transit.configuration.deep)
+
+
+def test_a_step_past_its_bound_stops_without_building_every_way_its_posts_may_go():
+    """Busy's constructor makes twelve posts that run only sometimes: 4,096 ways.  With
+    at most 4 outcomes, the way that skips them all ends; the others stop at the bound,
+    each with the one dispatch they share, and a way with a post queued no longer
+    doubles (the way without the next post stands for both)."""
+    posts = tuple(PostSpec(f"Ev{1 + n % 2}", always=False) for n in range(12))
+    _, _, simulator = simulated(
+        chart_of(
+            "Idle",
+            state("Idle", reactions=[ReactionSpec("transition", "Ev0", target="Busy")]),
+            state("Busy", base="state", entry_posts=posts, reactions=[ReactionSpec("in_state", "Ev1")]),
+        ),
+        max_outcomes=4,
+    )
+    [start] = simulator.initiate()
+    outcomes = simulator.step(start.configuration, "t::Ev0")
+    assert len(outcomes) <= 4 + len(posts)  # one more way for each post the first way skips
+    first, *stopped = outcomes
+    assert first.limit is None and [c.result for c in first.choices] == ["not posted"] * 12
+    assert names(first.configuration.leaves) == ["Busy"]
+    assert {o.limit for o in stopped} == {"more than 4 outcomes of one step"}
+    assert {tuple((d.event, d.result, d.entered) for d in o.dispatches) for o in outcomes} == {
+        (("t::Ev0", "transit", ("t::Busy",)),)
+    }
+    assert len({o.choices for o in outcomes}) == len(outcomes)
+    # a replay that follows one way is never cut: the way that posts them all
+    [replayed] = simulator.step(start.configuration, "t::Ev0", keep=lambda c: all(x.result == "posted" for x in c))
+    assert [c.result for c in replayed.choices] == ["posted"] * 12

@@ -213,7 +213,10 @@ def plan_headers(
                 f" with no cache to keep it, a header pays when {SHARED_AT_LEAST} do"
             )
             continue
-        if shared < SHARED_AT_LEAST and not _holds_machine_header(preamble, end):
+        machine = preamble.first_including(MACHINE_HEADERS)
+        if shared < SHARED_AT_LEAST and (machine is None or machine > end):
+            # a header without one holds too little of a TU's parse to pay for its build
+            # (bench/RESULTS.md: BitMachine.cpp's)
             plan.none[number] = HeaderUse(
                 f"no precompiled header: only {shared} of the run's translation units {begin} as it does, and"
                 " its leading #includes hold no Boost.Statechart machine header: a header of them saves nothing"
@@ -229,13 +232,6 @@ def plan_headers(
         plan.uses[number] = key
         plan.texts[number] = preamble.blanked(end)
     return plan
-
-
-def _holds_machine_header(preamble: Preamble, end: int) -> bool:
-    """Whether the first ``end`` directives include a machine header (MACHINE_HEADERS),
-    which brings nearly all of Boost.Statechart: a header without one holds too little of
-    a TU's parse to pay for its build (bench/RESULTS.md: BitMachine.cpp's)."""
-    return any(d.header and any(name in d.header for name in MACHINE_HEADERS) for d in preamble.directives[:end])
 
 
 def _run_of(read: tuple[tuple[str, ...], Preamble], end: int) -> tuple:

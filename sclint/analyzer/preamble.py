@@ -63,10 +63,15 @@ class Preamble:
     def anchor(self) -> int | None:
         """The number of directives up to the first that includes a machine header (else a
         Boost.Statechart header): a shared precompiled header holds at least those."""
-        for names in (MACHINE_HEADERS, (STATECHART_HEADERS,)):
-            for number, directive in enumerate(self.directives, 1):
-                if directive.header and any(name in directive.header for name in names):
-                    return number
+        found = self.first_including(MACHINE_HEADERS)
+        return found if found is not None else self.first_including((STATECHART_HEADERS,))
+
+    def first_including(self, names: tuple[str, ...]) -> int | None:
+        """The number of directives up to the first that includes a header whose name
+        holds one of ``names``; None: none does."""
+        for number, directive in enumerate(self.directives, 1):
+            if directive.header and any(name in directive.header for name in names):
+                return number
         return None
 
     def source(self, count: int) -> bytes:

@@ -234,9 +234,10 @@ class Analysis:
             # TUs than parse at once: for fewer, its build (about one parse) would come
             # before parses that run side by side anyway (bench/RESULTS.md).
             users = collections.Counter(plan.uses.values())
-            for header in [header for header in to_build if users[header.key] <= jobs]:
-                to_build.remove(header)
-                unusable[header.key] = f"the editor builds none for {users[header.key]} TUs, parsed at once"
+            for header in to_build:
+                if users[header.key] <= jobs:
+                    unusable[header.key] = f"the editor builds none for {users[header.key]} TUs, parsed at once"
+            to_build = [header for header in to_build if header.key not in unusable]
         while_waiting = self.while_waiting(to_build)
         for header, built in run_parallel(to_build, pch.build, jobs, self.request.tu_timeout, while_waiting):
             if isinstance(built, Failure):

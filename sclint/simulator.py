@@ -212,18 +212,23 @@ def _histories(stored: Iterable[tuple]) -> list[tuple]:
     return [(outer, region, value) for (outer, region), value in sorted(by_region.items())]
 
 
-def _stored(histories: list[tuple], outer: str, region: int):
-    """What ``histories`` (sorted, see _histories) hold for the region; None: nothing."""
+def _position(histories: list[tuple], outer: str, region: int) -> tuple[int, bool]:
+    """(where the region's entry is or would go in ``histories``, sorted as _histories
+    makes them; whether it is there)."""
     at = bisect_left(histories, (outer, region))  # a pair sorts before its entries
-    if at < len(histories) and histories[at][0] == outer and histories[at][1] == region:
-        return histories[at][2]
-    return None
+    return at, at < len(histories) and histories[at][0] == outer and histories[at][1] == region
+
+
+def _stored(histories: list[tuple], outer: str, region: int):
+    """What ``histories`` hold for the region; None: nothing."""
+    at, there = _position(histories, outer, region)
+    return histories[at][2] if there else None
 
 
 def _store(histories: list[tuple], outer: str, region: int, value) -> None:
     """``value`` stored for the region in ``histories``, which stay sorted."""
-    at = bisect_left(histories, (outer, region))
-    if at < len(histories) and histories[at][0] == outer and histories[at][1] == region:
+    at, there = _position(histories, outer, region)
+    if there:
         histories[at] = (outer, region, value)
     else:
         histories.insert(at, (outer, region, value))
